@@ -1,0 +1,26 @@
+# Both targets create or refresh the virtual environment themselves.
+# Python comes from .python-version (3.12) through pyenv, or from $(PYTHON).
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+
+.PHONY: run test bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(PY) run_scenario.py $(ARGS)
+
+test: $(STAMP)
+	$(PY) -m pytest -q $(ARGS)
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench_planners.py $(ARGS)
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,19 @@
+"""Discrete POMDP engine: models, POMDPX I/O, Bayes filter, value iteration, DESPOT, POMCP and an
+HSVI-style offline solver. Pure Python + numpy (no pydrake)."""
+
+from .belief import ImpossibleObservation, Recovery, update
+from .despot import DESPOT, DESPOTConfig
+from .evaluate import evaluate
+from .mdp import MDPSolution, value_iteration
+from .model import POMDP, ModelError
+from .offline import AlphaVectorPolicy, OfflineSolution, solve
+from .planning import ParticleBelief, PlanResult, SearchStats
+from .pomcp import POMCP, POMCPConfig
+from .pomdpx import POMDPXError, read_pomdpx, write_cassandra, write_pomdpx
+
+__all__ = [
+    "AlphaVectorPolicy", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
+    "OfflineSolution", "POMCP", "POMCPConfig", "POMDP", "POMDPXError", "ParticleBelief", "PlanResult",
+    "Recovery", "SearchStats", "evaluate", "read_pomdpx", "solve", "update", "value_iteration",
+    "write_cassandra", "write_pomdpx",
+]

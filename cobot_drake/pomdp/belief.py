@@ -1,0 +1,58 @@
+"""Exact Bayes filter over a discrete POMDP: b'(s') ∝ O(o|s',a) Σ_s T(s'|s,a) b(s)."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+import numpy as np
+
+from .model import POMDP
+
+
+class ImpossibleObservation(ValueError):
+    """The observation has zero probability under the current belief and action."""
+
+    def __init__(self, model: POMDP, action: int, observation: int):
+        super().__init__(
+            f"model '{model.name}': observation '{model.observations[observation]}' has zero probability "
+            f"after action '{model.actions[action]}' from the current belief"
+        )
+        self.action = action
+        self.observation = observation
+
+
+class Recovery(str, Enum):
+    """What to do when an observation is impossible under the belief.
+
+    * ``RAISE`` -- raise :class:`ImpossibleObservation` (the default: a model mismatch is a bug
+      until shown otherwise).
+    * ``LIKELIHOOD`` -- restart from the observation's likelihood, b'(s') ∝ O(o|s',a): the belief
+      a filter would hold after a uniform prior. Raises if even that is all zero.
+    """
+
+    RAISE = "raise"
+    LIKELIHOOD = "likelihood"
+
+
+def predict(model: POMDP, belief: np.ndarray, action: int) -> np.ndarray:
+    """Predicted next-state distribution Σ_s T(s'|s,a) b(s)."""
+    return belief @ model.T[action]
+
+
+def observation_probabilities(model: POMDP, belief: np.ndarray, action: int) -> np.ndarray:
+    """P(o | b, a) for every observation."""
+    return predict(model, belief, action) @ model.O[action]
+
+
+def update(model: POMDP, belief: np.ndarray, action: int, observation: int,
+           recovery: Recovery | str = Recovery.RAISE) -> np.ndarray:
+    """One filter step; never returns NaN."""
+    unnormalized = model.O[action][:, observation] * predict(model, belief, action)
+    total = unnormalized.sum()
+    if total > 0.0:
+        return unnormalized / total
+    if Recovery(recovery) is Recovery.LIKELIHOOD:
+        likelihood = model.O[action][:, observation]
+        if likelihood.sum() > 0.0:
+            return likelihood / likelihood.sum()
+    raise ImpossibleObservation(model, action, observation)

@@ -1,0 +1,136 @@
+"""``python -m cobot_drake.pomdp solve|evaluate``: in the spirit of pomdpsol / pomdpsim / despot_pomdpx."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from .belief import ImpossibleObservation
+from .despot import DESPOT, DESPOTConfig
+from .evaluate import evaluate
+from .model import ModelError
+from .offline import AlphaVectorPolicy, solve
+from .pomcp import POMCP, POMCPConfig
+from .pomdpx import read_pomdpx
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit code 2 (argparse prints usage too; keep it short)
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _positive(kind):
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+        return value
+    return parse
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m cobot_drake.pomdp", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    common = _Parser(add_help=False)
+    common.add_argument("model", help="POMDPX file")
+    common.add_argument("--terminal", default="", help="comma-separated terminal state names")
+    common.add_argument("--normalize", action="store_true",
+                        help="rescale probability rows that do not sum to 1 (each fix is logged)")
+    common.add_argument("--json", action="store_true", help="end with one JSON object on the last line")
+    s = sub.add_parser("solve", parents=[common], help="offline bounds at the initial belief")
+    s.add_argument("--time-limit", type=_positive(float), default=60.0, metavar="S")
+    s.add_argument("--target-gap", type=_positive(float), default=1e-3,
+                   help="stop when (upper-lower)/max(1,|lower|) falls below this (default 1e-3)")
+    e = sub.add_parser("evaluate", parents=[common], help="closed-loop simulation of a planner")
+    e.add_argument("--planner", choices=["despot", "pomcp", "offline"], default="despot")
+    e.add_argument("--episodes", type=_positive(int), default=100)
+    e.add_argument("--steps", type=_positive(int), default=30)
+    e.add_argument("--budget-ms", type=_positive(float), default=None,
+                   help="time per decision for the online planners (default 1000 unless --trials is given)")
+    e.add_argument("--trials", type=_positive(int), default=None,
+                   help="trial/simulation cap per decision (with it, results do not depend on the machine)")
+    e.add_argument("--scenarios", type=_positive(int), default=500, help="DESPOT's K")
+    e.add_argument("--offline-time", type=_positive(float), default=60.0, metavar="S",
+                   help="solve time for --planner offline")
+    e.add_argument("--seed", type=int, default=0)
+    return p
+
+
+def _load(args):
+    terminal = [t for t in args.terminal.split(",") if t]
+    try:
+        return read_pomdpx(args.model, terminal, normalize=args.normalize)
+    except ModelError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _solve(args, out):
+    model = _load(args)
+    print(f"{model!r}", file=out)
+    print(f"{'time_s':>8} {'trials':>7} {'lower':>12} {'upper':>12} {'gap':>10}", file=out)
+
+    def progress(t, n, lb, ub):
+        print(f"{t:8.1f} {n:7d} {lb:12.6f} {ub:12.6f} {ub - lb:10.6f}", file=out, flush=True)
+
+    sol = solve(model, time_limit=args.time_limit, target_gap=args.target_gap, progress=progress)
+    progress(sol.elapsed_s, sol.trials, sol.lower_bound, sol.upper_bound)
+    print(f"alpha vectors: {len(sol.alphas)}, upper-bound points: {len(sol.points)}", file=out)
+    if args.json:
+        print(json.dumps({"lower_bound": sol.lower_bound, "upper_bound": sol.upper_bound,
+                          "gap": sol.gap, "trials": sol.trials, "elapsed_s": sol.elapsed_s}), file=out)
+
+
+def _evaluate(args, out):
+    model = _load(args)
+    seeds = np.random.SeedSequence(args.seed).spawn(2)
+    world_rng, planner_rng = np.random.default_rng(seeds[0]), np.random.default_rng(seeds[1])
+    if args.budget_ms is not None:
+        budget = args.budget_ms / 1e3
+    else:
+        budget = None if args.trials is not None else 1.0
+    if args.planner == "despot":
+        planner = DESPOT(model, planner_rng, DESPOTConfig(scenarios=args.scenarios, budget_s=budget,
+                                                          max_trials=args.trials))
+    elif args.planner == "pomcp":
+        planner = POMCP(model, planner_rng, POMCPConfig(budget_s=budget, max_simulations=args.trials))
+    else:
+        planner = AlphaVectorPolicy(solve(model, time_limit=args.offline_time))
+    print(f"{model!r}, planner {args.planner}", file=out)
+
+    def progress(done, total):
+        if sys.stderr.isatty():
+            print(f"\r  episode {done}/{total}", end="" if done < total else "\n", file=sys.stderr, flush=True)
+
+    try:
+        ev = evaluate(model, planner, args.episodes, args.steps, world_rng, progress=progress)
+    except ImpossibleObservation as exc:
+        raise UsageError(str(exc)) from None
+    print(f"mean discounted return {ev.mean_return:.4f} ± {ev.ci95:.4f} (95 % CI, {ev.episodes} episodes, "
+          f"{args.steps} steps)", file=out)
+    print(f"ms per decision: median {ev.ms_per_decision_median:.2f}, p95 {ev.ms_per_decision_p95:.2f}", file=out)
+    if args.json:
+        print(json.dumps(ev.as_dict()), file=out)
+
+
+def main(argv=None, out=None) -> int:
+    out = out or sys.stdout
+    try:
+        args = _parser().parse_args(argv)
+        {"solve": _solve, "evaluate": _evaluate}[args.command](args, out)
+    except UsageError as exc:
+        print(str(exc).splitlines()[0] if str(exc) else "usage error", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    return 0

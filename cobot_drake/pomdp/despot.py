@@ -1,0 +1,234 @@
+"""DESPOT: anytime online planning over K determinized scenarios (Ye, Somani, Hsu & Lee, JAIR 2017).
+
+Each search samples K scenarios (a start state drawn from the current belief plus a stream of
+uniform numbers per depth) and builds a sparse belief tree in which every node holds the
+scenarios consistent with its action-observation history. Trials descend along the action with
+the best upper bound and the observation with the largest weighted excess uncertainty
+WEU(b) = (U(b) − L(b)) − ξ · |Φ_b|/K · (U(b0) − L(b0)), then back the bounds up. All bounds are
+in root units (weighted by |Φ_b|/K and discounted by γ^depth), as in the upstream C++ code.
+
+Bounds are pluggable (:class:`LowerBound`, :class:`UpperBound`); the defaults are the best
+blind (fixed-action) policy for the lower bound and the MDP value for the upper bound.
+λ > 0 adds the paper's regularisation: each policy-tree node costs λ.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from .mdp import blind_policy_values, value_iteration
+from .model import POMDP
+from .planning import PlanResult, SearchStats, sample_states
+
+
+class LowerBound(Protocol):
+    def __call__(self, states: np.ndarray, scenarios: np.ndarray, depth: int) -> tuple[float, int]:
+        """(Σ over particles of a lower bound on their value from ``depth``, the action that attains it)."""
+
+
+class UpperBound(Protocol):
+    def __call__(self, states: np.ndarray) -> float:
+        """Σ over particles of an upper bound on their value."""
+
+
+class BlindPolicyLowerBound:
+    """Value of the best single action repeated forever, exact per state: max_a Σ_i V_a(s_i)."""
+
+    def __init__(self, model: POMDP):
+        self.values = blind_policy_values(model)
+
+    def __call__(self, states, scenarios, depth):
+        totals = self.values[:, states].sum(axis=1)
+        a = int(np.argmax(totals))
+        return float(totals[a]), a
+
+
+class RolloutLowerBound:
+    """Upstream DESPOT's default-policy bound: run a state-feedback policy on each scenario's
+    own random stream up to the search depth and sum the discounted rewards."""
+
+    def __init__(self, model: POMDP, policy: np.ndarray, planner: "DESPOT"):
+        self.model, self.policy, self.planner = model, np.asarray(policy, dtype=int), planner
+
+    def __call__(self, states, scenarios, depth):
+        p = self.planner
+        total, s = 0.0, states.copy()
+        for d in range(depth, p.depth):
+            a = self.policy[s]
+            u = p._streams[scenarios, d, 0]
+            nxt = np.minimum((p._cum_T[a, s] < u[:, None]).sum(axis=1), self.model.n_states - 1)
+            total += self.model.discount ** (d - depth) * float(self.model.R[a, s, nxt].sum())
+            s = nxt
+            if self.model.terminal[s].all():
+                break
+        return total, int(np.bincount(self.policy[states]).argmax())
+
+
+class MDPUpperBound:
+    """Σ_i V_MDP(s_i): the value with the state revealed."""
+
+    def __init__(self, model: POMDP):
+        self.values = value_iteration(model).values
+
+    def __call__(self, states):
+        return float(self.values[states].sum())
+
+
+class _VNode:
+    __slots__ = ("depth", "states", "scenarios", "lower", "upper", "default_lower", "default_action",
+                 "children", "parent")
+
+    def __init__(self, depth, states, scenarios, parent):
+        self.depth, self.states, self.scenarios, self.parent = depth, states, scenarios, parent
+        self.children = None  # list of _QNode once expanded
+
+
+class _QNode:
+    __slots__ = ("action", "parent", "step_reward", "children", "lower", "upper")
+
+    def __init__(self, action, parent):
+        self.action, self.parent = action, parent
+        self.children: dict[int, _VNode] = {}
+
+
+@dataclass(frozen=True)
+class DESPOTConfig:
+    scenarios: int = 500  # K
+    depth: int = 90  # D
+    xi: float = 0.95  # target gap ratio ξ
+    regularization: float = 0.0  # λ
+    budget_s: float | None = 1.0  # wall-clock per decision; None = trial cap only
+    max_trials: int | None = None
+
+
+class DESPOT:
+    """Anytime DESPOT planner. ``plan(belief)`` starts a fresh search from the belief given
+    (a probability vector or a :class:`ParticleBelief`), so particles never run dry.
+
+    With ``budget_s=None`` and a ``max_trials`` cap the search is a pure function of the seed;
+    a wall-clock budget makes the number of trials (and so the result) depend on the machine.
+    """
+
+    def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
+                 lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None):
+        if config.budget_s is None and config.max_trials is None:
+            raise ValueError("DESPOT needs a time budget, a trial cap, or both")
+        if config.scenarios < 1 or config.depth < 1:
+            raise ValueError(f"DESPOT needs scenarios >= 1 and depth >= 1, got {config.scenarios}, {config.depth}")
+        self.model, self.rng, self.config = model, rng, config
+        self.K, self.depth = config.scenarios, config.depth
+        self.lower_bound = lower_bound or BlindPolicyLowerBound(model)
+        self.upper_bound = upper_bound or MDPUpperBound(model)
+        self._cum_T = np.cumsum(model.T, axis=2)
+        self._cum_O = np.cumsum(model.O, axis=2)
+        self._discounts = model.discount ** np.arange(config.depth + 2)
+        self._streams = np.zeros((0, 0, 2))
+
+    # -- tree mechanics ----------------------------------------------------------------
+    def _new_vnode(self, depth, states, scenarios, parent):
+        v = _VNode(depth, states, scenarios, parent)
+        scale = self._discounts[depth] / self.K
+        if self.model.terminal[states].all():
+            v.default_lower, v.default_action, v.upper = 0.0, 0, 0.0
+        else:
+            lb, a = self.lower_bound(states, scenarios, depth)
+            v.default_lower, v.default_action = lb * scale, a
+            v.upper = self.upper_bound(states) * scale
+        lam = self.config.regularization
+        v.default_lower -= lam  # a leaf still costs one policy node
+        v.upper = max(v.upper, v.default_lower)
+        v.lower = v.default_lower
+        self._nodes += 1
+        return v
+
+    def _expand(self, v):
+        m = self.model
+        u_t = self._streams[v.scenarios, v.depth, 0][:, None]
+        u_o = self._streams[v.scenarios, v.depth, 1][:, None]
+        scale = self._discounts[v.depth] / self.K
+        v.children = []
+        for a in range(m.n_actions):
+            q = _QNode(a, v)
+            nxt = np.minimum((self._cum_T[a, v.states] < u_t).sum(axis=1), m.n_states - 1)
+            obs = np.minimum((self._cum_O[a, nxt] < u_o).sum(axis=1), m.n_observations - 1)
+            q.step_reward = float(m.R[a, v.states, nxt].sum()) * scale - self.config.regularization
+            order = np.argsort(obs, kind="stable")
+            sorted_obs = obs[order]
+            cuts = np.flatnonzero(np.diff(sorted_obs)) + 1
+            for idx in np.split(order, cuts):
+                o = int(obs[idx[0]])
+                q.children[o] = self._new_vnode(v.depth + 1, nxt[idx], v.scenarios[idx], q)
+            q.lower = q.step_reward + sum(c.lower for c in q.children.values())
+            q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+            v.children.append(q)
+
+    @staticmethod
+    def _backup(v):
+        while v is not None:
+            if v.children:
+                lower = max(v.default_lower, max(q.lower for q in v.children))
+                upper = max(q.upper for q in v.children)
+                v.lower = max(v.lower, lower)
+                v.upper = max(min(v.upper, upper), v.lower)
+            q = v.parent
+            if q is None:
+                return
+            q.lower = q.step_reward + sum(c.lower for c in q.children.values())
+            q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+            v = q.parent
+
+    def _weu(self, v, root_gap):
+        return (v.upper - v.lower) - self.config.xi * (len(v.states) / self.K) * root_gap
+
+    def _trial(self, root, deadline):
+        v = root
+        root_gap = root.upper - root.lower
+        while v.depth < self.depth and self._weu(v, root_gap) > 0:
+            if v.children is None:
+                self._expand(v)
+            q = max(v.children, key=lambda qn: qn.upper)
+            v = max(q.children.values(), key=lambda c: self._weu(c, root_gap))
+            if deadline is not None and time.perf_counter() > deadline:
+                break
+        self._backup(v)
+
+    # -- public --------------------------------------------------------------------------
+    def plan(self, belief) -> PlanResult:
+        start = time.perf_counter()
+        cfg = self.config
+        deadline = None if cfg.budget_s is None else start + cfg.budget_s
+        self._nodes = 0
+        states = sample_states(self.model, belief, self.rng, self.K)
+        self._streams = self.rng.random((self.K, self.depth + 1, 2))
+        root = self._new_vnode(0, states, np.arange(self.K), None)
+        trials = 0
+        while root.upper - root.lower > 1e-9:
+            if cfg.max_trials is not None and trials >= cfg.max_trials:
+                break
+            if deadline is not None and time.perf_counter() >= deadline:
+                break
+            self._trial(root, deadline)
+            trials += 1
+        action, planned = self._best_branch(root)
+        stats = SearchStats(trials=trials, nodes=self._nodes, lower=root.lower, upper=root.upper,
+                            elapsed_s=time.perf_counter() - start)
+        return PlanResult(action=action, planned_actions=planned, stats=stats)
+
+    @staticmethod
+    def _best_branch(root):
+        """Action with the best lower bound at each node, following the most populated observation."""
+        if not root.children:
+            return root.default_action, (root.default_action,)
+        planned, v = [], root
+        while v.children:
+            q = max(v.children, key=lambda qn: qn.lower)
+            if q.lower < v.default_lower:  # the default policy is better than anything searched
+                planned.append(v.default_action)
+                break
+            planned.append(q.action)
+            v = max(q.children.values(), key=lambda c: len(c.states))
+        return planned[0], tuple(planned)

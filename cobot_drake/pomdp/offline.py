@@ -1,0 +1,286 @@
+"""Point-based offline solver in the style of HSVI2 (Smith & Simmons 2005).
+
+* Lower bound: a set of alpha vectors, seeded with the blind policies. Vectors are only ever
+  *added* by point-based backups at visited beliefs and removed when pointwise dominated, so the
+  bound never oscillates (the failure of textbook PBVI that replaces its set each sweep).
+* Upper bound: corner values from the fast informed bound (FIB), tightened by a set of belief
+  points combined with the sawtooth interpolation.
+* Exploration: heuristic-search trials from the initial belief, choosing the action with the
+  best upper bound and the observation with the largest weighted excess gap.
+
+The alpha vectors make a policy (:class:`AlphaVectorPolicy`) usable as a planner.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .mdp import blind_policy_values, value_iteration
+from .model import POMDP
+from .planning import PlanResult, SearchStats, as_distribution
+
+
+FIB_MAX_ENTRIES = 20_000_000  # S*S*Z per action above which the corners fall back to QMDP
+
+
+def fast_informed_bound(model: POMDP, tolerance: float = 1e-9, max_iterations: int = 20_000) -> np.ndarray:
+    """FIB Q-values Q[a, s] (Hauskrecht 2000): an upper bound at least as tight as QMDP.
+
+    Models too large for the dense (S, S, Z) tensor get the QMDP values instead (still an upper bound).
+    """
+    A, S = model.n_actions, model.n_states
+    q = value_iteration(model, raise_on_cap=False).q.T.copy()  # QMDP start, (A, S)
+    if S * S * model.n_observations > FIB_MAX_ENTRIES:
+        return q
+    # TO[a, s, o, s'] would be large; loop over actions and observations instead.
+    for _ in range(max_iterations):
+        new = np.empty_like(q)
+        for a in range(A):
+            # for each o: max_a' Σ_s' T[a,s,s'] O[a,s',o] Q[a',s']  -> (S, Z) per a'
+            weighted = model.T[a][:, :, None] * model.O[a][None, :, :]  # (S, S', Z)
+            inner = np.einsum("stz,bt->szb", weighted, q)  # (S, Z, A')
+            new[a] = model.expected_reward[a] + model.discount * inner.max(axis=2).sum(axis=1)
+        new[:, model.terminal] = 0.0
+        if np.max(np.abs(new - q)) < tolerance:
+            return new
+        q = new
+    return q
+
+
+@dataclass
+class OfflineSolution:
+    """Bounds and the alpha-vector policy reached by :func:`solve`."""
+
+    model: POMDP
+    alphas: np.ndarray  # (n, S)
+    alpha_actions: np.ndarray  # (n,)
+    corner_values: np.ndarray  # (S,)
+    points: np.ndarray  # (m, S) upper-bound belief points
+    point_values: np.ndarray  # (m,)
+    lower_bound: float
+    upper_bound: float
+    trials: int
+    elapsed_s: float
+    history: list[tuple[float, int, float, float]] = field(default_factory=list)  # (t, trials, lb, ub)
+
+    @property
+    def gap(self) -> float:
+        return self.upper_bound - self.lower_bound
+
+    def lower(self, belief: np.ndarray) -> float:
+        return float(np.max(self.alphas @ belief))
+
+    def upper(self, belief: np.ndarray) -> float:
+        return float(_sawtooth(belief[None, :], self.corner_values, self.points, self.point_values)[0])
+
+
+def _sawtooth(beliefs: np.ndarray, corners: np.ndarray, points: np.ndarray, values: np.ndarray,
+              inverse: np.ndarray | None = None) -> np.ndarray:
+    """Sawtooth upper bound at each row of ``beliefs`` (Hauskrecht 2000).
+
+    U(b) = b·V_c + min_i c_i(b) (v_i − b_i·V_c) with c_i(b) = min over the support of b_i of b(s)/b_i(s).
+    ``inverse`` may hold 1/points (inf off the support) precomputed.
+    """
+    base = beliefs @ corners
+    if len(points) == 0:
+        return base
+    if inverse is None:
+        with np.errstate(divide="ignore"):
+            inverse = np.where(points > 0, 1.0 / np.where(points > 0, points, 1.0), np.inf)
+    with np.errstate(invalid="ignore"):
+        # 0 * inf = nan off the support of b_i where b is 0; fmin skips NaN, so those never count
+        c = np.fmin.reduce(beliefs[:, None, :] * inverse[None, :, :], axis=2)
+    drop = values - points @ corners  # (n_points,) <= 0 for useful points
+    return np.minimum(base, base + (c * drop[None, :]).min(axis=1))
+
+
+class _Bounds:
+    def __init__(self, model: POMDP):
+        self.m = model
+        blind = blind_policy_values(model)
+        self.alphas = blind.copy()
+        self.alpha_actions = np.arange(model.n_actions)
+        self.corners = fast_informed_bound(model).max(axis=0)
+        self._set_points(np.zeros((0, model.n_states)), np.zeros(0))
+
+    def _set_points(self, points, values):
+        self.points, self.point_values = points, values
+        with np.errstate(divide="ignore"):
+            self.inverse = np.where(points > 0, 1.0 / np.where(points > 0, points, 1.0), np.inf)
+
+    def lower(self, b):
+        return float(np.max(self.alphas @ b))
+
+    def upper_many(self, B):
+        return _sawtooth(B, self.corners, self.points, self.point_values, self.inverse)
+
+    def successors(self, b, a):
+        """P(o|b,a) and the next beliefs (rows) for the observations with P > 0."""
+        joint = (b @ self.m.T[a])[:, None] * self.m.O[a]  # (S, Z)
+        p = joint.sum(axis=0)
+        live = np.flatnonzero(p > 1e-12)
+        return p, live, (joint[:, live] / p[live]).T
+
+    def q_upper(self, b):
+        """Q_U(b, a) for every action, with each action's (P(o), live o, next beliefs, their U)."""
+        succ = [self.successors(b, a) for a in range(self.m.n_actions)]
+        stacked = np.vstack([nb for _, _, nb in succ])
+        u_all = self.upper_many(stacked) if len(stacked) else np.zeros(0)
+        q = np.empty(self.m.n_actions)
+        cache, at = [], 0
+        for a, (p, live, nb) in enumerate(succ):
+            u = u_all[at:at + len(live)]
+            at += len(live)
+            q[a] = b @ self.m.expected_reward[a] + self.m.discount * float(p[live] @ u)
+            cache.append((p, live, nb, u))
+        return q, cache
+
+    def backup_lower(self, b):
+        m = self.m
+        best_val, best_alpha, best_a = -np.inf, None, 0
+        for a in range(m.n_actions):
+            joint = (b @ m.T[a])[:, None] * m.O[a]  # (S, Z)
+            best = np.argmax(self.alphas @ joint, axis=0)  # best vector per observation
+            vec = (m.O[a] * self.alphas[best].T).sum(axis=1)  # Σ_o O(o|s',a) α_o(s')
+            alpha = m.expected_reward[a] + m.discount * (m.T[a] @ vec)
+            alpha[m.terminal] = 0.0
+            val = float(alpha @ b)
+            if val > best_val:
+                best_val, best_alpha, best_a = val, alpha, a
+        if best_val > self.lower(b) + 1e-12:
+            self.alphas = np.vstack([self.alphas, best_alpha])
+            self.alpha_actions = np.append(self.alpha_actions, best_a)
+
+    def backup_upper(self, b, q_upper):
+        value = float(q_upper.max())
+        support = np.flatnonzero(b > 1e-12)
+        if len(support) == 1:  # a corner
+            s = support[0]
+            self.corners[s] = min(self.corners[s], value)
+            return
+        if value < float(self.upper_many(b[None, :])[0]) - 1e-12:
+            self._set_points(np.vstack([self.points, b]), np.append(self.point_values, value))
+
+    def prune(self):
+        # lower: drop pointwise-dominated vectors (never one that is best somewhere)
+        a = self.alphas
+        keep = np.ones(len(a), dtype=bool)
+        for i in range(len(a)):
+            if keep[i]:
+                dominated = keep & np.all(a <= a[i] + 1e-12, axis=1)
+                dominated[i] = False
+                keep &= ~dominated
+        self.alphas, self.alpha_actions = a[keep], self.alpha_actions[keep]
+        # upper: drop points that the others already bound at least as tightly
+        if len(self.points) > 1:
+            keep = np.ones(len(self.points), dtype=bool)
+            for i in range(len(self.points)):
+                keep[i] = False
+                others = _sawtooth(self.points[i:i + 1], self.corners, self.points[keep], self.point_values[keep])[0]
+                keep[i] = self.point_values[i] < others - 1e-12
+            self._set_points(self.points[keep], self.point_values[keep])
+
+
+def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, relative_gap: bool = True,
+          max_trials: int | None = None, max_depth: int = 500,
+          progress: Callable[[float, int, float, float], None] | None = None,
+          initial_belief: np.ndarray | None = None) -> OfflineSolution:
+    """Run HSVI-style trials until the gap at the initial belief is below ``target_gap``
+    (relative to max(1, |lower|) when ``relative_gap``), the time limit or the trial cap.
+
+    ``progress(t, trials, lower, upper)`` is called about once a second.
+    """
+    start = time.perf_counter()
+    b0 = model.initial_belief if initial_belief is None else as_distribution(model, initial_belief)
+    bounds = _Bounds(model)
+    history = []
+    trials = 0
+    last_report = start
+
+    def bounds_at_root():
+        lb = bounds.lower(b0)
+        ub = float(bounds.upper_many(b0[None, :])[0])
+        return lb, max(ub, lb)
+
+    def target(lb):
+        return target_gap * max(1.0, abs(lb)) if relative_gap else target_gap
+
+    def explore(eps):
+        b, ub_b = b0, float(bounds.upper_many(b0[None, :])[0])
+        stack = []
+        for d in range(max_depth):
+            if ub_b - bounds.lower(b) <= eps * model.discount ** (-d):
+                break
+            q, cache = bounds.q_upper(b)
+            p, live, nb, u = cache[int(np.argmax(q))]
+            if len(live) == 0:
+                break
+            excess = u - np.max(nb @ bounds.alphas.T, axis=1) - eps * model.discount ** (-(d + 1))
+            k = int(np.argmax(p[live] * excess))
+            stack.append(b)
+            b, ub_b = nb[k], float(u[k])
+        stack.append(b)
+        for b in reversed(stack):
+            bounds.backup_lower(b)
+            q, _ = bounds.q_upper(b)
+            bounds.backup_upper(b, q)
+
+    lb, ub = bounds_at_root()
+    history.append((0.0, 0, lb, ub))
+    while True:
+        now = time.perf_counter()
+        if ub - lb <= target(lb) or now - start >= time_limit:
+            break
+        if max_trials is not None and trials >= max_trials:
+            break
+        # Each trial aims to halve the root gap: shallower trials than a fixed target, faster closure
+        # (measured on the reference proactive model: 3.9 % gap after 20 s against 5.0 % with ε = 0.1·gap).
+        eps = max(target(lb), 0.5 * (ub - lb))
+        explore(eps)
+        trials += 1
+        if trials % 25 == 0:
+            bounds.prune()
+        lb, ub = bounds_at_root()
+        if progress and time.perf_counter() - last_report >= 1.0:
+            last_report = time.perf_counter()
+            progress(last_report - start, trials, lb, ub)
+        history.append((time.perf_counter() - start, trials, lb, ub))
+    bounds.prune()
+    lb, ub = bounds_at_root()
+    return OfflineSolution(model=model, alphas=bounds.alphas, alpha_actions=bounds.alpha_actions,
+                           corner_values=bounds.corners, points=bounds.points, point_values=bounds.point_values,
+                           lower_bound=lb, upper_bound=ub, trials=trials,
+                           elapsed_s=time.perf_counter() - start, history=history)
+
+
+class AlphaVectorPolicy:
+    """Planner that acts greedily on an offline solution's alpha vectors (its lower bound)."""
+
+    def __init__(self, solution: OfflineSolution, plan_depth: int = 10):
+        self.solution = solution
+        self.model = solution.model
+        self.plan_depth = plan_depth
+
+    def plan(self, belief) -> PlanResult:
+        t0 = time.perf_counter()
+        b = as_distribution(self.model, belief)
+        sol = self.solution
+        values = sol.alphas @ b
+        action = int(sol.alpha_actions[int(np.argmax(values))])
+        planned = [action]
+        nb = b
+        for _ in range(self.plan_depth - 1):  # follow the most likely observation
+            joint = (nb @ self.model.T[planned[-1]])[:, None] * self.model.O[planned[-1]]
+            p = joint.sum(axis=0)
+            o = int(np.argmax(p))
+            if p[o] <= 0 or np.all(self.model.terminal[joint[:, o] > 0]):
+                break
+            nb = joint[:, o] / p[o]
+            planned.append(int(sol.alpha_actions[int(np.argmax(sol.alphas @ nb))]))
+        stats = SearchStats(trials=0, nodes=len(sol.alphas), lower=float(values.max()),
+                            upper=sol.upper(b), elapsed_s=time.perf_counter() - t0)
+        return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)

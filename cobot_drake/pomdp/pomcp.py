@@ -1,0 +1,140 @@
+"""POMCP (Silver & Veness 2010): UCT over action-observation histories with sampled states.
+
+The leaf value matters: random rollouts badly misjudge Tiger (opening a door looks no worse than
+listening) and grasp/cancel actions. The default leaf value is therefore the best blind policy's
+exact value at the sampled state; ``leaf="random"`` gives the textbook random rollout.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_left
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .mdp import blind_policy_values
+from .model import POMDP
+from .planning import PlanResult, SearchStats, sample_states
+
+
+@dataclass(frozen=True)
+class POMCPConfig:
+    depth: int = 90
+    exploration: float | None = None  # UCB constant c; None = the model's reward range (Silver & Veness)
+    leaf: str = "blind"  # "blind" (exact blind-policy value) or "random" (random rollout)
+    budget_s: float | None = 1.0
+    max_simulations: int | None = None
+    batch: int = 64  # start states drawn per batch (one numpy call)
+
+
+class _Node:
+    __slots__ = ("n", "n_a", "q", "children")
+
+    def __init__(self, n_actions):
+        self.n = 0
+        self.n_a = [0] * n_actions
+        self.q = [0.0] * n_actions
+        self.children: dict[tuple[int, int], _Node] = {}
+
+
+class POMCP:
+    def __init__(self, model: POMDP, rng: np.random.Generator, config: POMCPConfig = POMCPConfig()):
+        if config.budget_s is None and config.max_simulations is None:
+            raise ValueError("POMCP needs a time budget, a simulation cap, or both")
+        if config.leaf not in ("blind", "random"):
+            raise ValueError(f"POMCP leaf must be 'blind' or 'random', got {config.leaf!r}")
+        self.model, self.rng, self.config = model, rng, config
+        self._cum_T = np.cumsum(model.T, axis=2).tolist()
+        self._cum_O = np.cumsum(model.O, axis=2).tolist()
+        self._R = model.R.tolist()
+        self._terminal = model.terminal.tolist()
+        self._leaf_value = blind_policy_values(model).max(axis=0).tolist()
+        # c = R_hi - R_lo; a value-range constant (about 220 on Tiger) over-explores so much that
+        # the search keeps listening (measured: -8.1 against +10.4 mean return on Tiger).
+        low, high = model.reward_range
+        self.c = max(high - low, 1e-6) if config.exploration is None else float(config.exploration)
+
+    def _step(self, s, a):
+        u = self.rng.random(2)
+        nxt = min(bisect_left(self._cum_T[a][s], u[0]), self.model.n_states - 1)
+        obs = min(bisect_left(self._cum_O[a][nxt], u[1]), self.model.n_observations - 1)
+        return nxt, obs, self._R[a][s][nxt]
+
+    def _rollout(self, s, depth):
+        if self.config.leaf == "blind":
+            return self._leaf_value[s]
+        total, g, A = 0.0, 1.0, self.model.n_actions
+        for _ in range(depth, self.config.depth):
+            if self._terminal[s]:
+                break
+            s, _, r = self._step(s, int(self.rng.integers(A)))
+            total += g * r
+            g *= self.model.discount
+        return total
+
+    def _simulate(self, s, node, depth):
+        if depth >= self.config.depth or self._terminal[s]:
+            return 0.0
+        A = self.model.n_actions
+        if node.n == 0:
+            node.n = 1
+            return self._rollout(s, depth)
+        log_n = math.log(node.n)
+        best, best_a = -math.inf, 0
+        for a in range(A):
+            if node.n_a[a] == 0:
+                best_a = a
+                break
+            score = node.q[a] + self.c * math.sqrt(log_n / node.n_a[a])
+            if score > best:
+                best, best_a = score, a
+        a = best_a
+        nxt, obs, r = self._step(s, a)
+        child = node.children.get((a, obs))
+        if child is None:
+            child = node.children[(a, obs)] = _Node(A)
+            self._nodes += 1
+        value = r + self.model.discount * self._simulate(nxt, child, depth + 1)
+        node.n += 1
+        node.n_a[a] += 1
+        node.q[a] += (value - node.q[a]) / node.n_a[a]
+        return value
+
+    def plan(self, belief) -> PlanResult:
+        start = time.perf_counter()
+        cfg = self.config
+        deadline = None if cfg.budget_s is None else start + cfg.budget_s
+        root = _Node(self.model.n_actions)
+        self._nodes = 1
+        sims = 0
+        while True:
+            batch = sample_states(self.model, belief, self.rng, cfg.batch).tolist()
+            for s in batch:
+                if cfg.max_simulations is not None and sims >= cfg.max_simulations:
+                    break
+                if deadline is not None and time.perf_counter() >= deadline:
+                    break
+                self._simulate(s, root, 0)
+                sims += 1
+            else:
+                continue
+            break
+        tried = [a for a in range(self.model.n_actions) if root.n_a[a] > 0]
+        action = max(tried, key=lambda a: root.q[a]) if tried else 0
+        planned, node, a = [action], root, action
+        while True:  # most visited continuation
+            kids = [(k, c) for k, c in node.children.items() if k[0] == a and c.n > 1]
+            if not kids:
+                break
+            node = max(kids, key=lambda kc: kc[1].n)[1]
+            visited = [b for b in range(self.model.n_actions) if node.n_a[b] > 0]
+            if not visited:
+                break
+            a = max(visited, key=lambda b: node.n_a[b])
+            planned.append(a)
+        value = root.q[action] if tried else None
+        stats = SearchStats(trials=sims, nodes=self._nodes, lower=value, upper=value,
+                            elapsed_s=time.perf_counter() - start)
+        return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)

@@ -1,0 +1,488 @@
+"""Read and write POMDPX (the XML format of APPL/SARSOP and DESPOT), write Cassandra ``.pomdp``.
+
+Reading supports TBL parameters with ``-`` (enumerate) and ``*`` (same for all) wildcards, the
+``identity`` and ``uniform`` shorthands, ``NumValues`` or ``ValueEnum`` variables, fully observed
+state variables, and several state variables: a factored model is flattened to its joint state
+space (first variable most significant; joint names join the values with ``|``).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from .model import POMDP, ROW_TOLERANCE, ModelError
+
+log = logging.getLogger(__name__)
+
+JOINT_SEPARATOR = "|"
+
+
+class POMDPXError(ModelError):
+    """The file cannot be parsed; the message names the file, the element and the reason."""
+
+
+@dataclass(frozen=True)
+class _Var:
+    name: str
+    values: tuple[str, ...]
+    kind: str  # "prev", "curr", "obs", "action"
+    index: int = 0  # position among the state variables
+    fully_observed: bool = False
+
+    def value_index(self, token: str, where: str) -> int:
+        if token in self.values:
+            return self.values.index(token)
+        prefix = {"prev": "s", "curr": "s", "obs": "o", "action": "a"}[self.kind]
+        digits = token[1:] if token.startswith(prefix) else token
+        if digits.isdigit() and int(digits) < len(self.values):
+            return int(digits)
+        raise POMDPXError(f"{where}: '{token}' is not a value of variable '{self.name}' ({list(self.values)})")
+
+
+def _values_of(elem: ET.Element, kind: str, where: str) -> tuple[str, ...]:
+    enum = elem.find("ValueEnum")
+    num = elem.find("NumValues")
+    if enum is not None and enum.text and enum.text.split():
+        return tuple(enum.text.split())
+    if num is not None and num.text:
+        try:
+            n = int(num.text.strip())
+        except ValueError:
+            raise POMDPXError(f"{where}: <NumValues> is not an integer: {num.text.strip()!r}") from None
+        if n <= 0:
+            raise POMDPXError(f"{where}: <NumValues> must be positive, got {n}")
+        prefix = "s" if kind in ("prev", "curr") else kind[0]
+        return tuple(f"{prefix}{i}" for i in range(n))
+    raise POMDPXError(f"{where}: needs <ValueEnum> or <NumValues>")
+
+
+def _numbers(text: str | None, where: str) -> list[float]:
+    try:
+        return [float(x) for x in (text or "").split()]
+    except ValueError as exc:
+        raise POMDPXError(f"{where}: not a number ({exc})") from None
+
+
+class _Reader:
+    def __init__(self, path: Path, normalize: bool):
+        self.path = path
+        self.normalize = normalize
+        try:
+            self.root = ET.parse(path).getroot()
+        except ET.ParseError as exc:
+            raise POMDPXError(f"{path}: not well-formed XML: {exc}") from None
+        except OSError as exc:
+            raise POMDPXError(f"{path}: cannot read: {exc.strerror}") from None
+        if self.root.tag != "pomdpx":
+            raise POMDPXError(f"{path}: root element is <{self.root.tag}>, expected <pomdpx>")
+        self._read_variables()
+
+    def where(self, *parts: str) -> str:
+        return f"{self.path}: " + "/".join(f"<{p}>" if not p.startswith("'") else p for p in parts)
+
+    # -- variables -------------------------------------------------------------------
+    def _read_variables(self) -> None:
+        var_el = self.root.find("Variable")
+        if var_el is None:
+            raise POMDPXError(f"{self.where('pomdpx')}: missing <Variable>")
+        self.vars: dict[str, _Var] = {}
+        self.state_prev: list[_Var] = []
+        self.state_curr: list[_Var] = []
+        self.obs_vars: list[_Var] = []
+        self.action_var: _Var | None = None
+        self.reward_var: str | None = None
+        for el in var_el:
+            w = self.where("Variable", el.tag)
+            if el.tag == "StateVar":
+                prev, curr = el.get("vnamePrev"), el.get("vnameCurr")
+                if not prev or not curr:
+                    raise POMDPXError(f"{w}: needs vnamePrev and vnameCurr attributes")
+                values = _values_of(el, "curr", f"{w} '{curr}'")
+                fo = (el.get("fullyObs") or "false").strip().lower() == "true"
+                k = len(self.state_curr)
+                self._add(_Var(prev, values, "prev", k, fo), w)
+                self._add(_Var(curr, values, "curr", k, fo), w)
+                self.state_prev.append(self.vars[prev])
+                self.state_curr.append(self.vars[curr])
+            elif el.tag == "ObsVar":
+                name = el.get("vname")
+                if not name:
+                    raise POMDPXError(f"{w}: needs a vname attribute")
+                self._add(_Var(name, _values_of(el, "obs", f"{w} '{name}'"), "obs"), w)
+                self.obs_vars.append(self.vars[name])
+            elif el.tag == "ActionVar":
+                name = el.get("vname")
+                if not name or self.action_var is not None:
+                    raise POMDPXError(f"{w}: exactly one <ActionVar> with a vname is supported")
+                self._add(_Var(name, _values_of(el, "action", f"{w} '{name}'"), "action"), w)
+                self.action_var = self.vars[name]
+            elif el.tag == "RewardVar":
+                self.reward_var = el.get("vname")
+            else:
+                raise POMDPXError(f"{w}: unknown variable element")
+        if not self.state_curr:
+            raise POMDPXError(f"{self.where('Variable')}: no <StateVar>")
+        if self.action_var is None:
+            raise POMDPXError(f"{self.where('Variable')}: no <ActionVar>")
+
+    def _add(self, var: _Var, where: str) -> None:
+        if var.name in self.vars:
+            raise POMDPXError(f"{where}: variable name '{var.name}' used twice")
+        self.vars[var.name] = var
+
+    # -- tables ----------------------------------------------------------------------
+    def _table(self, elem: ET.Element, where: str, *, with_var: bool) -> tuple[list[_Var], np.ndarray, list[_Var]]:
+        """Parse a CondProb/Func into a dense array over (parents..., vars...)."""
+        var_el, par_el = elem.find("Var"), elem.find("Parent")
+        if var_el is None or not (var_el.text or "").split():
+            raise POMDPXError(f"{where}: missing <Var>")
+        out_names = var_el.text.split()
+        if not with_var:  # a reward Func names the reward variable, which has no values
+            if self.reward_var is not None and out_names != [self.reward_var]:
+                raise POMDPXError(f"{where}: <Var> is '{' '.join(out_names)}', expected reward variable '{self.reward_var}'")
+            out_names = []
+        out_vars = [self._var(n, where) for n in out_names]
+        parent_names = (par_el.text or "").split() if par_el is not None else []
+        if parent_names == ["null"]:
+            parent_names = []
+        parents = [self._var(n, where) for n in parent_names]
+        dims = parents + (out_vars if with_var else [])
+        shape = tuple(len(v.values) for v in dims)
+        full = np.zeros(shape)
+        param = elem.find("Parameter")
+        if param is None:
+            raise POMDPXError(f"{where}: missing <Parameter>")
+        ptype = param.get("type", "TBL")
+        if ptype != "TBL":
+            raise POMDPXError(f"{where}/<Parameter>: type '{ptype}' is not supported (only TBL)")
+        entries = param.findall("Entry")
+        if not entries:
+            raise POMDPXError(f"{where}/<Parameter>: no <Entry>")
+        table_tag = "ProbTable" if with_var else "ValueTable"
+        for n, entry in enumerate(entries, start=1):
+            ew = f"{where}/<Entry> {n}"
+            inst = entry.find("Instance")
+            tbl = entry.find(table_tag)
+            if inst is None or tbl is None:
+                raise POMDPXError(f"{ew}: needs <Instance> and <{table_tag}>")
+            tokens = (inst.text or "").split()
+            if len(tokens) != len(dims):
+                raise POMDPXError(
+                    f"{ew}: <Instance> has {len(tokens)} values, expected {len(dims)} "
+                    f"({' '.join(v.name for v in dims) or 'none'})"
+                )
+            index: list = []
+            value_shape: list[int] = []
+            dash_dims: list[int] = []
+            for d, (tok, var) in enumerate(zip(tokens, dims)):
+                if tok == "-":
+                    index.append(slice(None))
+                    value_shape.append(len(var.values))
+                    dash_dims.append(d)
+                elif tok == "*":
+                    index.append(slice(None))
+                    value_shape.append(1)
+                else:
+                    index.append(var.value_index(tok, ew))
+            text = (tbl.text or "").strip()
+            if text == "uniform":
+                if not with_var or tokens[-1] not in ("-", "*"):
+                    raise POMDPXError(f"{ew}: 'uniform' needs the last variable as '-' or '*'")
+                values = np.full(value_shape, 1.0 / len(dims[-1].values))
+            elif text == "identity":
+                if len(dash_dims) != 2 or len(set(shape[d] for d in dash_dims)) != 1:
+                    raise POMDPXError(f"{ew}: 'identity' needs exactly two '-' variables of the same size")
+                m = np.eye(shape[dash_dims[0]])
+                values = m.reshape(value_shape)
+            else:
+                nums = np.array(_numbers(text, f"{ew}/<{table_tag}>"))
+                expected = int(np.prod([value_shape[i] for i in range(len(value_shape))])) if value_shape else 1
+                if nums.size != expected:
+                    raise POMDPXError(f"{ew}/<{table_tag}>: has {nums.size} numbers, expected {expected}")
+                values = nums.reshape(value_shape) if value_shape else nums[0]
+            full[tuple(index)] = values
+        return parents, full, out_vars
+
+    def _var(self, name: str, where: str) -> _Var:
+        if name not in self.vars:
+            raise POMDPXError(f"{where}: unknown variable '{name}'")
+        return self.vars[name]
+
+    def _check_cond(self, full: np.ndarray, parents: list[_Var], out: list[_Var], where: str) -> np.ndarray:
+        n_out = len(out)
+        sums = full.sum(axis=tuple(range(full.ndim - n_out, full.ndim)))
+        bad = np.argwhere(np.abs(sums - 1.0) > ROW_TOLERANCE)
+        if bad.size:
+            for idx in bad:
+                label = ", ".join(f"{p.name}={p.values[i]}" for p, i in zip(parents, idx)) or "no parents"
+                msg = f"{where}: probabilities for ({label}) sum to {sums[tuple(idx)]:.9g}, not 1"
+                if not self.normalize or sums[tuple(idx)] <= 0:
+                    raise POMDPXError(msg)
+                log.warning("%s; normalized (normalize=True)", msg)
+            full = full.copy()
+            safe = np.where(sums > 0, sums, 1.0)
+            full /= safe.reshape(sums.shape + (1,) * n_out)
+        if np.any(full < 0):
+            raise POMDPXError(f"{where}: negative probability")
+        return full
+
+    @staticmethod
+    def _expand(full: np.ndarray, have: list[_Var], target: list[_Var], where: str) -> np.ndarray:
+        """Reorder ``full``'s axes (variables ``have``) into ``target`` order, size-1 where absent."""
+        for v in have:
+            if v not in target:
+                raise POMDPXError(f"{where}: variable '{v.name}' cannot be a parent here")
+        order = [have.index(v) for v in target if v in have]
+        arr = np.transpose(full, order)
+        shape = [len(v.values) if v in have else 1 for v in target]
+        return arr.reshape(shape)
+
+    # -- the model -------------------------------------------------------------------
+    def build(self, name: str, terminal_states: Sequence[str]) -> POMDP:
+        prev, curr, act = self.state_prev, self.state_curr, self.action_var
+        sizes = [len(v.values) for v in curr]
+        S, A = int(np.prod(sizes)), len(act.values)
+        k = len(curr)
+
+        discount_el = self.root.find("Discount")
+        if discount_el is None:
+            raise POMDPXError(f"{self.where('pomdpx')}: missing <Discount>")
+        try:
+            discount = float((discount_el.text or "").strip())
+        except ValueError:
+            raise POMDPXError(f"{self.where('Discount')}: not a number: {discount_el.text!r}") from None
+
+        # initial belief: product of per-variable (or joint) tables over prev variables
+        b0 = np.ones(sizes)
+        isb = self.root.find("InitialStateBelief")
+        if isb is None:
+            raise POMDPXError(f"{self.where('pomdpx')}: missing <InitialStateBelief>")
+        covered: set[str] = set()
+        for i, cp in enumerate(isb.findall("CondProb"), start=1):
+            w = self.where("InitialStateBelief", "CondProb") + f" {i}"
+            parents, full, out = self._table(cp, w, with_var=True)
+            if parents:
+                raise POMDPXError(f"{w}: initial belief tables take no parents")
+            out = [v if v.kind == "prev" else self._prev_of(v, w) for v in out]
+            full = self._check_cond(full, [], out, w)
+            b0 = b0 * self._expand(full, out, prev, w)
+            covered.update(v.name for v in out)
+        missing = [v.name for v in prev if v.name not in covered]
+        if missing:
+            raise POMDPXError(f"{self.where('InitialStateBelief')}: no table for {missing}")
+
+        # transitions: product over current state variables
+        T = np.ones([A] + sizes + sizes)
+        stf = self._section("StateTransitionFunction")
+        covered = set()
+        for i, cp in enumerate(stf.findall("CondProb"), start=1):
+            w = self.where("StateTransitionFunction", "CondProb") + f" {i}"
+            parents, full, out = self._table(cp, w, with_var=True)
+            if len(out) != 1 or out[0].kind != "curr":
+                raise POMDPXError(f"{w}: <Var> must be one current state variable (vnameCurr)")
+            full = self._check_cond(full, parents, out, w)
+            target = [act] + prev + [curr[j] if j == out[0].index else None for j in range(k)]
+            T = T * self._expand_with_gaps(full, parents + out, target, w)
+            covered.add(out[0].name)
+        missing = [v.name for v in curr if v.name not in covered]
+        if missing:
+            raise POMDPXError(f"{self.where('StateTransitionFunction')}: no table for {missing}")
+        T = T.reshape(A, S, S)
+
+        # observations: product of obs variables and the fully observed state variables
+        obs_parts: list[np.ndarray] = []
+        obs_names: list[tuple[str, ...]] = []
+        ofn = self.root.find("ObsFunction")
+        if self.obs_vars and ofn is None:
+            raise POMDPXError(f"{self.where('pomdpx')}: observation variables but no <ObsFunction>")
+        covered = set()
+        for i, cp in enumerate(ofn.findall("CondProb") if ofn is not None else [], start=1):
+            w = self.where("ObsFunction", "CondProb") + f" {i}"
+            parents, full, out = self._table(cp, w, with_var=True)
+            if len(out) != 1 or out[0].kind != "obs":
+                raise POMDPXError(f"{w}: <Var> must be one observation variable")
+            full = self._check_cond(full, parents, out, w)
+            obs_parts.append(self._expand(full, parents + out, [act] + curr + out, w))
+            obs_names.append(out[0].values)
+            covered.add(out[0].name)
+        missing = [v.name for v in self.obs_vars if v.name not in covered]
+        if missing:
+            raise POMDPXError(f"{self.where('ObsFunction')}: no table for {missing}")
+        for v in curr:
+            if v.fully_observed:
+                ind = np.zeros([1] + sizes + [len(v.values)])
+                eye = np.eye(len(v.values))
+                shape = [1] + [len(v.values) if j == v.index else 1 for j in range(k)] + [len(v.values)]
+                ind = ind + eye.reshape(shape)
+                obs_parts.append(ind)
+                obs_names.append(v.values)
+        fully_observable = all(v.fully_observed for v in curr) and not self.obs_vars
+        if obs_parts:
+            O = np.ones((A, S, 1))
+            for part in obs_parts:
+                z = part.shape[-1]
+                part = np.broadcast_to(part, [A] + sizes + [z]).reshape(A, S, z)
+                O = (O[:, :, :, None] * part[:, :, None, :]).reshape(A, S, -1)
+            observations = [JOINT_SEPARATOR.join(c) for c in _product(obs_names)]
+        else:
+            O = np.ones((A, S, 1))
+            observations = ["none"]
+
+        # rewards: sum of all Func tables over (action, prev, curr)
+        R = np.zeros([A] + sizes + sizes)
+        rfn = self.root.find("RewardFunction")
+        if rfn is not None:
+            for i, fn in enumerate(rfn.findall("Func"), start=1):
+                w = self.where("RewardFunction", "Func") + f" {i}"
+                parents, full, _ = self._table(fn, w, with_var=False)
+                R = R + self._expand(full, parents, [act] + prev + curr, w)
+        R = np.broadcast_to(R, [A] + sizes + sizes).reshape(A, S, S)
+
+        states = [JOINT_SEPARATOR.join(c) for c in _product([v.values for v in curr])]
+        return POMDP.create(
+            name=name,
+            states=states,
+            actions=act.values,
+            observations=observations,
+            T=T,
+            O=O,
+            R=R,
+            discount=discount,
+            initial_belief=b0.reshape(-1),
+            terminal_states=terminal_states,
+            normalize=self.normalize,
+            fully_observable=fully_observable,
+        )
+
+    def _expand_with_gaps(self, full, have, target, where):
+        """Like _expand, but ``None`` in target marks a size-1 axis of the joint next state."""
+        real = [t for t in target if t is not None]
+        arr = self._expand(full, have, real, where)
+        shape, it = [], iter(arr.shape)
+        for t in target:
+            shape.append(next(it) if t is not None else 1)
+        return arr.reshape(shape)
+
+    def _prev_of(self, var: _Var, where: str) -> _Var:
+        raise POMDPXError(f"{where}: initial belief must name the previous-step variable, not '{var.name}'")
+
+    def _section(self, tag: str) -> ET.Element:
+        el = self.root.find(tag)
+        if el is None:
+            raise POMDPXError(f"{self.where('pomdpx')}: missing <{tag}>")
+        return el
+
+
+def _product(value_lists: list[tuple[str, ...]]) -> list[tuple[str, ...]]:
+    combos: list[tuple[str, ...]] = [()]
+    for values in value_lists:
+        combos = [c + (v,) for c in combos for v in values]
+    return combos
+
+
+def read_pomdpx(path, terminal_states: Sequence[str] = (), *, normalize: bool = False, name: str | None = None) -> POMDP:
+    """Load a POMDPX file; ``terminal_states`` become absorbing zero-reward states."""
+    path = Path(path)
+    reader = _Reader(path, normalize)
+    return reader.build(name or path.stem, terminal_states)
+
+
+def _fmt(x: float) -> str:
+    if float(x).is_integer() and abs(x) < 1e15:
+        return str(int(x))
+    return repr(float(x))
+
+
+def _rows(matrix: np.ndarray) -> str:
+    return "\n".join(" ".join(_fmt(x) for x in row) for row in matrix)
+
+
+def write_pomdpx(model: POMDP, path) -> None:
+    """Write ``model`` as a flat (one state variable) POMDPX file; reading it back gives identical arrays."""
+    path = Path(path)
+    root = ET.Element("pomdpx", version="0.1", id=model.name)
+    ET.SubElement(root, "Description").text = f"{model.name}, written by cobot_drake"
+    ET.SubElement(root, "Discount").text = _fmt(model.discount)
+    var = ET.SubElement(root, "Variable")
+    sv = ET.SubElement(var, "StateVar", vnamePrev="state_0", vnameCurr="state_1",
+                       fullyObs="true" if model.fully_observable else "false")
+    ET.SubElement(sv, "ValueEnum").text = " ".join(model.states)
+    if not model.fully_observable:
+        ov = ET.SubElement(var, "ObsVar", vname="obs")
+        ET.SubElement(ov, "ValueEnum").text = " ".join(model.observations)
+    av = ET.SubElement(var, "ActionVar", vname="action")
+    ET.SubElement(av, "ValueEnum").text = " ".join(model.actions)
+    ET.SubElement(var, "RewardVar", vname="reward")
+
+    def cond(parent_el, var_name, parents, entries):
+        cp = ET.SubElement(parent_el, "CondProb")
+        ET.SubElement(cp, "Var").text = var_name
+        ET.SubElement(cp, "Parent").text = parents
+        param = ET.SubElement(cp, "Parameter", type="TBL")
+        for inst, table in entries:
+            e = ET.SubElement(param, "Entry")
+            ET.SubElement(e, "Instance").text = inst
+            ET.SubElement(e, "ProbTable").text = "\n" + table + "\n"
+
+    cond(ET.SubElement(root, "InitialStateBelief"), "state_0", "null", [("-", _rows(model.initial_belief[None]))])
+    cond(ET.SubElement(root, "StateTransitionFunction"), "state_1", "action state_0",
+         [(f"{a} - -", _rows(model.T[i])) for i, a in enumerate(model.actions)])
+    if not model.fully_observable:
+        cond(ET.SubElement(root, "ObsFunction"), "obs", "action state_1",
+             [(f"{a} - -", _rows(model.O[i])) for i, a in enumerate(model.actions)])
+
+    rf = ET.SubElement(root, "RewardFunction")
+    fn = ET.SubElement(rf, "Func")
+    ET.SubElement(fn, "Var").text = "reward"
+    R = model.R
+    if np.all(R == R[:, :, :1]):  # R(s, a)
+        parents, tables = "action state_0", [(f"{a} -", _rows(R[i, :, 0][None])) for i, a in enumerate(model.actions)]
+    elif np.all(R == R[:, :1, :]):  # R(a, s')
+        parents, tables = "action state_1", [(f"{a} -", _rows(R[i, 0, :][None])) for i, a in enumerate(model.actions)]
+    else:
+        parents, tables = "action state_0 state_1", [(f"{a} - -", _rows(R[i])) for i, a in enumerate(model.actions)]
+    ET.SubElement(fn, "Parent").text = parents
+    param = ET.SubElement(fn, "Parameter", type="TBL")
+    for inst, table in tables:
+        e = ET.SubElement(param, "Entry")
+        ET.SubElement(e, "Instance").text = inst
+        ET.SubElement(e, "ValueTable").text = table
+
+    ET.indent(root)
+    path.write_text('<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n")
+
+
+def write_cassandra(model: POMDP, path) -> None:
+    """Write ``model`` in Cassandra's ``.pomdp`` format (as read by pomdp-solve and SARSOP)."""
+    for kind, names in (("state", model.states), ("action", model.actions), ("observation", model.observations)):
+        bad = [n for n in names if not n or any(c.isspace() or c in ":#" for c in n)]
+        if bad:
+            raise ModelError(f"model '{model.name}': {kind} names {bad} cannot be written in Cassandra format")
+    lines = [
+        f"# {model.name}, written by cobot_drake",
+        f"discount: {_fmt(model.discount)}",
+        "values: reward",
+        "states: " + " ".join(model.states),
+        "actions: " + " ".join(model.actions),
+        "observations: " + " ".join(model.observations),
+        "start: " + " ".join(_fmt(x) for x in model.initial_belief),
+        "",
+    ]
+    for i, a in enumerate(model.actions):
+        lines += [f"T: {a}", _rows(model.T[i]), ""]
+    for i, a in enumerate(model.actions):
+        lines += [f"O: {a}", _rows(model.O[i]), ""]
+    for i, a in enumerate(model.actions):
+        for s, sn in enumerate(model.states):
+            for t, tn in enumerate(model.states):
+                r = model.R[i, s, t]
+                if r != 0.0 and not math.isnan(r):
+                    lines.append(f"R: {a} : {sn} : {tn} : * {_fmt(r)}")
+    Path(path).write_text("\n".join(lines) + "\n")

@@ -1,0 +1,206 @@
+"""Classic benchmark POMDPs built in code: Tiger, RockSample(n, k) and (as factored POMDPX) Tag."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from .model import POMDP
+
+
+def tiger(listen_accuracy: float = 0.85, discount: float = 0.95) -> POMDP:
+    """Kaelbling, Littman & Cassandra (1998): listen (-1), open the tiger door (-100) or the other (+10).
+
+    Opening a door resets the problem (tiger placed uniformly again).
+    """
+    states = ("tiger-left", "tiger-right")
+    actions = ("listen", "open-left", "open-right")
+    observations = ("hear-left", "hear-right")
+    reset = np.full((2, 2), 0.5)
+    T = np.stack([np.eye(2), reset, reset])
+    p = listen_accuracy
+    hear = np.array([[p, 1 - p], [1 - p, p]])
+    O = np.stack([hear, np.full((2, 2), 0.5), np.full((2, 2), 0.5)])
+    R = np.array([[-1.0, -1.0], [-100.0, 10.0], [10.0, -100.0]])  # R[a, s]
+    return POMDP.create(name="tiger", states=states, actions=actions, observations=observations,
+                        T=T, O=O, R=R, discount=discount, initial_belief=[0.5, 0.5])
+
+
+def rock_sample(size: int = 4, n_rocks: int = 4, rock_positions=None, start=(0, 1),
+                half_efficiency_distance: float = 20.0, discount: float = 0.95) -> POMDP:
+    """Smith & Simmons (2004) RockSample(n, k).
+
+    The rover moves on an n×n grid (x to the east), may ``sample`` the rock under it (+10 if good,
+    −10 if bad; a sampled rock turns bad), or ``check-i`` a rock with a sensor whose accuracy
+    (1 + η)/2 falls with distance, η = 2^(−d / d0). Moving east off the grid exits (+10) into a
+    terminal state. Other moves into the border leave the rover in place.
+    """
+    if rock_positions is None:
+        rng = np.random.default_rng(size * 100 + n_rocks)  # a fixed layout per (n, k)
+        cells = [(x, y) for x in range(size) for y in range(size) if (x, y) != tuple(start)]
+        rock_positions = [cells[i] for i in rng.choice(len(cells), n_rocks, replace=False)]
+    rock_positions = [tuple(p) for p in rock_positions]
+    if len(rock_positions) != n_rocks:
+        raise ValueError(f"rock_sample: {n_rocks} rocks but {len(rock_positions)} positions")
+    configs = list(itertools.product((0, 1), repeat=n_rocks))  # 1 = good
+    cells = [(x, y) for y in range(size) for x in range(size)]
+    states = [f"x{x}y{y}-" + "".join("G" if g else "B" for g in c) for (x, y) in cells for c in configs]
+    states.append("exit")
+    S = len(states)
+    exit_s = S - 1
+    index = {(cell, c): i for i, (cell, c) in enumerate((cell, c) for cell in cells for c in configs)}
+    moves = {"north": (0, 1), "south": (0, -1), "east": (1, 0), "west": (-1, 0)}
+    actions = list(moves) + ["sample"] + [f"check-{i}" for i in range(n_rocks)]
+    A = len(actions)
+    observations = ("none", "good", "bad")
+    T = np.zeros((A, S, S))
+    O = np.zeros((A, S, 3))
+    R = np.zeros((A, S))
+    for (cell, c), s in index.items():
+        x, y = cell
+        for a, name in enumerate(actions):
+            O[a, s, 0] = 1.0
+            if name in moves:
+                dx, dy = moves[name]
+                nx, ny = x + dx, y + dy
+                if nx >= size:
+                    T[a, s, exit_s] = 1.0
+                    R[a, s] = 10.0
+                elif 0 <= nx and 0 <= ny < size:
+                    T[a, s, index[((nx, ny), c)]] = 1.0
+                else:
+                    T[a, s, s] = 1.0
+            elif name == "sample":
+                if cell in rock_positions:
+                    r = rock_positions.index(cell)
+                    R[a, s] = 10.0 if c[r] else -10.0
+                    sampled = tuple(0 if i == r else g for i, g in enumerate(c))
+                    T[a, s, index[(cell, sampled)]] = 1.0
+                else:
+                    R[a, s] = -10.0
+                    T[a, s, s] = 1.0
+            else:
+                T[a, s, s] = 1.0
+    for a, name in enumerate(actions):
+        if name.startswith("check-"):
+            r = int(name.split("-")[1])
+            rx, ry = rock_positions[r]
+            for (cell, c), s in index.items():
+                d = float(np.hypot(cell[0] - rx, cell[1] - ry))
+                accuracy = 0.5 * (1.0 + 2.0 ** (-d / half_efficiency_distance))
+                good = accuracy if c[r] else 1.0 - accuracy
+                O[a, s] = [0.0, good, 1.0 - good]
+    T[:, exit_s, exit_s] = 1.0
+    O[:, exit_s, 0] = 1.0
+    b0 = np.zeros(S)
+    for c in configs:
+        b0[index[(tuple(start), c)]] = 1.0 / len(configs)
+    return POMDP.create(name=f"rocksample-{size}-{n_rocks}", states=states, actions=actions,
+                        observations=observations, T=T, O=O, R=R, discount=discount,
+                        initial_belief=b0, terminal_states=["exit"])
+
+
+def tag_grid() -> list[tuple[int, int]]:
+    """Pineau et al. (2003) Tag map: a 10×2 corridor with a 3×3 room above columns 5–7 (29 cells)."""
+    return [(x, y) for y in range(2) for x in range(10)] + [(x, y) for y in range(2, 5) for x in range(5, 8)]
+
+
+def tag_pomdpx(discount: float = 0.95) -> str:
+    """Tag as a *factored* POMDPX document: a fully observed robot variable, an opponent variable
+    (29 cells + ``tagged``) and a 'seen' observation. Flattened it has 29 × 30 = 870 states;
+    terminal states are those with the opponent tagged (:func:`tag_terminal_states`).
+
+    The opponent moves away from the robot with probability 0.8 (split over the moves that do
+    not bring it closer) and stays with 0.2; ``tag`` costs −10 unless on the opponent's cell (+10);
+    every move costs −1.
+    """
+    cells = tag_grid()
+    cell_set = set(cells)
+    n = len(cells)
+    names = [f"c{x}_{y}" for x, y in cells]
+    moves = {"north": (0, 1), "south": (0, -1), "east": (1, 0), "west": (-1, 0)}
+    actions = list(moves) + ["tag"]
+
+    def step(cell, d):
+        nxt = (cell[0] + d[0], cell[1] + d[1])
+        return nxt if nxt in cell_set else cell
+
+    def dist(a, b):
+        return abs(a[0] - b[0]) + abs(a[1] - b[1])
+
+    robot_rows = []
+    for a in actions:
+        m = np.zeros((n, n))
+        for i, c in enumerate(cells):
+            m[i, cells.index(step(c, moves[a])) if a in moves else i] = 1.0
+        robot_rows.append((a, m))
+
+    opp_table = np.zeros((len(actions), n, n + 1, n + 1))  # (action, robot, opp, opp')
+    for ai, a in enumerate(actions):
+        for ri, rc in enumerate(cells):
+            for oi, oc in enumerate(cells):
+                if a == "tag" and ri == oi:
+                    opp_table[ai, ri, oi, n] = 1.0
+                    continue
+                away = [cells.index(step(oc, d)) for d in moves.values()
+                        if dist(step(oc, d), rc) >= dist(oc, rc) and step(oc, d) != oc]
+                opp_table[ai, ri, oi, oi] += 0.2 if away else 1.0
+                for j in away:
+                    opp_table[ai, ri, oi, j] += 0.8 / len(away)
+            opp_table[ai, ri, n, n] = 1.0
+
+    def rows(m):
+        return "\n".join(" ".join(repr(float(x)) if x not in (0.0, 1.0) else str(int(x)) for x in r) for r in m)
+
+    parts = [
+        '<?xml version="1.0"?>',
+        '<pomdpx version="0.1" id="tag">',
+        f"<Discount>{discount}</Discount>",
+        "<Variable>",
+        '<StateVar vnamePrev="robot_0" vnameCurr="robot_1" fullyObs="true">'
+        f"<ValueEnum>{' '.join(names)}</ValueEnum></StateVar>",
+        f'<StateVar vnamePrev="opp_0" vnameCurr="opp_1"><ValueEnum>{" ".join(names)} tagged</ValueEnum></StateVar>',
+        '<ObsVar vname="seen"><ValueEnum>no yes</ValueEnum></ObsVar>',
+        f'<ActionVar vname="move"><ValueEnum>{" ".join(actions)}</ValueEnum></ActionVar>',
+        '<RewardVar vname="reward"/>',
+        "</Variable>",
+        "<InitialStateBelief>",
+        "<CondProb><Var>robot_0</Var><Parent>null</Parent><Parameter type=\"TBL\">"
+        "<Entry><Instance>-</Instance><ProbTable>uniform</ProbTable></Entry></Parameter></CondProb>",
+        "<CondProb><Var>opp_0</Var><Parent>null</Parent><Parameter type=\"TBL\">"
+        f"<Entry><Instance>-</Instance><ProbTable>{' '.join([repr(1.0 / n)] * n)} 0</ProbTable></Entry>"
+        "</Parameter></CondProb>",
+        "</InitialStateBelief>",
+        "<StateTransitionFunction>",
+        '<CondProb><Var>robot_1</Var><Parent>move robot_0</Parent><Parameter type="TBL">',
+    ]
+    for a, m in robot_rows:
+        parts.append(f"<Entry><Instance>{a} - -</Instance><ProbTable>{rows(m)}</ProbTable></Entry>")
+    parts.append("</Parameter></CondProb>")
+    parts.append('<CondProb><Var>opp_1</Var><Parent>move robot_0 opp_0</Parent><Parameter type="TBL">')
+    for ai, a in enumerate(actions):
+        for ri in range(n):
+            parts.append(
+                f"<Entry><Instance>{a} {names[ri]} - -</Instance><ProbTable>{rows(opp_table[ai, ri])}</ProbTable></Entry>"
+            )
+    parts.append("</Parameter></CondProb></StateTransitionFunction>")
+    parts.append('<ObsFunction><CondProb><Var>seen</Var><Parent>robot_1 opp_1</Parent><Parameter type="TBL">')
+    parts.append("<Entry><Instance>* * -</Instance><ProbTable>1 0</ProbTable></Entry>")
+    for i in range(n):
+        parts.append(f"<Entry><Instance>{names[i]} {names[i]} -</Instance><ProbTable>0 1</ProbTable></Entry>")
+    parts.append("</Parameter></CondProb></ObsFunction>")
+    parts.append('<RewardFunction><Func><Var>reward</Var><Parent>move robot_0 opp_0</Parent><Parameter type="TBL">')
+    for a in moves:
+        parts.append(f"<Entry><Instance>{a} * *</Instance><ValueTable>-1</ValueTable></Entry>")
+    parts.append("<Entry><Instance>tag * *</Instance><ValueTable>-10</ValueTable></Entry>")
+    for i in range(n):
+        parts.append(f"<Entry><Instance>tag {names[i]} {names[i]}</Instance><ValueTable>10</ValueTable></Entry>")
+    for a in actions:
+        parts.append(f"<Entry><Instance>{a} * tagged</Instance><ValueTable>0</ValueTable></Entry>")
+    parts.append("</Parameter></Func></RewardFunction></pomdpx>")
+    return "\n".join(parts)
+
+
+def tag_terminal_states() -> list[str]:
+    return [f"c{x}_{y}|tagged" for x, y in tag_grid()]

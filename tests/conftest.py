@@ -1,0 +1,29 @@
+"""Shared fixtures. The authors' reference models live in ../shared (beside the checkout);
+tests that read them are skipped when that folder is absent."""
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+REFERENCE_DIR = REPO.parent / "shared" / "reference"
+HRI2018 = REFERENCE_DIR / "hri2018"
+
+
+def reference_file(name: str) -> Path:
+    path = HRI2018 / name
+    if not path.is_file():
+        pytest.skip(f"reference material not present: {path}")
+    return path
+
+
+@pytest.fixture
+def proactive_reference():
+    from cobot_drake.pomdp import read_pomdpx
+    return read_pomdpx(reference_file("proactive_robot_pomdp.pomdpx"), ["GlobalSuccess", "GlobalFail"])
+
+
+@pytest.fixture
+def reactive_reference():
+    from cobot_drake.pomdp import read_pomdpx
+    return read_pomdpx(reference_file("reactive_robot_pomdp.pomdpx"))

@@ -1,0 +1,71 @@
+import io
+import json
+import subprocess
+import sys
+
+import pytest
+
+from cobot_drake.pomdp.cli import main
+from cobot_drake.pomdp import write_pomdpx
+from cobot_drake.pomdp.problems import tiger
+
+
+@pytest.fixture
+def tiger_file(tmp_path):
+    path = tmp_path / "tiger.pomdpx"
+    write_pomdpx(tiger(), path)
+    return path
+
+
+def _run(argv):
+    out = io.StringIO()
+    code = main(argv, out=out)
+    return code, out.getvalue()
+
+
+def test_solve_json(tiger_file):
+    code, out = _run(["solve", str(tiger_file), "--time-limit", "5", "--json"])
+    assert code == 0
+    result = json.loads(out.strip().splitlines()[-1])
+    assert result["lower_bound"] <= 19.38 <= result["upper_bound"] + 0.05
+
+
+@pytest.mark.parametrize("planner", ["despot", "pomcp", "offline"])
+def test_evaluate_json(tiger_file, planner):
+    code, out = _run(["evaluate", str(tiger_file), "--planner", planner, "--episodes", "3", "--steps", "4",
+                      "--budget-ms", "10", "--offline-time", "2", "--seed", "1", "--json"])
+    assert code == 0
+    result = json.loads(out.strip().splitlines()[-1])
+    assert set(result) == {"mean_return", "ci95", "ms_per_decision_median", "ms_per_decision_p95", "episodes"}
+    assert result["episodes"] == 3
+
+
+def test_evaluate_is_reproducible_with_a_trial_cap(tiger_file):
+    argv = ["evaluate", str(tiger_file), "--episodes", "3", "--steps", "5", "--trials", "10", "--seed", "4", "--json"]
+    a = json.loads(_run(argv)[1].splitlines()[-1])
+    b = json.loads(_run(argv)[1].splitlines()[-1])
+    assert a["mean_return"] == b["mean_return"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["solve", "missing.pomdpx"], "cannot read"),
+    (["evaluate", "{tiger}", "--terminal", "nope"], "unknown terminal state"),
+    (["evaluate", "{tiger}", "--episodes", "0"], "must be > 0"),
+    (["evaluate", "{tiger}", "--planner", "magic"], "invalid choice"),
+    (["fly"], "invalid choice"),
+    ([], "required"),
+])
+def test_bad_input_one_line_exit_2(tiger_file, capsys, argv, message):
+    argv = [a.replace("{tiger}", str(tiger_file)) for a in argv]
+    assert main(argv, out=io.StringIO()) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_module_entry_point(tiger_file):
+    proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", str(tiger_file), "--time-limit", "2",
+                           "--json"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and "lower_bound" in proc.stdout.splitlines()[-1]
+    proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", "nope.pomdpx"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
