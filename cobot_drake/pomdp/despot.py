@@ -14,6 +14,7 @@ blind (fixed-action) policy for the lower bound and the MDP value for the upper 
 
 from __future__ import annotations
 
+import gc
 import time
 from dataclasses import dataclass
 from typing import Protocol
@@ -78,20 +79,22 @@ class MDPUpperBound:
         return float(self.values[states].sum())
 
 
+# Nodes hold no parent pointers: backups follow the path a trial recorded, so a search tree has
+# no reference cycles and is freed at once by reference counting (the cyclic collector is kept
+# off during a search; its pauses made single decisions overrun their budget).
 class _VNode:
-    __slots__ = ("depth", "states", "scenarios", "lower", "upper", "default_lower", "default_action",
-                 "children", "parent")
+    __slots__ = ("depth", "states", "scenarios", "lower", "upper", "default_lower", "default_action", "children")
 
-    def __init__(self, depth, states, scenarios, parent):
-        self.depth, self.states, self.scenarios, self.parent = depth, states, scenarios, parent
+    def __init__(self, depth, states, scenarios):
+        self.depth, self.states, self.scenarios = depth, states, scenarios
         self.children = None  # list of _QNode once expanded
 
 
 class _QNode:
-    __slots__ = ("action", "parent", "step_reward", "children", "lower", "upper")
+    __slots__ = ("action", "step_reward", "children", "lower", "upper")
 
-    def __init__(self, action, parent):
-        self.action, self.parent = action, parent
+    def __init__(self, action):
+        self.action = action
         self.children: dict[int, _VNode] = {}
 
 
@@ -129,8 +132,8 @@ class DESPOT:
         self._streams = np.zeros((0, 0, 2))
 
     # -- tree mechanics ----------------------------------------------------------------
-    def _new_vnode(self, depth, states, scenarios, parent):
-        v = _VNode(depth, states, scenarios, parent)
+    def _new_vnode(self, depth, states, scenarios):
+        v = _VNode(depth, states, scenarios)
         scale = self._discounts[depth] / self.K
         if self.model.terminal[states].all():
             v.default_lower, v.default_action, v.upper = 0.0, 0, 0.0
@@ -152,7 +155,7 @@ class DESPOT:
         scale = self._discounts[v.depth] / self.K
         v.children = []
         for a in range(m.n_actions):
-            q = _QNode(a, v)
+            q = _QNode(a)
             nxt = np.minimum((self._cum_T[a, v.states] < u_t).sum(axis=1), m.n_states - 1)
             obs = np.minimum((self._cum_O[a, nxt] < u_o).sum(axis=1), m.n_observations - 1)
             q.step_reward = float(m.R[a, v.states, nxt].sum()) * scale - self.config.regularization
@@ -161,25 +164,23 @@ class DESPOT:
             cuts = np.flatnonzero(np.diff(sorted_obs)) + 1
             for idx in np.split(order, cuts):
                 o = int(obs[idx[0]])
-                q.children[o] = self._new_vnode(v.depth + 1, nxt[idx], v.scenarios[idx], q)
+                q.children[o] = self._new_vnode(v.depth + 1, nxt[idx], v.scenarios[idx])
             q.lower = q.step_reward + sum(c.lower for c in q.children.values())
             q.upper = q.step_reward + sum(c.upper for c in q.children.values())
             v.children.append(q)
 
     @staticmethod
-    def _backup(v):
-        while v is not None:
+    def _backup(path):
+        """Update bounds bottom-up along ``path`` = [(vnode, qnode taken from it), ..., (leaf, None)]."""
+        for v, q in reversed(path):
+            if q is not None:
+                q.lower = q.step_reward + sum(c.lower for c in q.children.values())
+                q.upper = q.step_reward + sum(c.upper for c in q.children.values())
             if v.children:
-                lower = max(v.default_lower, max(q.lower for q in v.children))
-                upper = max(q.upper for q in v.children)
+                lower = max(v.default_lower, max(qn.lower for qn in v.children))
+                upper = max(qn.upper for qn in v.children)
                 v.lower = max(v.lower, lower)
                 v.upper = max(min(v.upper, upper), v.lower)
-            q = v.parent
-            if q is None:
-                return
-            q.lower = q.step_reward + sum(c.lower for c in q.children.values())
-            q.upper = q.step_reward + sum(c.upper for c in q.children.values())
-            v = q.parent
 
     def _weu(self, v, root_gap):
         return (v.upper - v.lower) - self.config.xi * (len(v.states) / self.K) * root_gap
@@ -187,14 +188,17 @@ class DESPOT:
     def _trial(self, root, deadline):
         v = root
         root_gap = root.upper - root.lower
+        path = []
         while v.depth < self.depth and self._weu(v, root_gap) > 0:
             if v.children is None:
                 self._expand(v)
             q = max(v.children, key=lambda qn: qn.upper)
+            path.append((v, q))
             v = max(q.children.values(), key=lambda c: self._weu(c, root_gap))
             if deadline is not None and time.perf_counter() > deadline:
                 break
-        self._backup(v)
+        path.append((v, None))
+        self._backup(path)
 
     # -- public --------------------------------------------------------------------------
     def plan(self, belief) -> PlanResult:
@@ -202,18 +206,24 @@ class DESPOT:
         cfg = self.config
         deadline = None if cfg.budget_s is None else start + cfg.budget_s
         self._nodes = 0
-        states = sample_states(self.model, belief, self.rng, self.K)
-        self._streams = self.rng.random((self.K, self.depth + 1, 2))
-        root = self._new_vnode(0, states, np.arange(self.K), None)
-        trials = 0
-        while root.upper - root.lower > 1e-9:
-            if cfg.max_trials is not None and trials >= cfg.max_trials:
-                break
-            if deadline is not None and time.perf_counter() >= deadline:
-                break
-            self._trial(root, deadline)
-            trials += 1
-        action, planned = self._best_branch(root)
+        collecting = gc.isenabled()
+        gc.disable()
+        try:
+            states = sample_states(self.model, belief, self.rng, self.K)
+            self._streams = self.rng.random((self.K, self.depth + 1, 2))
+            root = self._new_vnode(0, states, np.arange(self.K))
+            trials = 0
+            while root.upper - root.lower > 1e-9:
+                if cfg.max_trials is not None and trials >= cfg.max_trials:
+                    break
+                if deadline is not None and time.perf_counter() >= deadline:
+                    break
+                self._trial(root, deadline)
+                trials += 1
+            action, planned = self._best_branch(root)
+        finally:
+            if collecting:
+                gc.enable()
         stats = SearchStats(trials=trials, nodes=self._nodes, lower=root.lower, upper=root.upper,
                             elapsed_s=time.perf_counter() - start)
         return PlanResult(action=action, planned_actions=planned, stats=stats)

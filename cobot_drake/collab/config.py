@@ -1,0 +1,152 @@
+"""YAML model files: every number comes with a one-line reason, and every error names the file,
+the field and the value.
+
+A *reasoned number* is written ``[0.25, "why this value"]``. A probability row maps outcome
+names to reasoned numbers and may end with ``rest: [p, "why"]``, which spreads p equally over
+the outcomes not listed. Rows must sum to 1 (±1e-6).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import yaml
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+
+
+class ConfigError(ValueError):
+    """A model/scenario file is wrong; the message names file, field and value."""
+
+    def __init__(self, file, field: str, value: Any, reason: str):
+        self.file, self.field, self.value, self.reason = str(file), field, value, reason
+        super().__init__(f"{file}: field '{field}': {reason} (value: {value!r})")
+
+
+def model_path(name: str) -> Path:
+    """A file shipped in ``models/`` (installed as package data of ``cobot_drake.models``)."""
+    try:
+        from importlib.resources import files
+        path = Path(str(files("cobot_drake.models") / name))
+        if path.is_file():
+            return path
+    except ModuleNotFoundError:
+        pass
+    return MODELS_DIR / name
+
+
+def load_yaml(path) -> tuple[Path, dict]:
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(path, "<file>", str(path), f"cannot read: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(path, "<file>", str(path), f"not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(path, "<top level>", data, "expected a mapping")
+    return path, data
+
+
+class Fields:
+    """Typed access to one mapping of a YAML file; unknown keys are errors."""
+
+    def __init__(self, file, prefix: str, data: Any, allowed: Sequence[str] | None = None):
+        if not isinstance(data, Mapping):
+            raise ConfigError(file, prefix or "<top level>", data, "expected a mapping")
+        self.file, self.prefix, self.data = file, prefix, data
+        if allowed is not None:
+            unknown = [k for k in data if k not in allowed]
+            if unknown:
+                raise ConfigError(file, self.name(str(unknown[0])), data[unknown[0]],
+                                  f"unknown key; allowed: {', '.join(allowed)}")
+
+    def name(self, key: str) -> str:
+        return f"{self.prefix}.{key}" if self.prefix else key
+
+    def has(self, key: str) -> bool:
+        return key in self.data
+
+    def raw(self, key: str, default: Any = ...):
+        if key not in self.data:
+            if default is ...:
+                raise ConfigError(self.file, self.name(key), None, "missing")
+            return default
+        return self.data[key]
+
+    def sub(self, key: str, allowed: Sequence[str] | None = None) -> "Fields":
+        return Fields(self.file, self.name(key), self.raw(key), allowed)
+
+    def string(self, key: str, default: Any = ..., choices: Sequence[str] | None = None) -> str:
+        v = self.raw(key, default)
+        if not isinstance(v, str):
+            raise ConfigError(self.file, self.name(key), v, "expected a string")
+        if choices is not None and v not in choices:
+            raise ConfigError(self.file, self.name(key), v, f"expected one of {list(choices)}")
+        return v
+
+    def number(self, key: str, default: Any = ..., low: float | None = None, high: float | None = None,
+               reasoned: bool = True) -> float:
+        """A number; with ``reasoned`` it must be written [value, "reason"]."""
+        v = self.raw(key, default)
+        return check_number(self.file, self.name(key), v, low, high, reasoned=reasoned and v is not default)
+
+    def integer(self, key: str, default: Any = ..., low: int | None = None) -> int:
+        v = self.raw(key, default)
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise ConfigError(self.file, self.name(key), v, "expected an integer")
+        if low is not None and v < low:
+            raise ConfigError(self.file, self.name(key), v, f"must be >= {low}")
+        return v
+
+    def names(self, key: str) -> tuple[str, ...]:
+        v = self.raw(key)
+        if not isinstance(v, list) or not v or not all(isinstance(x, str) for x in v):
+            raise ConfigError(self.file, self.name(key), v, "expected a non-empty list of names")
+        if len(set(v)) != len(v):
+            raise ConfigError(self.file, self.name(key), v, "names must be unique")
+        return tuple(v)
+
+
+def check_number(file, field, v, low=None, high=None, reasoned=True) -> float:
+    if reasoned:
+        if not (isinstance(v, list) and len(v) == 2 and isinstance(v[1], str) and v[1].strip()):
+            raise ConfigError(file, field, v, 'expected [number, "reason"]')
+        v = v[0]
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(file, field, v, "expected a number")
+    v = float(v)
+    if low is not None and v < low:
+        raise ConfigError(file, field, v, f"must be >= {low}")
+    if high is not None and v > high:
+        raise ConfigError(file, field, v, f"must be <= {high}")
+    return v
+
+
+def probability_row(file, field: str, row: Any, outcomes: Sequence[str]) -> list[float]:
+    """Parse ``{outcome: [p, reason], ..., rest: [p, reason]}`` into a full probability list."""
+    if not isinstance(row, Mapping) or not row:
+        raise ConfigError(file, field, row, "expected a mapping of outcome: [probability, reason]")
+    probs = [0.0] * len(outcomes)
+    listed = set()
+    rest = 0.0
+    for key, value in row.items():
+        if key == "rest":
+            rest = check_number(file, f"{field}.rest", value, 0.0, 1.0)
+            continue
+        if key not in outcomes:
+            raise ConfigError(file, f"{field}.{key}", value, f"unknown name '{key}'; known: {', '.join(outcomes)}")
+        probs[outcomes.index(key)] = check_number(file, f"{field}.{key}", value, 0.0, 1.0)
+        listed.add(key)
+    unlisted = [i for i, o in enumerate(outcomes) if o not in listed]
+    if rest > 0:
+        if not unlisted:
+            raise ConfigError(file, f"{field}.rest", rest, "every outcome is listed; nothing left for 'rest'")
+        for i in unlisted:
+            probs[i] = rest / len(unlisted)
+    total = sum(probs)
+    if abs(total - 1.0) > 1e-6:
+        raise ConfigError(file, field, {k: (v[0] if isinstance(v, list) else v) for k, v in row.items()},
+                          f"probabilities sum to {total:.6g}, not 1")
+    return probs

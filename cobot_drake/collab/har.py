@@ -1,0 +1,204 @@
+"""Body pose and human-activity recognition (HAR).
+
+:func:`pose` gives the 15 joints of a standing worker performing a gesture at a time into it,
+with per-person shape, per-repetition variation and sensor noise. The recognizer
+(:class:`ActivityRecognizer`) classifies a short window of joints into one of :data:`GESTURES`
+with a confidence: linear discriminant analysis on window features, trained on synthetic windows
+drawn from a fixed seed (cached per configuration). Grasping and the stop gesture both extend
+the right arm toward the belt, so they are the main confusion, as in the paper (§4.2).
+
+Frame: x toward the belt, y to the worker's left, z up, origin between the feet.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+GESTURES = ("lookAround", "graspAttempt", "warnRobot", "idle", "walkAway")
+JOINTS = ("head", "neck", "torso", "l_shoulder", "l_elbow", "l_hand", "r_shoulder", "r_elbow", "r_hand",
+          "l_hip", "l_knee", "l_foot", "r_hip", "r_knee", "r_foot")
+_J = {j: i for i, j in enumerate(JOINTS)}
+
+# standing pose of a 1.75 m person (metres)
+_BASE = np.array([
+    [0.00, 0.00, 1.65], [0.00, 0.00, 1.50], [0.00, 0.00, 1.20],
+    [0.00, 0.18, 1.45], [0.00, 0.22, 1.18], [0.02, 0.22, 0.92],
+    [0.00, -0.18, 1.45], [0.00, -0.22, 1.18], [0.02, -0.22, 0.92],
+    [0.00, 0.10, 0.95], [0.00, 0.10, 0.50], [0.00, 0.10, 0.05],
+    [0.00, -0.10, 0.95], [0.00, -0.10, 0.50], [0.00, -0.10, 0.05],
+])
+
+
+@dataclass(frozen=True)
+class Person:
+    """Body shape and pace of one worker."""
+
+    height: float = 1.0  # scale of the 1.75 m base skeleton
+    reach: float = 1.0  # arm reach scale
+    pace: float = 1.0  # gesture speed
+
+    @classmethod
+    def sample(cls, rng: np.random.Generator) -> "Person":
+        return cls(float(rng.uniform(0.9, 1.1)), float(rng.uniform(0.85, 1.15)), float(rng.uniform(0.8, 1.2)))
+
+
+@dataclass(frozen=True)
+class Repetition:
+    """How one performance of a gesture differs from the last."""
+
+    amplitude: float = 1.0
+    target: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    phase: float = 0.0
+
+    @classmethod
+    def sample(cls, rng: np.random.Generator) -> "Repetition":
+        return cls(float(rng.normal(1.0, 0.12)), tuple(float(x) for x in rng.normal(0.0, 0.04, 3)),
+                   float(rng.uniform(0, 2 * np.pi)))
+
+
+def _arm_to(joints, side, hand, shoulder_scale=1.0):
+    s, e, h = (_J[f"{side}_shoulder"], _J[f"{side}_elbow"], _J[f"{side}_hand"])
+    joints[h] = hand
+    joints[e] = joints[s] + 0.5 * (hand - joints[s]) + np.array([0.0, 0.0, -0.05 * shoulder_scale])
+
+
+def pose(gesture: str, t: float, person: Person = Person(), rep: Repetition = Repetition()) -> np.ndarray:
+    """Joint positions (15, 3) at ``t`` seconds into ``gesture``, without sensor noise."""
+    if gesture not in GESTURES:
+        raise ValueError(f"unknown gesture {gesture!r}; known: {GESTURES}")
+    j = _BASE.copy()
+    j[:, 2] *= person.height
+    j[:, 1] *= 0.9 + 0.1 * person.height
+    w = 2 * np.pi * person.pace
+    a = rep.amplitude
+    if gesture == "idle":
+        j[:, 1] += 0.01 * a * np.sin(0.3 * w * t + rep.phase)
+    elif gesture == "lookAround":
+        yaw = 0.9 * a * np.sin(0.5 * w * t + rep.phase)  # head and shoulders turn side to side
+        j[_J["head"], 1] += 0.3 * np.sin(yaw)
+        j[_J["head"], 0] += 0.05 * (np.cos(yaw) - 1.0)
+        for name in ("l_shoulder", "r_shoulder"):
+            i = _J[name]
+            x, y = j[i, 0], j[i, 1]
+            c, s_ = np.cos(0.25 * yaw), np.sin(0.25 * yaw)
+            j[i, 0], j[i, 1] = c * x - s_ * y, s_ * x + c * y
+    elif gesture in ("graspAttempt", "warnRobot"):
+        reach_in = min(1.0, t * person.pace / 1.2)  # reach out over ~1.2 s, then hold
+        if gesture == "graspAttempt":  # toward the product on the belt, bending slightly
+            target = np.array([0.50 * person.reach, -0.18, 1.02 * person.height]) + np.array(rep.target)
+            j[[_J["head"], _J["neck"]], 0] += 0.02 * reach_in
+            lift = 0.04 * np.sin(2.0 * w * t) * (t * person.pace > 1.2)  # tries to lift
+            target = target + np.array([0.0, 0.0, lift])
+        else:  # stop gesture: arm up and forward, palm to the robot
+            target = np.array([0.48 * person.reach, -0.20, 1.065 * person.height]) + np.array(rep.target)
+        start = j[_J["r_hand"]]
+        _arm_to(j, "r", start + reach_in * a * (target - start))
+    elif gesture == "walkAway":
+        d = 0.9 * person.pace * t  # backs away from the belt
+        j[:, 0] -= d
+        swing = 0.12 * np.sin(2.0 * w * t + rep.phase)
+        j[_J["l_foot"], 0] += swing
+        j[_J["r_foot"], 0] -= swing
+        j[_J["l_knee"], 0] += 0.5 * swing
+        j[_J["r_knee"], 0] -= 0.5 * swing
+    return j
+
+
+@dataclass(frozen=True)
+class HARConfig:
+    """How the recognizer sees: frame rate, window, sensor noise; and how it was trained."""
+
+    rate_hz: float = 10.0
+    window_s: float = 1.0
+    sensor_noise_m: float = 0.04  # calibrated: 10.0 % overall error, grasp↔warn the main confusion
+    train_per_class: int = 400
+    train_seed: int = 20180305  # HRI 2018 opened on 5 March 2018
+    ridge: float = 1e-3
+
+    @property
+    def frames(self) -> int:
+        return max(2, int(round(self.rate_hz * self.window_s)))
+
+
+def window(gesture: str, person: Person, rep: Repetition, start_s: float, config: HARConfig,
+           rng: np.random.Generator) -> np.ndarray:
+    """Noisy joints (frames, 15, 3) seen from ``start_s`` seconds into the gesture."""
+    times = start_s + np.arange(config.frames) / config.rate_hz
+    clean = np.stack([pose(gesture, t, person, rep) for t in times])
+    return clean + rng.normal(0.0, config.sensor_noise_m, clean.shape)
+
+
+def features(joints: np.ndarray) -> np.ndarray:
+    """Window features: mean and spread of each joint relative to the torso, and torso motion."""
+    joints = np.asarray(joints, dtype=float)
+    if joints.ndim != 3 or joints.shape[1:] != (len(JOINTS), 3):
+        raise ValueError(f"expected joints shaped (frames, {len(JOINTS)}, 3), got {joints.shape}")
+    torso = joints[:, _J["torso"], :]
+    rel = joints - torso[:, None, :]
+    motion = torso[-1] - torso[0]
+    return np.concatenate([rel.mean(axis=0).ravel(), rel.std(axis=0).ravel(), motion, [torso[:, 2].mean()]])
+
+
+def sample_window(gesture: str, rng: np.random.Generator, config: HARConfig) -> np.ndarray:
+    person, rep = Person.sample(rng), Repetition.sample(rng)
+    return window(gesture, person, rep, float(rng.uniform(0.3, 1.5)), config, rng)
+
+
+@dataclass(frozen=True)
+class Recognition:
+    gesture: str
+    confidence: float
+
+
+class ActivityRecognizer:
+    """LDA over window features. ``oracle=True`` passes true gestures through (HAR out of the loop)."""
+
+    def __init__(self, config: HARConfig = HARConfig(), oracle: bool = False):
+        self.config, self.oracle = config, oracle
+        if not oracle:
+            self.means, self.precision, self.log_prior = _train(config)
+
+    def classify(self, joints: np.ndarray, true_gesture: str | None = None) -> Recognition:
+        if self.oracle:
+            if true_gesture not in GESTURES:
+                raise ValueError("the oracle recognizer needs the true gesture")
+            return Recognition(true_gesture, 1.0)
+        x = features(joints)
+        d = x[None, :] - self.means
+        log_like = -0.5 * np.einsum("ki,ij,kj->k", d, self.precision, d) + self.log_prior
+        p = np.exp(log_like - log_like.max())
+        p /= p.sum()
+        k = int(np.argmax(p))
+        return Recognition(GESTURES[k], float(p[k]))
+
+    def confusion(self, per_class: int = 300, seed: int = 1) -> np.ndarray:
+        """Row-normalised confusion matrix (true × predicted) on fresh synthetic windows."""
+        rng = np.random.default_rng(seed)
+        m = np.zeros((len(GESTURES), len(GESTURES)))
+        for i, g in enumerate(GESTURES):
+            for _ in range(per_class):
+                m[i, GESTURES.index(self.classify(sample_window(g, rng, self.config), g).gesture)] += 1
+        return m / per_class
+
+
+@functools.lru_cache(maxsize=8)
+def _train(config: HARConfig):
+    rng = np.random.default_rng(config.train_seed)
+    X, y = [], []
+    for k, g in enumerate(GESTURES):
+        for _ in range(config.train_per_class):
+            X.append(features(sample_window(g, rng, config)))
+            y.append(k)
+    X, y = np.array(X), np.array(y)
+    means = np.stack([X[y == k].mean(axis=0) for k in range(len(GESTURES))])
+    centred = X - means[y]
+    cov = centred.T @ centred / (len(X) - len(GESTURES))
+    cov += config.ridge * np.trace(cov) / cov.shape[0] * np.eye(cov.shape[0])
+    return means, np.linalg.inv(cov), np.log(np.full(len(GESTURES), 1.0 / len(GESTURES)))
+
+
+def overall_error(confusion: np.ndarray) -> float:
+    return float(1.0 - np.mean(np.diag(confusion)))

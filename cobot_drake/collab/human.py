@@ -1,0 +1,375 @@
+"""The simulated human: MDP types from YAML, reactions to the robot, grasp physics, type schedule.
+
+A human *type* (normal, stubborn, distracted, tired) is an MDP over :data:`HUMAN_STATES` and
+:data:`HUMAN_ACTIONS` whose policy comes from value iteration (greedy or softmax). The
+:class:`Human` runs one step at a time: it picks an action in its state, and its next state comes
+from, in this order, (1) the robot's reaction rules (:class:`Reactions`, paper §4.1), (2) the
+physical grasp outcome for a grasp attempt, (3) the type's transition table. GlobalSuccess and
+GlobalFail are never sampled: they come from the trays (the task rules), so the human's state
+always agrees with the physical world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..pomdp.mdp import value_iteration
+from ..pomdp.model import POMDP, ModelError
+from ..pomdp.pomdpx import read_pomdpx
+from .config import ConfigError, Fields, check_number, load_yaml, model_path, probability_row
+
+HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tired", "Recovery",
+                "WarningTheRobot", "RobotIsWarned", "GlobalSuccess", "GlobalFail", "TaskRobot")
+HUMAN_ACTIONS = ("graspAttempt", "lookAround", "idle", "walkAway", "warnRobot")
+HUMAN_TYPES = ("normal", "stubborn", "distracted", "tired")
+OUTCOME_STATES = ("GlobalSuccess", "GlobalFail")  # set by the trays, never sampled
+ROBOT_INTERVENTIONS = ("grasp",)
+
+_S = {s: i for i, s in enumerate(HUMAN_STATES)}
+_A = {a: i for i, a in enumerate(HUMAN_ACTIONS)}
+
+
+@dataclass(frozen=True)
+class HumanType:
+    """One type's MDP and its action policy π(a|s)."""
+
+    name: str
+    mdp: POMDP
+    policy: np.ndarray  # (S, A) action probabilities
+    grasp_failure_scale: float = 1.0
+    source: str = ""
+
+    def action_probabilities(self, state: str) -> np.ndarray:
+        return self.policy[_S[state]]
+
+    def next_state_probabilities(self, state: str, action: str) -> np.ndarray:
+        return self.mdp.T[_A[action], _S[state]]
+
+
+def _policy_from(mdp: POMDP, kind: str, temperature: float) -> np.ndarray:
+    sol = value_iteration(mdp)
+    if kind == "greedy":
+        p = np.zeros((mdp.n_states, mdp.n_actions))
+        p[np.arange(mdp.n_states), sol.policy] = 1.0
+        return p
+    return sol.softmax_policy(temperature)
+
+
+def load_human_type(path) -> HumanType:
+    """A human type from its YAML file (see ``models/human_normal.yaml`` for the format)."""
+    path, data = load_yaml(path)
+    f = Fields(path, "", data, ["type", "description", "discount", "policy", "grasp_failure_scale",
+                                "rewards", "action_costs", "transitions"])
+    name = f.string("type", choices=HUMAN_TYPES)
+    discount = f.number("discount", low=0.0, high=0.999)
+    pol = f.sub("policy", ["kind", "temperature"])
+    kind = pol.string("kind", choices=("greedy", "softmax"))
+    temperature = pol.number("temperature", low=1e-6) if kind == "softmax" else 1.0
+    scale = f.number("grasp_failure_scale", low=0.0, high=3.0) if f.has("grasp_failure_scale") else 1.0
+
+    rewards = f.sub("rewards", HUMAN_STATES)
+    r_next = np.array([rewards.number(s) if rewards.has(s) else 0.0 for s in HUMAN_STATES])
+    costs = f.sub("action_costs", HUMAN_ACTIONS) if f.has("action_costs") else None
+    r_act = np.array([costs.number(a) if costs is not None and costs.has(a) else 0.0 for a in HUMAN_ACTIONS])
+
+    trans = f.sub("transitions", HUMAN_STATES)
+    S, A = len(HUMAN_STATES), len(HUMAN_ACTIONS)
+    T = np.zeros((A, S, S))
+    for s in HUMAN_STATES:
+        if s in OUTCOME_STATES:
+            T[:, _S[s], _S[s]] = 1.0
+            continue
+        if not trans.has(s):
+            raise ConfigError(path, f"transitions.{s}", None, "missing (every non-terminal state needs a row)")
+        rows = trans.sub(s, HUMAN_ACTIONS + ("'*'", "*"))
+        for a in HUMAN_ACTIONS:
+            key = a if rows.has(a) else "*"
+            if not rows.has(key):
+                raise ConfigError(path, f"transitions.{s}.{a}", None, "missing (and no '*' default row)")
+            probs = probability_row(path, f"transitions.{s}.{key}", rows.raw(key), HUMAN_STATES)
+            if a != "graspAttempt" and (probs[_S["GlobalSuccess"]] > 0 or probs[_S["GlobalFail"]] > 0):
+                raise ConfigError(path, f"transitions.{s}.{key}", rows.raw(key),
+                                  "only graspAttempt can lead to GlobalSuccess, and GlobalFail comes from t_max")
+            if probs[_S["GlobalFail"]] > 0:
+                raise ConfigError(path, f"transitions.{s}.{key}.GlobalFail", rows.raw(key),
+                                  "GlobalFail comes from the t_max drop, not from the human")
+            T[_A[a], _S[s]] = probs
+    # a state's reward is paid on reaching it from another state, not for staying (else an
+    # absorbing state such as Recovery would be worth r/(1-γ) and dominate every policy)
+    R = r_act[:, None, None] + (r_next[None, None, :] * (1.0 - np.eye(S))[None, :, :])
+    try:
+        mdp = POMDP.create(name=f"human-{name}", states=HUMAN_STATES, actions=HUMAN_ACTIONS, observations=None,
+                           T=T, R=R, discount=discount, terminal_states=OUTCOME_STATES)
+    except ModelError as exc:
+        raise ConfigError(path, "transitions", None, str(exc)) from None
+    return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path))
+
+
+def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", temperature: float = 1.0,
+                           grasp_failure_scale: float = 1.0) -> HumanType:
+    """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`."""
+    path = Path(path)
+    mdp = read_pomdpx(path, OUTCOME_STATES)
+    missing = [s for s in HUMAN_STATES if s not in mdp.states] + [a for a in HUMAN_ACTIONS if a not in mdp.actions]
+    if missing:
+        raise ConfigError(path, "ValueEnum", missing, "the human model must name these states and actions")
+    order_s = [mdp.states.index(s) for s in HUMAN_STATES]
+    order_a = [mdp.actions.index(a) for a in HUMAN_ACTIONS]
+    T = mdp.T[np.ix_(order_a, order_s, order_s)]
+    R = mdp.R[np.ix_(order_a, order_s, order_s)]
+    mdp = POMDP.create(name=f"human-{type_name}", states=HUMAN_STATES, actions=HUMAN_ACTIONS, observations=None,
+                       T=T, R=R, discount=mdp.discount, terminal_states=OUTCOME_STATES)
+    return HumanType(type_name, mdp, _policy_from(mdp, policy, temperature), grasp_failure_scale, str(path))
+
+
+def default_human_types() -> dict[str, HumanType]:
+    return {t: load_human_type(model_path(f"human_{t}.yaml")) for t in HUMAN_TYPES}
+
+
+# --- reaction rules --------------------------------------------------------------------
+@dataclass(frozen=True)
+class Reactions:
+    """How the human answers a robot that intervenes (grasps) or points (paper §4.1).
+
+    Approve means she lets the robot take over (her state becomes TaskRobot); otherwise she warns
+    (WarningTheRobot, then the stop gesture). Trust scales every approval probability.
+    """
+
+    warn_when_not_needed: float = 0.9  # still grasping / evaluating / briefly distracted
+    approve_when_tired: float = 0.95  # the intervention is right when she is tired
+    distraction_steps_for_full_approval: float = 4.0  # approval ∝ time distracted
+    approve_after_failure: float = 0.8  # failed to lift and not trying again now
+    trust_probability: float = 2.0 / 3.0  # P(trust = yes) per scenario
+    distrust_approval_scale: float = 0.5  # approvals are this much less likely without trust
+
+    def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool) -> float:
+        if action == "graspAttempt":  # still trying: never wants the robot in the way
+            p = 0.0
+        elif state in ("Tired", "Recovery"):
+            p = self.approve_when_tired
+        elif state == "NoAttention":
+            p = min(1.0, counters.no_attention / self.distraction_steps_for_full_approval)
+        elif state == "FailedToGrasp":
+            p = self.approve_after_failure
+        elif state == "TaskRobot":
+            p = 1.0
+        else:  # TaskHuman, Evaluating, WarningTheRobot, RobotIsWarned: she does not need help
+            p = 1.0 - self.warn_when_not_needed
+        return p if trust else p * self.distrust_approval_scale
+
+
+def load_reactions(path=None) -> Reactions:
+    path, data = load_yaml(path or model_path("human_reactions.yaml"))
+    f = Fields(path, "", data, ["description", "warn_when_not_needed", "approve_when_tired",
+                                "distraction_steps_for_full_approval", "approve_after_failure",
+                                "trust_probability", "distrust_approval_scale"])
+    return Reactions(
+        warn_when_not_needed=f.number("warn_when_not_needed", low=0, high=1),
+        approve_when_tired=f.number("approve_when_tired", low=0, high=1),
+        distraction_steps_for_full_approval=f.number("distraction_steps_for_full_approval", low=1e-6),
+        approve_after_failure=f.number("approve_after_failure", low=0, high=1),
+        trust_probability=f.number("trust_probability", low=0, high=1),
+        distrust_approval_scale=f.number("distrust_approval_scale", low=0, high=1),
+    )
+
+
+# --- grasp physics and the type schedule ----------------------------------------------------
+@dataclass(frozen=True)
+class Bands:
+    """Piecewise-linear values over task indices: each band (first, last, start, end)."""
+
+    bands: tuple[tuple[int, int, float, float], ...]
+
+    def at(self, task: int) -> float:
+        for first, last, start, end in self.bands:
+            if first <= task <= last:
+                return start if last == first else start + (end - start) * (task - first) / (last - first)
+        return 0.0
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """P(type | task index) and P(grasp fails | task index); task indices start at 1."""
+
+    type_bands: dict[str, Bands]  # for every type but normal; normal takes the rest
+    grasp_failure: Bands
+
+    def type_probabilities(self, task: int) -> dict[str, float]:
+        p = {t: self.type_bands[t].at(task) for t in HUMAN_TYPES if t != "normal"}
+        p["normal"] = 1.0 - sum(p.values())
+        if p["normal"] < -1e-9:
+            raise ValueError(f"schedule: type probabilities for task {task} exceed 1: {p}")
+        p["normal"] = max(p["normal"], 0.0)
+        return {t: p[t] for t in HUMAN_TYPES}
+
+    def draw_type(self, task: int, rng: np.random.Generator) -> str:
+        p = self.type_probabilities(task)
+        return str(rng.choice(HUMAN_TYPES, p=np.array(list(p.values())) / sum(p.values())))
+
+    def grasp_failure_probability(self, task: int) -> float:
+        return self.grasp_failure.at(task)
+
+
+def _bands(file, f: Fields, key: str, low=0.0, high=1.0) -> Bands:
+    raw = f.raw(key)
+    if not isinstance(raw, list) or not raw:
+        raise ConfigError(file, f.name(key), raw, "expected a list of bands")
+    out = []
+    for i, band in enumerate(raw):
+        b = Fields(file, f"{f.name(key)}[{i}]", band, ["tasks", "values", "why"])
+        tasks = b.raw("tasks")
+        if not (isinstance(tasks, list) and len(tasks) == 2 and all(isinstance(t, int) for t in tasks)
+                and 1 <= tasks[0] <= tasks[1]):
+            raise ConfigError(file, b.name("tasks"), tasks, "expected [first, last] task indices, 1 <= first <= last")
+        values = b.raw("values")
+        if not (isinstance(values, list) and len(values) == 2):
+            raise ConfigError(file, b.name("values"), values, "expected [value at first, value at last]")
+        start = _value(file, b.name("values[0]"), values[0], low, high)
+        end = _value(file, b.name("values[1]"), values[1], low, high)
+        b.string("why")
+        out.append((tasks[0], tasks[1], start, end))
+    return Bands(tuple(out))
+
+
+def _value(file, field, v, low, high):
+    return check_number(file, field, v, low, high, reasoned=False)
+
+
+def load_schedule(path=None) -> Schedule:
+    path, data = load_yaml(path or model_path("schedule.yaml"))
+    f = Fields(path, "", data, ["description", "types", "grasp_failure"])
+    types = f.sub("types", [t for t in HUMAN_TYPES if t != "normal"])
+    type_bands = {t: _bands(path, types, t) for t in HUMAN_TYPES if t != "normal"}
+    sched = Schedule(type_bands, _bands(path, f, "grasp_failure"))
+    for k in range(1, 201):
+        try:
+            sched.type_probabilities(k)
+        except ValueError as exc:
+            raise ConfigError(path, "types", k, str(exc)) from None
+    return sched
+
+
+# --- the running human -----------------------------------------------------------------------
+@dataclass
+class Counters:
+    """Steps spent in each state of the current episode of trouble (reference §3); all reset
+    when the human is back at TaskHuman or TaskRobot and at every new task."""
+
+    evaluating: int = 0
+    no_attention: int = 0
+    failed: int = 0
+    tired: int = 0
+
+    def observe(self, state: str) -> None:
+        if state in ("TaskHuman", "TaskRobot"):
+            self.evaluating = self.no_attention = self.failed = self.tired = 0
+        elif state == "Evaluating":
+            self.evaluating += 1
+        elif state == "NoAttention":
+            self.no_attention += 1
+        elif state == "FailedToGrasp":
+            self.failed += 1
+        elif state == "Tired":
+            self.tired += 1
+
+
+@dataclass
+class StepOutcome:
+    action: str  # the human's action this step
+    next_state: str  # before the trays: GlobalSuccess/GlobalFail are set by the task rules
+    grasp_succeeded: bool  # a successful lift: the product is being placed in a green container
+    warned: bool  # this step is the stop gesture
+    approved_robot: bool
+
+
+@dataclass
+class Human:
+    """One simulated person over a scenario: type per task, trust per scenario, counters per task."""
+
+    types: dict[str, HumanType]
+    reactions: Reactions
+    schedule: Schedule
+    rng: np.random.Generator
+    trust: bool = True
+    type_name: str = "normal"
+    state: str = "TaskHuman"
+    counters: Counters = field(default_factory=Counters)
+    task: int = 0
+    away: bool = False
+
+    @classmethod
+    def create(cls, rng: np.random.Generator, types=None, reactions=None, schedule=None) -> "Human":
+        reactions = reactions or load_reactions()
+        trust = bool(rng.random() < reactions.trust_probability)
+        return cls(types or default_human_types(), reactions, schedule or load_schedule(), rng, trust)
+
+    def start_task(self, task: int, type_name: str | None = None) -> None:
+        """New product: the type is drawn from the schedule (first task: normal), state TaskHuman."""
+        self.task = task
+        self.type_name = type_name or ("normal" if task == 1 else self.schedule.draw_type(task, self.rng))
+        self.state = "TaskHuman"
+        self.counters = Counters()
+        self.away = False
+
+    @property
+    def type(self) -> HumanType:
+        return self.types[self.type_name]
+
+    @property
+    def present(self) -> bool:
+        return not self.away
+
+    def choose_action(self) -> str:
+        s = self.state
+        if s == "WarningTheRobot":
+            return "warnRobot"  # the warning state is followed by the stop gesture (paper §3.3)
+        if s in ("Recovery",) or self.away:
+            return "walkAway"  # gone for the rest of the task
+        if s == "TaskHuman":
+            return "idle"  # every task starts with a look at the new product
+        if s in ("TaskRobot",) + OUTCOME_STATES:
+            return "idle"
+        p = self.type.action_probabilities(s)
+        return HUMAN_ACTIONS[int(self.rng.choice(len(HUMAN_ACTIONS), p=p))]
+
+    def draw_grasp_success(self) -> bool:
+        """The physical outcome of a grasp attempt now (fails more often late in the scenario)."""
+        p_fail = min(0.95, self.schedule.grasp_failure_probability(self.task) * self.type.grasp_failure_scale)
+        return bool(self.rng.random() >= p_fail)
+
+    def step(self, action: str, robot_action: str | None, grasp_success: bool | None = None) -> StepOutcome:
+        """Resolve one step: ``action`` is hers, ``robot_action`` what the robot did during it,
+        ``grasp_success`` the physical outcome of her grasp (drawn here when not given)."""
+        s, rng = self.state, self.rng
+        warned = action == "warnRobot"
+        approved = False
+        grasp_ok = False
+        if s in OUTCOME_STATES or s == "TaskRobot":
+            nxt = s
+        elif robot_action in ROBOT_INTERVENTIONS and s not in ("WarningTheRobot", "RobotIsWarned"):
+            p = self.reactions.approval_probability(s, action, self.counters, self.trust)
+            approved = bool(rng.random() < p)
+            nxt = "TaskRobot" if approved else "WarningTheRobot"
+        elif robot_action == "point" and s == "NoAttention":
+            nxt = "Evaluating"  # reminded: back to the product
+        elif action == "graspAttempt":
+            grasp_ok = self.draw_grasp_success() if grasp_success is None else bool(grasp_success)
+            nxt = "Evaluating" if grasp_ok else "FailedToGrasp"  # success: GlobalSuccess once it lands
+        else:
+            p = self.type.next_state_probabilities(s, action).copy()
+            p[[_S[o] for o in OUTCOME_STATES]] = 0.0
+            if action == "walkAway":
+                self.away = True
+            nxt = HUMAN_STATES[int(rng.choice(len(HUMAN_STATES), p=p / p.sum()))] if p.sum() > 0 else s
+        if self.away and nxt not in ("TaskRobot",) + OUTCOME_STATES:
+            nxt = "Recovery"
+        self.state = nxt
+        self.counters.observe(nxt)
+        return StepOutcome(action, nxt, grasp_ok, warned, approved)
+
+    def set_outcome(self, success: bool) -> None:
+        """The trays decided the task: the human's state follows the physical world."""
+        self.state = "GlobalSuccess" if success else "GlobalFail"

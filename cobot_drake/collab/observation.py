@@ -1,0 +1,60 @@
+"""What both robots observe each human step, and its documented factored code.
+
+An observation is (gesture, detected, tray): the HAR label of the human's current gesture, whether
+the human is detected at the workplace, and the tray sensors (none / success = a green container
+is occupied / fail = the red container is occupied). The code is
+``index = (gesture * 2 + detected) * 3 + tray`` over GESTURES × (absent, present) × TRAYS, 30
+symbols; names read ``gesture|present|tray``. A walking-away human is not detected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .har import GESTURES
+
+DETECTION = ("absent", "present")
+TRAYS = ("none", "success", "fail")
+OBSERVATIONS = tuple(f"{g}|{d}|{t}" for g in GESTURES for d in DETECTION for t in TRAYS)
+
+
+@dataclass(frozen=True)
+class Observation:
+    gesture: str
+    detected: bool
+    tray: str = "none"
+    confidence: float = 1.0
+
+    @property
+    def index(self) -> int:
+        return encode(self.gesture, self.detected, self.tray)
+
+    @property
+    def name(self) -> str:
+        return OBSERVATIONS[self.index]
+
+
+def encode(gesture: str, detected: bool, tray: str) -> int:
+    if gesture not in GESTURES or tray not in TRAYS:
+        raise ValueError(f"bad observation ({gesture!r}, {detected!r}, {tray!r})")
+    return (GESTURES.index(gesture) * 2 + int(bool(detected))) * 3 + TRAYS.index(tray)
+
+
+def decode(index: int) -> Observation:
+    g, rest = divmod(int(index), 6)
+    d, t = divmod(rest, 3)
+    return Observation(GESTURES[g], bool(d), TRAYS[t])
+
+
+def reference_code(obs: Observation) -> int:
+    """The authors' 12-symbol observation (REFERENCE §1.1) for one of ours, so their POMDPX runs
+    on our observations: 0 not detected; 4 grasp attempt looking at the object; 5 / 10 success
+    tray (not idle / idle); 6 warning; 8 idle looking around (a look-around counts as idle there);
+    9 idle looking at the object; 11 fail tray."""
+    if obs.tray == "fail":
+        return 11
+    if obs.tray == "success":
+        return 10 if obs.gesture in ("idle", "lookAround") else 5
+    if not obs.detected or obs.gesture == "walkAway":
+        return 0
+    return {"warnRobot": 6, "graspAttempt": 4, "lookAround": 8, "idle": 9}[obs.gesture]

@@ -1,0 +1,74 @@
+"""Bad YAML gives an error naming the file, the field and the value."""
+
+import shutil
+
+import pytest
+
+from cobot_drake.collab.config import ConfigError, model_path
+from cobot_drake.collab.human import load_human_type, load_schedule
+from cobot_drake.collab.robot_models import load_proactive_model
+
+
+def _copy(tmp_path, name, old, new):
+    text = model_path(name).read_text()
+    assert old in text, old
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def test_missing_field(tmp_path):
+    path = _copy(tmp_path, "human_normal.yaml", 'discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]\n', "")
+    with pytest.raises(ConfigError) as info:
+        load_human_type(path)
+    assert str(path) in str(info.value) and "field 'discount'" in str(info.value) and "missing" in str(info.value)
+
+
+def test_row_not_summing_to_one(tmp_path):
+    path = _copy(tmp_path, "human_normal.yaml", 'GlobalSuccess: [0.85, "she expects to lift it"]',
+                 'GlobalSuccess: [0.75, "she expects to lift it"]')
+    with pytest.raises(ConfigError, match=r"field 'transitions.Evaluating.graspAttempt': probabilities sum to 0.9") as info:
+        load_human_type(path)
+    assert "0.75" in str(info.value) and str(path) in str(info.value)
+
+
+def test_unknown_state_name(tmp_path):
+    path = _copy(tmp_path, "proactive_robot.yaml", "NoFocus: [0.15, \"anticipate: looking away",
+                 "NoFokus: [0.15, \"anticipate: looking away")
+    with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.idle.NoFokus': unknown name 'NoFokus'"):
+        load_proactive_model(path)
+
+
+def test_number_without_reason_and_unknown_key(tmp_path):
+    path = _copy(tmp_path, "human_normal.yaml", 'temperature: [0.4, "mostly the best action, sometimes another: people are not optimal"]',
+                 "temperature: 0.4")
+    with pytest.raises(ConfigError, match=r"field 'policy.temperature': expected \[number, \"reason\"\] \(value: 0.4\)"):
+        load_human_type(path)
+    path = _copy(tmp_path, "human_normal.yaml", "type: normal", "type: normal\nmood: grumpy")
+    with pytest.raises(ConfigError, match=r"field 'mood': unknown key"):
+        load_human_type(path)
+
+
+def test_schedule_band_errors(tmp_path):
+    path = _copy(tmp_path, "schedule.yaml", "{tasks: [12, 16], values: [0.04, 0.12]", "{tasks: [16, 12], values: [0.04, 0.12]")
+    with pytest.raises(ConfigError, match=r"field 'types.tired\[0\].tasks'.*\[16, 12\]"):
+        load_schedule(path)
+    path = _copy(tmp_path, "schedule.yaml", "{tasks: [32, 200], values: [0.50, 0.50]", "{tasks: [32, 200], values: [0.90, 0.90]")
+    with pytest.raises(ConfigError, match="exceed 1"):
+        load_schedule(path)
+
+
+def test_graspless_success_is_rejected(tmp_path):
+    path = _copy(tmp_path, "human_normal.yaml", 'walkAway: {Recovery: [1.0, "leaving means a break"]}',
+                 'walkAway: {GlobalSuccess: [1.0, "leaving means a break"]}')
+    with pytest.raises(ConfigError, match="only graspAttempt can lead to GlobalSuccess"):
+        load_human_type(path)
+
+
+def test_unreadable_and_invalid_yaml(tmp_path):
+    with pytest.raises(ConfigError, match="cannot read"):
+        load_human_type(tmp_path / "absent.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("type: [normal\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_human_type(bad)

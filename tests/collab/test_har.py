@@ -1,0 +1,57 @@
+import numpy as np
+import pytest
+
+from cobot_drake.collab.har import (GESTURES, JOINTS, ActivityRecognizer, HARConfig, overall_error, pose,
+                                    sample_window)
+
+
+@pytest.fixture(scope="module")
+def recognizer():
+    return ActivityRecognizer()
+
+
+@pytest.fixture(scope="module")
+def confusion(recognizer):
+    return recognizer.confusion(per_class=300, seed=7)
+
+
+def test_skeleton_has_at_least_15_joints_and_gestures_differ():
+    assert len(JOINTS) >= 15
+    poses = {g: pose(g, 1.5) for g in GESTURES}
+    assert all(p.shape == (len(JOINTS), 3) for p in poses.values())
+    hand = JOINTS.index("r_hand")
+    assert poses["graspAttempt"][hand, 0] > poses["idle"][hand, 0] + 0.3  # reaches to the belt
+    assert poses["warnRobot"][hand, 2] > poses["graspAttempt"][hand, 2]  # stop gesture is higher
+    assert pose("walkAway", 3.0)[JOINTS.index("torso"), 0] < -2.0  # gone from the belt
+    with pytest.raises(ValueError):
+        pose("dance", 0.0)
+
+
+def test_default_error_is_about_ten_percent_with_grasp_warn_the_main_confusion(confusion):
+    error = overall_error(confusion)
+    print("HAR confusion (rows true, columns predicted):", GESTURES, "\n", np.round(confusion, 3), "\nerror", error)
+    assert 0.08 <= error <= 0.12
+    g, w = GESTURES.index("graspAttempt"), GESTURES.index("warnRobot")
+    off = confusion.copy()
+    np.fill_diagonal(off, 0)
+    pair = off + off.T
+    assert np.unravel_index(np.argmax(pair), pair.shape) in ((g, w), (w, g))
+
+
+def test_noise_level_is_a_parameter():
+    quiet = overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=0.01)).confusion(150, seed=3))
+    loud = overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=0.08)).confusion(150, seed=3))
+    assert quiet < 0.06 < 0.12 < loud
+
+
+def test_training_is_reproducible_and_confidence_is_a_probability(recognizer):
+    again = ActivityRecognizer(HARConfig(train_per_class=400))
+    x = sample_window("warnRobot", np.random.default_rng(5), recognizer.config)
+    a, b = recognizer.classify(x), again.classify(x)
+    assert a == b and 0.0 < a.confidence <= 1.0
+
+
+def test_oracle_passes_true_gestures():
+    oracle = ActivityRecognizer(oracle=True)
+    assert oracle.classify(np.zeros((10, 15, 3)), "lookAround").gesture == "lookAround"
+    assert np.allclose(oracle.confusion(20), np.eye(len(GESTURES)))

@@ -1,0 +1,170 @@
+from collections import Counter
+
+import numpy as np
+import pytest
+
+from cobot_drake.collab.human import (HUMAN_ACTIONS, HUMAN_STATES, Counters, Human, Reactions,
+                                      default_human_types, load_reactions, load_schedule)
+
+
+@pytest.fixture(scope="module")
+def types():
+    return default_human_types()
+
+
+def _human(types, seed=0, **kw):
+    h = Human(types, kw.pop("reactions", load_reactions()), load_schedule(), np.random.default_rng(seed), **kw)
+    h.start_task(1)
+    return h
+
+
+def test_every_type_loads_with_reasoned_numbers(types):
+    assert set(types) == {"normal", "stubborn", "distracted", "tired"}
+    for t in types.values():
+        assert t.mdp.states == HUMAN_STATES and t.mdp.actions == HUMAN_ACTIONS
+        assert np.allclose(t.policy.sum(axis=1), 1.0)
+
+
+# --- reaction rules, one by one ------------------------------------------------------------
+R = Reactions(warn_when_not_needed=0.9, approve_when_tired=0.95, distraction_steps_for_full_approval=4,
+              approve_after_failure=0.8, trust_probability=2 / 3, distrust_approval_scale=0.5)
+
+
+def test_rule_warns_when_help_is_not_needed():
+    assert R.approval_probability("Evaluating", "idle", Counters(), True) == pytest.approx(0.1)
+    assert R.approval_probability("TaskHuman", "idle", Counters(), True) == pytest.approx(0.1)
+
+
+def test_rule_never_approves_while_still_grasping():
+    assert R.approval_probability("FailedToGrasp", "graspAttempt", Counters(failed=1), True) == 0.0
+
+
+def test_rule_tired_approves():
+    assert R.approval_probability("Tired", "idle", Counters(tired=1), True) == 0.95
+    assert R.approval_probability("Recovery", "walkAway", Counters(), True) == 0.95
+
+
+def test_rule_distraction_approval_grows_with_time():
+    p = [R.approval_probability("NoAttention", "lookAround", Counters(no_attention=n), True) for n in (1, 2, 4, 6)]
+    assert p == [0.25, 0.5, 1.0, 1.0]
+
+
+def test_rule_after_failure_more_likely_to_approve():
+    assert R.approval_probability("FailedToGrasp", "idle", Counters(failed=1), True) == 0.8
+
+
+def test_rule_trust_scales_approval():
+    assert R.approval_probability("Tired", "idle", Counters(), False) == pytest.approx(0.475)
+
+
+def test_pointing_brings_a_distracted_human_back(types):
+    h = _human(types)
+    h.state = "NoAttention"
+    assert h.step("lookAround", "point").next_state == "Evaluating"
+
+
+def test_intervention_gives_takeover_or_warning(types):
+    outcomes = Counter()
+    for seed in range(300):
+        h = _human(types, seed)
+        h.state = "Tired"
+        outcomes[h.step("idle", "grasp").next_state] += 1
+    assert set(outcomes) <= {"TaskRobot", "WarningTheRobot"}
+    assert 0.9 < outcomes["TaskRobot"] / 300 < 0.99
+    h = _human(types)
+    h.state = "WarningTheRobot"
+    assert h.choose_action() == "warnRobot"
+
+
+def test_trust_drawn_per_scenario_with_two_thirds(types):
+    trust = [Human.create(np.random.default_rng(s), types=types).trust for s in range(900)]
+    assert abs(np.mean(trust) - 2 / 3) < 0.05
+
+
+def test_human_state_follows_the_physical_world(types):
+    h = _human(types)
+    h.state = "Evaluating"
+    assert h.step("graspAttempt", None, grasp_success=False).next_state == "FailedToGrasp"
+    out = h.step("graspAttempt", None, grasp_success=True)
+    assert out.grasp_succeeded and out.next_state != "GlobalSuccess"  # only the trays say success
+    h.set_outcome(True)
+    assert h.state == "GlobalSuccess"
+    rng_states = set()
+    for seed in range(200):  # no step ever samples GlobalSuccess or GlobalFail by itself
+        h = _human(types, seed)
+        for _ in range(8):
+            a = h.choose_action()
+            rng_states.add(h.step(a, None).next_state)
+    assert not rng_states & {"GlobalSuccess", "GlobalFail"}
+
+
+def test_walking_away_keeps_her_away_for_the_task(types):
+    h = _human(types)
+    h.state = "Tired"
+    h.step("walkAway", None)
+    assert h.state == "Recovery" and not h.present and h.choose_action() == "walkAway"
+    h.start_task(2)
+    assert h.present and h.state == "TaskHuman"
+
+
+# --- each type's behaviour, on sampled statistics --------------------------------------------
+def _statistics(types, type_name, tasks=300, steps=8, seed=0):
+    h = _human(types, seed)
+    actions, states = Counter(), Counter()
+    for k in range(tasks):
+        h.start_task(25, type_name)
+        for _ in range(steps):
+            a = h.choose_action()
+            actions[a] += 1
+            out = h.step(a, None)
+            states[out.next_state] += 1
+            if out.grasp_succeeded:
+                break
+    return actions, states
+
+
+def test_stubborn_fails_and_retries_more(types):
+    normal_a, normal_s = _statistics(types, "normal")
+    stub_a, stub_s = _statistics(types, "stubborn")
+    assert stub_s["FailedToGrasp"] > 1.2 * normal_s["FailedToGrasp"]
+    assert stub_a["graspAttempt"] > normal_a["graspAttempt"]
+
+
+def test_distracted_looks_around_more(types):
+    normal_a, _ = _statistics(types, "normal")
+    dis_a, dis_s = _statistics(types, "distracted")
+    assert dis_a["lookAround"] > 3 * normal_a["lookAround"]
+    assert dis_s["NoAttention"] > 2 * _statistics(types, "normal")[1]["NoAttention"]
+
+
+def test_tired_walks_away(types):
+    normal_a, _ = _statistics(types, "normal")
+    tired_a, tired_s = _statistics(types, "tired")
+    assert tired_a["walkAway"] > 5 * max(1, normal_a["walkAway"]) and tired_s["Recovery"] > 0
+
+
+# --- schedule and grasp physics --------------------------------------------------------------
+def test_schedule_probabilities():
+    s = load_schedule()
+    assert s.type_probabilities(1) == {"normal": 1.0, "stubborn": 0.0, "distracted": 0.0, "tired": 0.0}
+    assert s.type_probabilities(11)["stubborn"] == pytest.approx(0.24)
+    p35 = s.type_probabilities(35)
+    assert p35 == pytest.approx({"normal": 0.0, "stubborn": 0.30, "distracted": 0.20, "tired": 0.50})
+    for k in range(1, 41):
+        assert sum(s.type_probabilities(k).values()) == pytest.approx(1.0)
+    rng = np.random.default_rng(0)
+    draws = Counter(s.draw_type(35, rng) for _ in range(4000))
+    assert abs(draws["tired"] / 4000 - 0.5) < 0.03 and draws["normal"] == 0
+
+
+def test_grasp_failure_rises_with_the_task_index():
+    s = load_schedule()
+    assert [s.grasp_failure_probability(k) for k in (1, 10, 20, 21, 30, 31, 40)] == \
+        pytest.approx([1 / 40, 10 / 40, 20 / 40, 0.6, 0.6, 0.7, 0.7])
+
+
+def test_first_task_is_always_normal(types):
+    for seed in range(20):
+        h = _human(types, seed)
+        h.start_task(1)
+        assert h.type_name == "normal"
