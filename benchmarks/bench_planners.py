@@ -50,7 +50,7 @@ def main(argv=None) -> int:
     budgets = [float(b) for b in args.budgets.split(",")]
     print(f"# {platform.processor() or platform.machine()}, python {platform.python_version()}, "
           f"{args.episodes} episodes x {args.steps} steps, K=500, seed {args.seed}", flush=True)
-    print(f"{'problem':24} {'planner':14} {'mean return':>20} {'ms median':>10} {'ms p95':>8} {'ms max':>8}",
+    print(f"{'problem':24} {'planner':14} {'mean return':>20} {'ms median':>10} {'ms p95':>8} {'ms max':>8} {'n>60ms':>7}",
           flush=True)
     for label, model in problems(args.problems.split(",")):
         t0 = time.perf_counter()
@@ -64,12 +64,13 @@ def main(argv=None) -> int:
             times = ev.decision_times_s * 1e3
             mean = f"{ev.mean_return:.3f} ± {ev.ci95:.3f}"
             print(f"{label:24} {f'DESPOT {budget:g} ms':14} {mean:>20} {np.median(times):10.2f} "
-                  f"{np.percentile(times, 95):8.2f} {times.max():8.2f}", flush=True)
+                  f"{np.percentile(times, 95):8.2f} {times.max():8.2f} {int((times > 60).sum()):7d}", flush=True)
             if budget == 50 and label.startswith("proactive"):
                 rel = (ev.mean_return - sol.lower_bound) / abs(sol.lower_bound)
                 print(f"#   target: mean within 5 % of the lower bound -> {rel:+.1%} "
                       f"(95 % CI ±{ev.ci95 / abs(sol.lower_bound):.1%}); max decision {times.max():.1f} ms "
-                      f"({'meets' if times.max() <= 60 else 'MISSES'} the 60 ms cap)", flush=True)
+                      f"over {len(times)} decisions ({'meets' if times.max() <= 60 else 'MISSES'} the 60 ms cap)",
+                      flush=True)
     return 0
 
 

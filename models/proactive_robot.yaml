@@ -8,8 +8,8 @@ description: Proactive POMDP robot with two-stage anticipation.
 discount: [0.95, "a task lasts a handful of steps; the horizon covers a whole task"]
 transitions:
   TaskHuman:
-    idle: {TaskHuman: [0.35, "many humans just get on with it"], GlobalSuccess: [0.2, "and finish"], MayNotBeCapable: [0.15, "anticipate: a lift may fail"], MayBeTired: [0.15, "anticipate: stalling may be fatigue"], NoFocus: [0.15, "anticipate: looking away may be distraction"]}
-    graspPlanning: {TaskHuman: [0.35, "planning does not change the human"], GlobalSuccess: [0.2, "she finishes"], MayNotBeCapable: [0.15, "doubt"], MayBeTired: [0.15, "fatigue"], NoFocus: [0.15, "distraction"]}
+    idle: {TaskHuman: [0.2, "some humans just get on with it"], GlobalSuccess: [0.2, "and finish"], MayNotBeCapable: [0.2, "anticipate: a lift may fail"], MayBeTired: [0.2, "anticipate: stalling may be fatigue"], NoFocus: [0.2, "anticipate: looking away may be distraction"]}
+    graspPlanning: {TaskHuman: [0.2, "planning does not change the human"], GlobalSuccess: [0.2, "she finishes"], MayNotBeCapable: [0.2, "doubt"], MayBeTired: [0.2, "fatigue"], NoFocus: [0.2, "distraction"]}
     point: {TaskHuman: [0.6, "a needless reminder"], WarningReceived: [0.2, "annoys a busy human"], GlobalSuccess: [0.2, "she finishes anyway"]}
     grasp: {WarningReceived: [0.7, "taking over from a capable human draws a warning"], TaskRobot: [0.2, "or she lets it"], TaskHuman: [0.1, "or not yet"]}
     cancel: {TaskHuman: [0.6, "nothing to cancel"], GlobalSuccess: [0.2, "she finishes"], MayNotBeCapable: [0.1, "doubt"], NoFocus: [0.1, "distraction"]}

@@ -130,6 +130,7 @@ class DESPOT:
         self._cum_O = np.cumsum(model.O, axis=2)
         self._discounts = model.discount ** np.arange(config.depth + 2)
         self._streams = np.zeros((0, 0, 2))
+        self._expand_cost = 0.0
 
     # -- tree mechanics ----------------------------------------------------------------
     def _new_vnode(self, depth, states, scenarios):
@@ -191,7 +192,12 @@ class DESPOT:
         path = []
         while v.depth < self.depth and self._weu(v, root_gap) > 0:
             if v.children is None:
+                t0 = time.perf_counter()
+                if deadline is not None and t0 + self._expand_cost > deadline:
+                    break  # an expansion started now would overrun the budget
                 self._expand(v)
+                # running estimate of one expansion's wall time, weighted toward the slow ones
+                self._expand_cost = max(0.9 * self._expand_cost, time.perf_counter() - t0)
             q = max(v.children, key=lambda qn: qn.upper)
             path.append((v, q))
             v = max(q.children.values(), key=lambda c: self._weu(c, root_gap))
@@ -204,7 +210,9 @@ class DESPOT:
     def plan(self, belief) -> PlanResult:
         start = time.perf_counter()
         cfg = self.config
-        deadline = None if cfg.budget_s is None else start + cfg.budget_s
+        # reserve a little of the budget for what follows the search: choosing the branch and
+        # freeing the tree (measured ~1.5 ms at K = 500 on this machine)
+        deadline = None if cfg.budget_s is None else start + cfg.budget_s - min(0.002, 0.05 * cfg.budget_s)
         self._nodes = 0
         collecting = gc.isenabled()
         gc.disable()

@@ -33,9 +33,9 @@ def test_row_not_summing_to_one(tmp_path):
 
 
 def test_unknown_state_name(tmp_path):
-    path = _copy(tmp_path, "proactive_robot.yaml", "NoFocus: [0.15, \"anticipate: looking away",
-                 "NoFokus: [0.15, \"anticipate: looking away")
-    with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.idle.NoFokus': unknown name 'NoFokus'"):
+    path = _copy(tmp_path, "proactive_robot.yaml", 'WarningReceived: [0.2, "annoys a busy human"]',
+                 'WarningRecieved: [0.2, "annoys a busy human"]')
+    with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.point.WarningRecieved': unknown name 'WarningRecieved'"):
         load_proactive_model(path)
 
 
