@@ -314,6 +314,14 @@ class Human:
         self.counters = Counters()
         self.away = False
 
+    def __deepcopy__(self, memo):
+        """Copy what changes (state, counters); share the immutable types, reactions and schedule,
+        and the random generator, so Drake's per-update copies of abstract state stay cheap. (The
+        diagram commits every update in order, so a shared generator draws the same sequence.)"""
+        import copy
+        return Human(self.types, self.reactions, self.schedule, self.rng, self.trust,
+                     self.type_name, self.state, copy.copy(self.counters), self.task, self.away)
+
     @property
     def type(self) -> HumanType:
         return self.types[self.type_name]

@@ -32,6 +32,14 @@ class ProactiveRobot:
         self.observation_code = observation_code or (lambda obs: obs.index)
         self.reset()
 
+    def __deepcopy__(self, memo):
+        """Copy the belief and last action; share the model and the planner (Drake copies
+        abstract state on every update)."""
+        twin = object.__new__(ProactiveRobot)
+        twin.__dict__.update(self.__dict__)
+        twin.belief = self.belief.copy()
+        return twin
+
     def reset(self) -> None:
         self.belief = self.model.initial_belief.copy()
         self.last_action = self.model.action_index("idle")
@@ -71,6 +79,11 @@ class ReactiveRobot:
         self.model, self.help_timeout_s = model, help_timeout_s
         self.policy = value_iteration(model).policy
         self.reset()
+
+    def __deepcopy__(self, memo):
+        twin = object.__new__(ReactiveRobot)
+        twin.__dict__.update(self.__dict__)
+        return twin
 
     def reset(self) -> None:
         self.state = "TaskHuman"

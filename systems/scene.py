@@ -1,0 +1,193 @@
+"""Scene: where the product is (belt, gripper, a container) and the kinematic geometry of the
+products and the human mannequin, registered with SceneGraph from models/products.sdf and
+models/mannequin.sdf. Products are not plant bodies (no contact cost): a carried product follows
+the gripper's pose from the plant, inside the diagram."""
+
+from __future__ import annotations
+
+import copy
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import (Box, Cylinder, FramePoseVector, GeometryFrame, GeometryInstance,
+                              MakePhongIllustrationProperties, Sphere)
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.systems.framework import LeafSystem
+
+from cobot_drake.collab.har import JOINTS, Person, pose
+from cobot_drake.collab.messages import ArmStatus, HumanStep, ProductStatus, TaskInfo
+from cobot_drake.collab.robots import Timing
+
+from ._ports import CheapCopy, abstract_input, abstract_output, read
+
+HUMAN_AT = np.array([0.0, -0.6, 0.0])  # the worker stands facing the belt (her x axis = world +y)
+PRODUCT_AT = np.array([0.0, 0.0, 0.84])
+PLACES = {"green_human": np.array([0.55, -0.45, 0.66]), "green_robot": np.array([0.55, 0.5, 0.66]),
+          "red": np.array([1.75, 0.0, 0.06])}
+BELT_END_X = 1.5
+BONES = [("head", "neck"), ("neck", "torso"), ("neck", "l_shoulder"), ("l_shoulder", "l_elbow"), ("l_elbow", "l_hand"),
+         ("neck", "r_shoulder"), ("r_shoulder", "r_elbow"), ("r_elbow", "r_hand"), ("torso", "l_hip"),
+         ("l_hip", "l_knee"), ("l_knee", "l_foot"), ("torso", "r_hip"), ("r_hip", "r_knee"), ("r_knee", "r_foot")]
+
+
+def read_visuals(path):
+    """{link: (shape_kind, dims, X_LG, rgba)} for the simple visual-only SDF files of models/."""
+    out = {}
+    for link in ET.parse(path).getroot().iter("link"):
+        vis = link.find("visual")
+        geo = vis.find("geometry")
+        pose_el = vis.find("pose")
+        xyzrpy = [float(x) for x in pose_el.text.split()] if pose_el is not None else [0.0] * 6
+        X = RigidTransform(RollPitchYaw(xyzrpy[3:]), xyzrpy[:3])
+        rgba = [float(x) for x in vis.find("material/diffuse").text.split()]
+        if geo.find("box") is not None:
+            shape = ("box", [float(x) for x in geo.find("box/size").text.split()])
+        elif geo.find("cylinder") is not None:
+            shape = ("cylinder", [float(geo.find("cylinder/radius").text), float(geo.find("cylinder/length").text)])
+        else:
+            shape = ("sphere", [float(geo.find("sphere/radius").text)])
+        out[link.get("name")] = (shape, X, rgba)
+    return out
+
+
+def _shape(kind, dims, length=None):
+    if kind == "box":
+        return Box(*dims)
+    if kind == "cylinder":
+        return Cylinder(dims[0], length if length is not None else dims[1])
+    return Sphere(dims[0])
+
+
+def to_world(p_local):
+    """Worker frame (x toward the belt) to world."""
+    p = np.asarray(p_local)
+    return np.array([-p[..., 1], p[..., 0], p[..., 2]]).T + HUMAN_AT if p.ndim == 2 else \
+        np.array([-p[1], p[0], p[2]]) + HUMAN_AT
+
+
+@dataclass
+class _State(CheapCopy):
+    product: ProductStatus = ProductStatus()
+    poses: tuple = ()  # (frame id, RigidTransform) computed at the last tick
+
+
+class Scene(LeafSystem):
+    def __init__(self, scene_graph, products_sdf, mannequin_sdf, timing: Timing, person: Person, period: float,
+                 gripper_body_index=None, belt_speed: float = 0.5):
+        super().__init__()
+        self.timing, self.belt_speed, self.gripper_body_index = timing, belt_speed, gripper_body_index
+        abstract_input(self, "task_info", TaskInfo())
+        abstract_input(self, "human_step", HumanStep())
+        abstract_input(self, "arm_status", ArmStatus())
+        self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
+        self.body_poses_port = self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
+        self.DeclareAbstractState(AbstractValue.Make(_State()))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
+        abstract_output(self, "product_status", ProductStatus(), lambda s: s.product)
+
+        self.source_id = scene_graph.RegisterSource("scene")
+        self.product_frames = []
+        for name, (shape, X, rgba) in read_visuals(products_sdf).items():
+            f = scene_graph.RegisterFrame(self.source_id, GeometryFrame(f"product_{name}"))
+            g = scene_graph.RegisterGeometry(self.source_id, f, GeometryInstance(X, _shape(*shape), name))
+            scene_graph.AssignRole(self.source_id, g, MakePhongIllustrationProperties(rgba))
+            self.product_frames.append(f)
+        skeleton = pose("idle", 0.0, person)
+        man = read_visuals(mannequin_sdf)
+        self.joint_frames, self.bone_frames = [], []
+        for j in JOINTS:
+            shape, X, rgba = man[j]
+            f = scene_graph.RegisterFrame(self.source_id, GeometryFrame(f"mannequin_{j}"))
+            g = scene_graph.RegisterGeometry(self.source_id, f, GeometryInstance(X, _shape(*shape), j))
+            scene_graph.AssignRole(self.source_id, g, MakePhongIllustrationProperties(rgba))
+            self.joint_frames.append(f)
+        for a, b in BONES:
+            shape, X, rgba = man[f"bone_{a}_{b}"]
+            length = float(np.linalg.norm(skeleton[JOINTS.index(a)] - skeleton[JOINTS.index(b)]))
+            f = scene_graph.RegisterFrame(self.source_id, GeometryFrame(f"mannequin_bone_{a}_{b}"))
+            g = scene_graph.RegisterGeometry(self.source_id, f, GeometryInstance(X, _shape(*shape, length=length),
+                                                                                 f"bone_{a}_{b}"))
+            scene_graph.AssignRole(self.source_id, g, MakePhongIllustrationProperties(rgba))
+            self.bone_frames.append((JOINTS.index(a), JOINTS.index(b), f))
+        # poses are computed once per tick and served from state: SceneGraph pulls them at every
+        # plant evaluation, and recomputing them there cost more than the whole plant
+        self.DeclareAbstractOutputPort("geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self._output,
+                                       prerequisites_of_calc={self.all_state_ticket()})
+
+    # -- where the product is ------------------------------------------------------------
+    def _update(self, context, state):
+        t = context.get_time()
+        s = copy.copy(context.get_abstract_state(0).get_value())
+        info, step, arm = (read(self, context, n) for n in ("task_info", "human_step", "arm_status"))
+        p = s.product
+        if info.running and p.task != info.index:
+            p = ProductStatus(info.index, "belt")
+        elif info.running and p.tray == "none":
+            drop = info.start_s + self.timing.t_max + self.timing.drop_after
+            if step.task == info.index and step.placed_s is not None and p.where == "belt":
+                p = ProductStatus(p.task, "green_human", "success", t)
+            elif arm.task == info.index and arm.released_s is not None and p.where == "gripper":
+                p = ProductStatus(p.task, "green_robot", "success", t)
+            elif arm.task == info.index and arm.holds and p.where == "belt":
+                p = ProductStatus(p.task, "gripper")
+            elif p.where == "gripper" and not (arm.task == info.index and arm.holds):
+                p = ProductStatus(p.task, "belt")  # the take-over was cancelled: put back on the belt
+            elif t >= drop - 1e-9 and p.where == "belt":
+                p = ProductStatus(p.task, "red", "fail", t)
+        s.product = p
+        s.poses = self._poses(context, p, info)
+        state.get_mutable_abstract_state(0).set_value(s)
+
+    # -- geometry ----------------------------------------------------------------------------
+    def _product_pose(self, context, p: ProductStatus, info: TaskInfo) -> RigidTransform:
+        if p.where == "belt":
+            late = context.get_time() - (info.start_s + self.timing.t_max)
+            x = PRODUCT_AT[0] + max(0.0, late) * self.belt_speed
+            if x > BELT_END_X:  # falling off the end toward the red container
+                fall = (x - BELT_END_X) / self.belt_speed
+                return RigidTransform([min(x, PLACES["red"][0]), 0.0, max(0.06, PRODUCT_AT[2] - 4.9 * fall ** 2)])
+            return RigidTransform([x, 0.0, PRODUCT_AT[2]])
+        if p.where == "gripper" and self.gripper_body_index is not None:
+            poses = self.body_poses_port.Eval(context)
+            return poses[int(self.gripper_body_index)] @ RigidTransform([0.0, 0.0, 0.1])
+        return RigidTransform(PLACES.get(p.where, np.array([0.0, 0.0, -5.0])))
+
+    def _poses(self, context, p: ProductStatus, info: TaskInfo) -> tuple:
+        hidden = RigidTransform([0.0, 0.0, -5.0])
+        current = (p.task - 1) % len(self.product_frames) if p.task > 0 else -1
+        out = []
+        for i, f in enumerate(self.product_frames):
+            out.append((f, self._product_pose(context, p, info) if i == current and p.where != "none" else hidden))
+        joints = to_world(self.GetInputPort("joints").Eval(context).reshape(len(JOINTS), 3))
+        for j, f in enumerate(self.joint_frames):
+            out.append((f, RigidTransform(joints[j])))
+        for a, b, f in self.bone_frames:
+            out.append((f, RigidTransform(_rotation_z_to(joints[b] - joints[a]), 0.5 * (joints[a] + joints[b]))))
+        return tuple(out)
+
+    def _output(self, context, output):
+        s = context.get_abstract_state(0).get_value()
+        poses = FramePoseVector()
+        for f, X in s.poses or self._initial_poses():
+            poses.set_value(f, X)
+        output.set_value(poses)
+
+    def _initial_poses(self):
+        hidden = RigidTransform([0.0, 0.0, -5.0])
+        return tuple((f, hidden) for f in self.product_frames + self.joint_frames + [f for _, _, f in self.bone_frames])
+
+
+def _rotation_z_to(d):
+    """A rotation taking the z axis to the direction of ``d`` (about the axis z × d)."""
+    n = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    if n < 1e-9:
+        return RotationMatrix()
+    x, y, z = d[0] / n, d[1] / n, d[2] / n
+    s = math.hypot(x, y)  # |z × d|
+    if s < 1e-9:
+        return RotationMatrix() if z > 0 else RotationMatrix(RollPitchYaw(math.pi, 0.0, 0.0))
+    return RotationMatrix(AngleAxis(math.atan2(s, z), np.array([-y / s, x / s, 0.0])))
