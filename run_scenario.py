@@ -21,10 +21,13 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")  # every model is ours: never download
 
 from cobot_drake.collab.config import ConfigError  # noqa: E402
 from cobot_drake.collab.metrics import TaskLog, summarize  # noqa: E402
+from cobot_drake.pomdp.model import ModelError  # noqa: E402
 
 PAPER = {"reactive": (0.73, 13.8, 2.10, 24.77, None, 0.4469), "proactive": (0.87, 1.6, 4.37, 21.40, 0.7926, 0.7137)}
 TASK_FIELDS = ["index", "human_type", "outcome", "who_succeeded", "duration_s", "reward", "warnings",
@@ -111,6 +114,7 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None) -> d
     if meshcat_live or record:
         from pydrake.geometry import Meshcat, MeshcatParams
         meshcat = Meshcat(MeshcatParams(host="localhost"))
+        meshcat.SetCameraPose(np.array([2.2, -2.4, 2.0]), np.array([0.0, 0.1, 0.8]))
         if meshcat_live:
             print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
     progress = Progress(cfg.tasks, f"{cfg.robot:>9}")
@@ -158,43 +162,27 @@ def _fmt(x, pct=False):
 
 
 def compare(cfg, scenarios: int, out: Path) -> None:
-    rows = {}
+    """Human alone, reactive and proactive on the same seeds; prints the table beside the paper's."""
+    summaries = {}
     for condition, robot in (("human_alone", "none"), ("reactive", "reactive"), ("proactive", "proactive")):
-        logs = []
-        for k in range(scenarios):
-            run_cfg = dataclasses.replace(cfg, robot=robot, seed=cfg.seed + k)
-            run_one(run_cfg, out / condition / f"scenario_{k}")
-            logs += _read_logs(out / condition / f"scenario_{k}")
-        rows[condition] = logs
+        summaries[condition] = [run_one(dataclasses.replace(cfg, robot=robot, seed=cfg.seed + k),
+                                        out / condition / f"scenario_{k}") for k in range(scenarios)]
     print(f"{scenarios} scenarios x {cfg.tasks} tasks, seeds {cfg.seed}..{cfg.seed + scenarios - 1}, HAR {cfg.har}, "
-          f"Drake diagram (paper: 5 x 40)")
+          f"full Drake diagram (paper: 5 x 40); outputs in {out}/")
     print(f"{'':24} {'human alone':>12} {'reactive':>17} {'proactive':>17}")
     print(f"{'':24} {'':>12} {'ours (paper)':>17} {'ours (paper)':>17}")
-    sums = {c: json.loads((out / c / "scenario_0" / "summary.json").read_text()) for c in rows}
     metrics = [("success rate", "success_rate", 0, False), ("warnings / scenario", "warnings", 1, False),
                ("mean reward / task", "mean_reward", 2, False), ("task duration (s)", "mean_task_duration_s", 3, False),
                ("stage-1 accuracy", "stage1_accuracy", 4, True), ("stage-2 accuracy", "stage2_accuracy", 5, True)]
-    del sums
     for label, key, i, pct in metrics:
         cells = []
         for c in ("human_alone", "reactive", "proactive"):
-            v = _pooled(out / c, scenarios, key)
-            cell = _fmt(v, pct)
+            values = [s[key] for s in summaries[c] if s[key] is not None]  # mean over scenarios
+            cell = _fmt(sum(values) / len(values) if values else None, pct)
             if c in PAPER:
                 cell += f" ({_fmt(PAPER[c][i], pct)})"
             cells.append(cell)
         print(f"{label:24} {cells[0]:>12} {cells[1]:>17} {cells[2]:>17}")
-
-
-def _read_logs(folder: Path):
-    return json.loads((folder / "summary.json").read_text())
-
-
-def _pooled(folder: Path, scenarios: int, key: str):
-    """Mean over scenarios of a per-scenario summary value (None if it never applies)."""
-    values = [json.loads((folder / f"scenario_{k}" / "summary.json").read_text())[key] for k in range(scenarios)]
-    values = [v for v in values if v is not None]
-    return sum(values) / len(values) if values else None
 
 
 def main(argv=None) -> int:
@@ -213,7 +201,7 @@ def main(argv=None) -> int:
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
         return 2
-    except ConfigError as exc:
+    except (ConfigError, ModelError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

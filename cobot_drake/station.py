@@ -65,6 +65,7 @@ class Station:
     logger: ScenarioLogger
     config: StationConfig
     systems: dict = field(default_factory=dict)
+    simulated_s: float = 0.0  # simulator time at the end of the last run
 
     def run(self, realtime: bool = False):
         """Simulate until the scheduler's monitor ends the scenario; returns the task logs.
@@ -77,6 +78,7 @@ class Station:
         sim.Initialize()
         horizon = self.config.tasks * (self.scheduler.t_max + 10.0) + 10.0
         sim.AdvanceTo(horizon)
+        self.simulated_s = sim.get_context().get_time()
         if len(self.logger.tasks) != self.config.tasks:
             raise RuntimeError(f"simulation reached {horizon:.0f} s with {len(self.logger.tasks)} of "
                                f"{self.config.tasks} tasks logged")
@@ -173,7 +175,13 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
 
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer
+        from .systems.meshcat_display import MeshcatDisplay
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+        if cfg.robot != "none":
+            planner = systems["robot_planner"]
+            display = builder.AddNamedSystem("meshcat_display", MeshcatDisplay(meshcat, planner.states))
+            builder.Connect(planner.GetOutputPort("belief"), display.GetInputPort("belief"))
+            builder.Connect(human_sim.GetOutputPort("human_step"), display.GetInputPort("human_step"))
     diagram = builder.Build()
     diagram.set_name("cobot_cell")
     return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems)

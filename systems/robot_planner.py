@@ -31,7 +31,8 @@ class _State(CheapCopy):
 class RobotPlanner(LeafSystem):
     def __init__(self, robot, period: float):
         super().__init__()
-        self.n_states = len(robot.model.states)
+        self.states = tuple(robot.model.states)
+        self.n_states = len(self.states)
         abstract_input(self, "recognized", Recognized())
         abstract_input(self, "product_status", ProductStatus())
         abstract_input(self, "task_info", TaskInfo())

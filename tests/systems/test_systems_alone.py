@@ -1,0 +1,119 @@
+"""Each system on its own: FixValue on its inputs, then Eval its outputs or AdvanceTo."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+from cobot_drake.collab.har import GESTURES, JOINTS, ActivityRecognizer as Recognizer, Person, pose
+from cobot_drake.collab.human import Human
+from cobot_drake.collab.messages import (ArmStatus, Decision, HumanStep, ProductStatus, Recognized, TaskInfo)
+from cobot_drake.collab.robot_models import load_reactive_model
+from cobot_drake.collab.robots import ReactiveRobot, Timing
+from cobot_drake.resources import models_dir
+from systems.activity_recognizer import ActivityRecognizer
+from systems.human_simulator import HumanSimulator
+from systems.robot_executor import RobotExecutor
+from systems.robot_planner import RobotPlanner
+from systems.task_scheduler import TaskScheduler
+
+P = 0.05
+
+
+def _advance(system, t, **inputs):
+    sim = Simulator(system)
+    ctx = sim.get_mutable_context()
+    for name, value in inputs.items():
+        port = system.GetInputPort(name)
+        port.FixValue(ctx, value)
+    sim.AdvanceTo(t)
+    return sim, ctx
+
+
+def test_task_scheduler_starts_ends_and_monitors():
+    sched = TaskScheduler(n_tasks=1, t_max=30.0, period=P)
+    sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
+    info = sched.GetOutputPort("task_info").Eval(ctx)
+    assert (info.index, info.running, info.outcome) == (1, True, None)
+    assert sched.GetOutputPort("belt_speed").Eval(ctx)[0] == 0.0
+    sched.GetInputPort("product_status").FixValue(ctx, ProductStatus(1, "green_robot", "success", 0.25))
+    sim.AdvanceTo(0.4)
+    info = sched.GetOutputPort("task_info").Eval(ctx)
+    assert (info.running, info.outcome, info.who, info.done) == (False, "success", "robot", True)
+    assert sched.monitor(ctx).severity() == sched.monitor(ctx).severity()  # callable on a root context
+    sim.AdvanceTo(1.5)
+    assert "tasks ended" in sched.monitor(ctx).message()
+
+
+def test_task_scheduler_runs_the_belt_at_t_max():
+    sched = TaskScheduler(n_tasks=1, t_max=2.0, period=P)
+    sim, ctx = _advance(sched, 2.1, product_status=ProductStatus())
+    assert sched.GetOutputPort("belt_speed").Eval(ctx)[0] > 0.0
+
+
+def test_human_simulator_steps_and_poses(tmp_path):
+    human = Human.create(np.random.default_rng(0))
+    hs = HumanSimulator(human, Timing(), Person(), P)
+    sim, ctx = _advance(hs, 0.1, task_info=TaskInfo(1, 0.0, True), arm_status=ArmStatus())
+    step = hs.GetOutputPort("human_step").Eval(ctx)
+    assert (step.task, step.step, step.action, step.state) == (1, 1, "idle", "TaskHuman")
+    joints = hs.GetOutputPort("joints").Eval(ctx)
+    assert joints.shape == (3 * len(JOINTS),)
+    assert np.allclose(joints.reshape(-1, 3), pose("idle", ctx.get_time() - step.start_s, Person(), step.repetition))
+    sim.AdvanceTo(3.2)  # the first look lasts 3 s, then the next step begins
+    step = hs.GetOutputPort("human_step").Eval(ctx)
+    resolved = hs.GetOutputPort("resolved_steps").Eval(ctx)
+    assert step.step == 2 and len(resolved) == 1 and resolved[0].next_truth is not None
+
+
+def test_human_simulator_follows_the_outcome():
+    hs = HumanSimulator(Human.create(np.random.default_rng(0)), Timing(), Person(), P)
+    sim, ctx = _advance(hs, 0.1, task_info=TaskInfo(1, 0.0, True), arm_status=ArmStatus())
+    hs.GetInputPort("task_info").FixValue(ctx, TaskInfo(1, 0.0, False, "fail", "none"))
+    sim.AdvanceTo(0.3)
+    assert hs.GetOutputPort("finished_task").Eval(ctx) == 1
+    assert hs.GetOutputPort("resolved_steps").Eval(ctx)[-1].next_truth == "GlobalFail"
+
+
+@pytest.mark.parametrize("gesture", GESTURES)
+def test_activity_recognizer_labels_a_window(gesture):
+    rec = ActivityRecognizer(Recognizer(oracle=True), np.random.default_rng(0))
+    step = HumanStep(task=1, step=1, action=gesture, start_s=0.0, duration_s=5.0, present=gesture != "walkAway")
+    sim, ctx = _advance(rec, 0.5, human_step=step, joints=pose(gesture, 0.5).ravel())
+    assert rec.GetOutputPort("recognized").Eval(ctx).step == 0  # not a full window yet
+    sim.AdvanceTo(1.05)
+    out = rec.GetOutputPort("recognized").Eval(ctx)
+    assert (out.task, out.step, out.gesture, out.detected) == (1, 1, gesture, gesture != "walkAway")
+
+
+def test_robot_planner_decides_once_per_observed_step():
+    planner = RobotPlanner(ReactiveRobot(load_reactive_model()), P)
+    sim, ctx = _advance(planner, 0.1, task_info=TaskInfo(1, 0.0, True), product_status=ProductStatus(1, "belt"),
+                        arm_status=ArmStatus(), recognized=Recognized(1, 1, "walkAway", 1.0, False, 0.05))
+    d = planner.GetOutputPort("decision").Eval(ctx)
+    assert (d.step, d.estimate, d.action) == (1, "HumanNeedsHelp", "grasp")  # rule (ii): not detected
+    sim.AdvanceTo(0.5)
+    assert len(planner.GetOutputPort("decisions").Eval(ctx)) == 1  # the same observation is not re-used
+    belief = planner.GetOutputPort("belief").Eval(ctx)
+    assert belief.sum() == 1.0 and planner.states[int(np.argmax(belief))] == "HumanNeedsHelp"
+
+
+def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
+    ex = RobotExecutor(Timing(), P)
+    sim, ctx = _advance(ex, 0.1, task_info=TaskInfo(1, 0.0, True), recognized=Recognized(),
+                        decision=Decision(1, 1, "grasp", time_s=0.05))
+    st = ex.GetOutputPort("arm_status").Eval(ctx)
+    assert (st.executed, st.grasping, st.holds) == ("grasp", True, False)
+    sim.AdvanceTo(0.1 + 3.0 + 4.1)  # planning 3 s, then the product is lifted 4 s into the motion
+    assert ex.GetOutputPort("arm_status").Eval(ctx).holds
+    q = ex.GetOutputPort("arm_desired_state").Eval(ctx)
+    assert q.shape == (16,) and np.all(np.isfinite(q))
+    sim.AdvanceTo(0.1 + 3.0 + 7.7)
+    assert ex.GetOutputPort("arm_status").Eval(ctx).released_s is not None
+    ex2 = RobotExecutor(Timing(), P)
+    sim, ctx = _advance(ex2, 0.1, task_info=TaskInfo(1, 0.0, True), recognized=Recognized(),
+                        decision=Decision(1, 1, "grasp"))
+    ex2.GetInputPort("decision").FixValue(ctx, Decision(1, 2, "grasp"))
+    ex2.GetInputPort("recognized").FixValue(ctx, Recognized(1, 2, "warnRobot"))
+    sim.AdvanceTo(0.3)
+    st = ex2.GetOutputPort("arm_status").Eval(ctx)
+    assert (st.executed, st.grasping) == ("cancel", False)
