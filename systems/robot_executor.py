@@ -73,12 +73,14 @@ class RobotExecutor(LeafSystem):
                 else:
                     s.planning_s = 0.0
             s.executed = s.executed + ((d.step, executed),)
-            s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s)
+            s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s,
+                                 s.arm.busy_until)
         if s.arm.grasping and info.running:
             released = s.status.released_s
             if released is None and t >= s.arm.release_time:
                 released = t
-            s.status = ArmStatus(s.status.task, s.status.step, s.status.executed, True, s.arm.holds_product(t), released)
+            s.status = ArmStatus(s.status.task, s.status.step, s.status.executed, True, s.arm.holds_product(t), released,
+                                 s.arm.busy_until)
         state.get_mutable_abstract_state(0).set_value(s)
 
     def _desired(self, context, output):

@@ -29,6 +29,8 @@ PRODUCT_AT = np.array([0.0, 0.0, 0.84])
 PLACES = {"green_human": np.array([0.55, -0.45, 0.66]), "green_robot": np.array([0.55, 0.5, 0.66]),
           "red": np.array([1.75, 0.0, 0.06])}
 BELT_END_X = 1.5
+ARRIVAL_S = 1.0  # the belt brings each new product into the shared workspace over its first second
+BELT_START_X = -1.3
 BONES = [("head", "neck"), ("neck", "torso"), ("neck", "l_shoulder"), ("l_shoulder", "l_elbow"), ("l_elbow", "l_hand"),
          ("neck", "r_shoulder"), ("r_shoulder", "r_elbow"), ("r_elbow", "r_hand"), ("torso", "l_hip"),
          ("l_hip", "l_knee"), ("l_knee", "l_foot"), ("torso", "r_hip"), ("r_hip", "r_knee"), ("r_knee", "r_foot")]
@@ -145,6 +147,10 @@ class Scene(LeafSystem):
     # -- geometry ----------------------------------------------------------------------------
     def _product_pose(self, context, p: ProductStatus, info: TaskInfo) -> RigidTransform:
         if p.where == "belt":
+            since = context.get_time() - info.start_s
+            if since < ARRIVAL_S:
+                x = BELT_START_X + (PRODUCT_AT[0] - BELT_START_X) * max(0.0, since) / ARRIVAL_S
+                return RigidTransform([x, 0.0, PRODUCT_AT[2]])
             late = context.get_time() - (info.start_s + self.timing.t_max)
             x = PRODUCT_AT[0] + max(0.0, late) * self.belt_speed
             if x > BELT_END_X:  # falling off the end toward the red container

@@ -68,6 +68,10 @@ class ArmStatus:
     grasping: bool = False
     holds: bool = False
     released_s: float | None = None  # the product went into the robot's green container
+    busy_until_s: float = 0.0  # when the executed action is (or was) done
+
+    def done(self, now: float) -> bool:
+        return now >= self.busy_until_s
 
 
 @dataclass(frozen=True)

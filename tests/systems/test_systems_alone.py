@@ -103,6 +103,7 @@ def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
                         decision=Decision(1, 1, "grasp", time_s=0.05))
     st = ex.GetOutputPort("arm_status").Eval(ctx)
     assert (st.executed, st.grasping, st.holds) == ("grasp", True, False)
+    assert not st.done(0.1) and st.done(0.1 + 3.0 + 11.8)  # planning + the whole motion
     sim.AdvanceTo(0.1 + 3.0 + 4.1)  # planning 3 s, then the product is lifted 4 s into the motion
     assert ex.GetOutputPort("arm_status").Eval(ctx).holds
     q = ex.GetOutputPort("arm_desired_state").Eval(ctx)
