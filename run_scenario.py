@@ -6,8 +6,12 @@ One run:
         [--out DIR] [--meshcat] [--record FILE.html] [--har {model,oracle}] [--human-model TYPE=FILE.pomdpx]...
     writes DIR/tasks.csv (row by row as tasks end), DIR/steps.csv and DIR/summary.json.
 
-Without --robot (the README's main job): human alone, reactive and proactive on the same seeds
-(--scenarios, default 2, x --tasks, default 20), and the table beside the paper's Table 1.
+The paper's evaluation:
+    python run_scenario.py experiment --scenarios 5 --tasks 40 --out DIR [--jobs N] [--har {model,oracle}]
+    writes DIR/table1.json, table1.md, fig6.png, fig7.png and report.md; reruns resume.
+
+Without arguments (the README's main job): a short experiment, 2 scenarios x 20 tasks, into
+out/experiment, printing Table 1 beside the paper's.
 """
 
 from __future__ import annotations
@@ -29,7 +33,6 @@ from cobot_drake.collab.config import ConfigError  # noqa: E402
 from cobot_drake.collab.metrics import TaskLog, summarize  # noqa: E402
 from cobot_drake.pomdp.model import ModelError  # noqa: E402
 
-PAPER = {"reactive": (0.73, 13.8, 2.10, 24.77, None, 0.4469), "proactive": (0.87, 1.6, 4.37, 21.40, 0.7926, 0.7137)}
 TASK_FIELDS = ["index", "human_type", "outcome", "who_succeeded", "duration_s", "reward", "warnings",
                "stage1_accuracy", "stage2_accuracy"]
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
@@ -55,7 +58,6 @@ def _parser():
     p.add_argument("--record", type=Path, metavar="FILE.html", help="write a self-contained replay")
     p.add_argument("--har", choices=["model", "oracle"])
     p.add_argument("--human-model", action="append", default=[], metavar="TYPE=FILE.pomdpx")
-    p.add_argument("--scenarios", type=int, default=2, help="comparison mode only")
     return p
 
 
@@ -155,46 +157,55 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None) -> d
     return summary
 
 
-def _fmt(x, pct=False):
-    if x is None:
-        return "–"
-    return f"{100 * x:.1f} %" if pct else f"{x:.2f}"
+def _experiment_parser():
+    p = _Parser(prog="run_scenario.py experiment", description="Table 1 and Figures 6-7 of the paper")
+    p.add_argument("--scenarios", type=int, default=5)
+    p.add_argument("--tasks", type=int, default=40)
+    p.add_argument("--out", type=Path, default=Path("out/experiment"))
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--har", choices=["model", "oracle"], default="model")
+    p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
+    return p
 
 
-def compare(cfg, scenarios: int, out: Path) -> None:
-    """Human alone, reactive and proactive on the same seeds; prints the table beside the paper's."""
-    summaries = {}
-    for condition, robot in (("human_alone", "none"), ("reactive", "reactive"), ("proactive", "proactive")):
-        summaries[condition] = [run_one(dataclasses.replace(cfg, robot=robot, seed=cfg.seed + k),
-                                        out / condition / f"scenario_{k}") for k in range(scenarios)]
-    print(f"{scenarios} scenarios x {cfg.tasks} tasks, seeds {cfg.seed}..{cfg.seed + scenarios - 1}, HAR {cfg.har}, "
-          f"full Drake diagram (paper: 5 x 40); outputs in {out}/")
-    print(f"{'':24} {'human alone':>12} {'reactive':>17} {'proactive':>17}")
-    print(f"{'':24} {'':>12} {'ours (paper)':>17} {'ours (paper)':>17}")
-    metrics = [("success rate", "success_rate", 0, False), ("warnings / scenario", "warnings", 1, False),
-               ("mean reward / task", "mean_reward", 2, False), ("task duration (s)", "mean_task_duration_s", 3, False),
-               ("stage-1 accuracy", "stage1_accuracy", 4, True), ("stage-2 accuracy", "stage2_accuracy", 5, True)]
-    for label, key, i, pct in metrics:
-        cells = []
-        for c in ("human_alone", "reactive", "proactive"):
-            values = [s[key] for s in summaries[c] if s[key] is not None]  # mean over scenarios
-            cell = _fmt(sum(values) / len(values) if values else None, pct)
-            if c in PAPER:
-                cell += f" ({_fmt(PAPER[c][i], pct)})"
-            cells.append(cell)
-        print(f"{label:24} {cells[0]:>12} {cells[1]:>17} {cells[2]:>17}")
+def experiment(argv) -> int:
+    from cobot_drake.experiment import print_progress, run_experiment
+    from cobot_drake.scenario import load_scenario
+    from cobot_drake.station import StationConfig
+    args = _experiment_parser().parse_args(argv)
+    for name in ("scenarios", "tasks", "jobs"):
+        if getattr(args, name) < 1:
+            raise UsageError(f"run_scenario.py experiment: argument --{name}: must be >= 1, got {getattr(args, name)}")
+    base = load_scenario(args.scenario) if args.scenario else StationConfig()
+    base = dataclasses.replace(base, tasks=args.tasks, har=args.har)
+    meta = args.out / "experiment.json"
+    settings = {"tasks": base.tasks, "har": base.har, "planner": base.planner, "despot_scenarios": base.despot_scenarios,
+                "despot_trials": base.despot_trials, "har_noise_m": base.har_noise_m,
+                "trust_probability": base.trust_probability, "t_max_s": base.t_max_s}
+    if meta.is_file() and json.loads(meta.read_text()) != settings:
+        raise UsageError(f"run_scenario.py experiment: {args.out} holds runs with other settings "
+                         f"({meta}); choose another --out")
+    args.out.mkdir(parents=True, exist_ok=True)
+    meta.write_text(json.dumps(settings, indent=2) + "\n")
+    start = time.perf_counter()
+    run_experiment(base, args.scenarios, args.out, args.jobs, print_progress)
+    print((args.out / "table1.md").read_text())
+    print(f"{args.scenarios} scenarios x 3 conditions in {time.perf_counter() - start:.0f} s; "
+          f"report, figures and tables in {args.out}/")
+    return 0
 
 
 def main(argv=None) -> int:
     try:
+        argv = sys.argv[1:] if argv is None else list(argv)
+        if not argv:  # the main job: a short experiment
+            return experiment(["--scenarios", "2", "--tasks", "20", "--out", "out/experiment"])
+        if argv[0] == "experiment":
+            return experiment(argv[1:])
         args = _parser().parse_args(argv)
-        if args.scenarios < 1:
-            raise UsageError(f"run_scenario.py: argument --scenarios: must be >= 1, got {args.scenarios}")
         cfg = _config(args)
         if args.robot is None and not args.scenario:
-            if args.tasks is None:
-                cfg = dataclasses.replace(cfg, tasks=20)
-            compare(cfg, args.scenarios, args.out)
+            raise UsageError("run_scenario.py: give --robot (or --scenario), or use 'experiment'")
         else:
             summary = run_one(cfg, args.out, args.meshcat, args.record)
             print(json.dumps(summary))
@@ -205,7 +216,7 @@ def main(argv=None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("\ninterrupted: finished tasks are in tasks.csv", file=sys.stderr)
+        print("\ninterrupted: finished tasks and runs are kept; rerun to resume", file=sys.stderr)
         return 130
     return 0
 

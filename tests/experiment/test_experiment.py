@@ -1,0 +1,72 @@
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cobot_drake.experiment import METRICS, PAPER, permutation_test, run_experiment, table_markdown
+from cobot_drake.station import StationConfig
+
+REPO = Path(__file__).resolve().parents[2]
+os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
+
+
+def test_permutation_test_by_hand():
+    # 4 positive differences: only the all-plus and all-minus of 16 sign patterns are as extreme
+    assert permutation_test([1.0, 2.0, 3.0, 4.0]) == pytest.approx(2 / 16)
+    assert permutation_test([1.0, -1.0, 1.0, -1.0]) == 1.0
+    assert permutation_test([0.0, 0.0]) == 1.0
+    from cobot_drake.experiment import smallest_p
+    assert permutation_test([1.0, 2.0, 3.0, 4.0, 5.0]) == pytest.approx(smallest_p(5)) == pytest.approx(0.0625)
+    many = permutation_test(list(np.full(20, 0.5) + np.random.default_rng(0).normal(0, 0.1, 20)))
+    assert many < 0.001
+
+
+@pytest.fixture(scope="module")
+def small_experiment(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exp")
+    table = run_experiment(StationConfig(tasks=3), 2, out, jobs=2)
+    return out, table
+
+
+def test_outputs_and_table(small_experiment):
+    out, table = small_experiment
+    for name in ("table1.json", "table1.md", "fig6.png", "fig7.png", "report.md"):
+        assert (out / name).is_file(), name
+    t = json.loads((out / "table1.json").read_text())
+    assert set(t) >= {"proactive", "reactive", "human_alone"}
+    for c in ("proactive", "reactive", "human_alone"):
+        assert set(METRICS) <= set(t[c]) and set(t[c]["ci95"]) == set(METRICS)
+    assert t["human_alone"]["mean_reward"] is None and t["human_alone"]["stage2_accuracy"] is None
+    assert t["reactive"]["stage1_accuracy"] is None  # stage 1 is the proactive robot's own
+    assert 0.0 <= t["proactive"]["success_rate"] <= 1.0
+    md = (out / "table1.md").read_text()
+    assert "87.0 %" in md and "13.80" in md and "71.4 %" in md  # the paper's numbers beside ours
+    report = (out / "report.md").read_text()
+    assert "fig7.png" in report and "permutation" in report
+    assert (out / "fig7.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_rerun_resumes_without_recomputing(small_experiment):
+    out, _ = small_experiment
+    summary = out / "runs" / "proactive" / "scenario_000" / "summary.json"
+    before = summary.stat().st_mtime_ns
+    run_experiment(StationConfig(tasks=3), 2, out, jobs=1)
+    assert summary.stat().st_mtime_ns == before
+    assert not list(out.glob("runs/*/*.partial"))
+
+
+def test_experiment_cli_and_settings_guard(tmp_path):
+    cmd = [sys.executable, str(REPO / "run_scenario.py"), "experiment", "--scenarios", "1", "--tasks", "2",
+           "--out", str(tmp_path / "e"), "--jobs", "1"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert "| Success rate |" in proc.stdout
+    other = subprocess.run(cmd[:-4] + ["--tasks", "3", "--out", str(tmp_path / "e")], capture_output=True,
+                           text=True, timeout=600)
+    assert other.returncode == 2 and "other settings" in other.stderr
+    bad = subprocess.run(cmd[:3] + ["--scenarios", "0"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
