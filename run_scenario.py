@@ -165,7 +165,45 @@ def _experiment_parser():
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     p.add_argument("--har", choices=["model", "oracle"], default="model")
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
+    p.add_argument("--offline-robot", action="store_true",
+                   help="add the proactive robot acting on its offline policy as a fourth condition")
     return p
+
+
+def _floats(text: str, name: str):
+    try:
+        return tuple(float(x) for x in text.split(",") if x.strip())
+    except ValueError:
+        raise UsageError(f"run_scenario.py ablation: argument --{name}: expected comma-separated numbers, "
+                         f"got {text!r}") from None
+
+
+def ablation(argv) -> int:
+    from cobot_drake.experiment import ABLATION_AXES, print_progress, run_ablation
+    from cobot_drake.station import StationConfig
+    p = _Parser(prog="run_scenario.py ablation", description="one-factor-at-a-time ablations, one tidy CSV")
+    p.add_argument("--scenarios", type=int, default=3)
+    p.add_argument("--tasks", type=int, default=20)
+    p.add_argument("--out", type=Path, default=Path("out/ablation"))
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--har-error", default=",".join(f"{v:g}" for v in ABLATION_AXES["har_error"]))
+    p.add_argument("--trust", default=",".join(f"{v:g}" for v in ABLATION_AXES["trust"]))
+    p.add_argument("--t-max", default=",".join(f"{v:g}" for v in ABLATION_AXES["t_max_s"]))
+    args = p.parse_args(argv)
+    for name in ("scenarios", "tasks", "jobs"):
+        if getattr(args, name) < 1:
+            raise UsageError(f"run_scenario.py ablation: argument --{name}: must be >= 1, got {getattr(args, name)}")
+    axes = {"har_error": _floats(args.har_error, "har-error"), "trust": _floats(args.trust, "trust"),
+            "t_max_s": _floats(args.t_max, "t-max")}
+    for name, values in axes.items():
+        low, high = {"har_error": (0.0, 0.5), "trust": (0.0, 1.0), "t_max_s": (5.0, 120.0)}[name]
+        bad = [v for v in values if not low <= v <= high]
+        if bad:
+            raise UsageError(f"run_scenario.py ablation: {name} values must lie in [{low:g}, {high:g}], got {bad}")
+    axes = {k: v for k, v in axes.items() if v}
+    csv_path = run_ablation(StationConfig(tasks=args.tasks), axes, args.scenarios, args.out, args.jobs, print_progress)
+    print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
+    return 0
 
 
 def experiment(argv) -> int:
@@ -179,7 +217,7 @@ def experiment(argv) -> int:
     base = load_scenario(args.scenario) if args.scenario else StationConfig()
     base = dataclasses.replace(base, tasks=args.tasks, har=args.har)
     meta = args.out / "experiment.json"
-    settings = {"tasks": base.tasks, "har": base.har, "planner": base.planner, "despot_scenarios": base.despot_scenarios,
+    settings = {"tasks": base.tasks, "har": base.har, "offline_robot": args.offline_robot, "planner": base.planner, "despot_scenarios": base.despot_scenarios,
                 "despot_trials": base.despot_trials, "har_noise_m": base.har_noise_m,
                 "trust_probability": base.trust_probability, "t_max_s": base.t_max_s}
     if meta.is_file() and json.loads(meta.read_text()) != settings:
@@ -188,7 +226,7 @@ def experiment(argv) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     meta.write_text(json.dumps(settings, indent=2) + "\n")
     start = time.perf_counter()
-    run_experiment(base, args.scenarios, args.out, args.jobs, print_progress)
+    run_experiment(base, args.scenarios, args.out, args.jobs, print_progress, offline_robot=args.offline_robot)
     print((args.out / "table1.md").read_text())
     print(f"{args.scenarios} scenarios x 3 conditions in {time.perf_counter() - start:.0f} s; "
           f"report, figures and tables in {args.out}/")
@@ -202,6 +240,8 @@ def main(argv=None) -> int:
             return experiment(["--scenarios", "2", "--tasks", "20", "--out", "out/experiment"])
         if argv[0] == "experiment":
             return experiment(argv[1:])
+        if argv[0] == "ablation":
+            return ablation(argv[1:])
         args = _parser().parse_args(argv)
         cfg = _config(args)
         if args.robot is None and not args.scenario:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import multiprocessing
 import os
 import shutil
 import sys
@@ -28,6 +29,7 @@ import numpy as np
 from .pomdp.evaluate import mean_ci95
 
 CONDITIONS = (("proactive", "proactive"), ("reactive", "reactive"), ("human_alone", "none"))
+OFFLINE = ("proactive_offline", "proactive")  # the proactive POMDP acting on its offline alpha-vector policy
 METRICS = ("success_rate", "warnings_per_scenario", "mean_reward", "mean_task_duration_s", "stage1_accuracy",
            "stage2_accuracy")
 PAPER = {  # Görür et al. 2018, Table 1 (5 scenarios x 40 tasks)
@@ -53,6 +55,8 @@ def run_one(condition: str, robot: str, k: int, base_cfg, out: Path) -> str:
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
     cfg = dataclasses.replace(base_cfg, robot=robot, seed=k)
+    if condition == OFFLINE[0]:
+        cfg = dataclasses.replace(cfg, planner="offline")
     station = build_station(cfg)
     logs = station.run()
     (tmp / "tasks.json").write_text(json.dumps([_task_dict(t) for t in logs]))
@@ -78,16 +82,23 @@ def _task_dict(t) -> dict:
 
 
 # --- the experiment ---------------------------------------------------------------------------
-def run_experiment(base_cfg, scenarios: int, out: Path, jobs: int, progress=None) -> dict:
+def run_experiment(base_cfg, scenarios: int, out: Path, jobs: int, progress=None, offline_robot: bool = False) -> dict:
+    conditions = CONDITIONS + ((OFFLINE,) if offline_robot else ())
+    _run_all(conditions, base_cfg, scenarios, out, jobs, progress)
+    return aggregate(out, scenarios, base_cfg, conditions)
+
+
+def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progress=None) -> None:
     out.mkdir(parents=True, exist_ok=True)
-    todo = [(c, r, k) for (c, r), k in product(CONDITIONS, range(scenarios))
+    todo = [(c, r, k) for (c, r), k in product(conditions, range(scenarios))
             if not (out / "runs" / c / f"scenario_{k:03d}" / "summary.json").is_file()]
-    total, done = scenarios * len(CONDITIONS), scenarios * len(CONDITIONS) - len(todo)
+    total, done = scenarios * len(conditions), scenarios * len(conditions) - len(todo)
     start = time.perf_counter()
     if progress:
         progress(done, total, 0.0)
     if todo:
-        pool = ProcessPoolExecutor(max_workers=max(1, jobs))
+        # spawn, not fork: the parent may already run pydrake's threads, and forking them can deadlock
+        pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=multiprocessing.get_context("spawn"))
         try:
             pending = {pool.submit(run_one, c, r, k, base_cfg, out) for c, r, k in todo}
             while pending:
@@ -101,7 +112,6 @@ def run_experiment(base_cfg, scenarios: int, out: Path, jobs: int, progress=None
             pool.shutdown(wait=False, cancel_futures=True)
             raise
         pool.shutdown()
-    return aggregate(out, scenarios, base_cfg)
 
 
 def load_runs(out: Path, condition: str, scenarios: int):
@@ -112,19 +122,25 @@ def load_runs(out: Path, condition: str, scenarios: int):
     return runs
 
 
-def aggregate(out: Path, scenarios: int, base_cfg) -> dict:
+def summarize_runs(runs) -> dict:
+    """Mean and 95 % t half-width over scenarios for each metric (None where it never applies)."""
+    row, ci = {}, {}
+    for m in METRICS:
+        values = [s[m] for s, _ in runs if s[m] is not None]
+        if not values:
+            row[m] = ci[m] = None
+            continue
+        mean, half = mean_ci95(values)
+        row[m], ci[m] = mean, (None if math.isinf(half) else half)
+    row["ci95"] = ci
+    return row
+
+
+def aggregate(out: Path, scenarios: int, base_cfg, conditions=CONDITIONS) -> dict:
     table = {}
-    runs = {c: load_runs(out, c, scenarios) for c, _ in CONDITIONS}
-    for c, _ in CONDITIONS:
-        row, ci = {}, {}
-        for m in METRICS:
-            values = [s[m] for s, _ in runs[c] if s[m] is not None]
-            if not values:
-                row[m] = ci[m] = None
-                continue
-            mean, half = mean_ci95(values)
-            row[m], ci[m] = mean, (None if math.isinf(half) else half)
-        row["ci95"] = ci
+    runs = {c: load_runs(out, c, scenarios) for c, _ in conditions}
+    for c, _ in conditions:
+        row = summarize_runs(runs[c])
         row["scenarios"] = scenarios
         table[c] = row
     table["_meta"] = {"scenarios": scenarios, "tasks": base_cfg.tasks, "har": base_cfg.har,
@@ -151,13 +167,16 @@ def table_markdown(table: dict) -> str:
     meta = table["_meta"]
     lines = [f"Table 1, the paper's numbers beside ours ({meta['scenarios']} scenarios × {meta['tasks']} tasks, "
              f"HAR {meta['har']}; ours: mean ± 95 % t-interval over scenarios).", "",
-             "| metric | reactive (paper) | reactive (ours) | proactive (paper) | proactive (ours) | human alone (ours) |",
-             "|---|---|---|---|---|---|"]
+             "| metric | reactive (paper) | reactive (ours) | proactive (paper) | proactive (ours) | human alone (ours) |"
+             + (" proactive, offline policy (ours) |" if OFFLINE[0] in table else ""),
+             "|---|---|---|---|---|---|" + ("---|" if OFFLINE[0] in table else "")]
     for m in METRICS:
         pct = m in ("success_rate", "stage1_accuracy", "stage2_accuracy")
         cells = [_cell(PAPER["reactive"][m], pct=pct), _cell(table["reactive"][m], table["reactive"]["ci95"][m], pct),
                  _cell(PAPER["proactive"][m], pct=pct), _cell(table["proactive"][m], table["proactive"]["ci95"][m], pct),
                  _cell(table["human_alone"][m], table["human_alone"]["ci95"][m], pct)]
+        if OFFLINE[0] in table:
+            cells.append(_cell(table[OFFLINE[0]][m], table[OFFLINE[0]]["ci95"][m], pct))
         lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -285,7 +304,7 @@ def figures(runs, out: Path, n_tasks: int) -> None:
                 st = t["state_time_s"]
                 m[i, t["index"] - 1] = sum(st.get(u, 0.0) for u in unexpected) if s.startswith("sum") else st.get(s, 0.0)
         y = np.nanmean(m, axis=0)
-        line = ax.plot(idx, y, "o", ms=3, alpha=0.6)[0]
+        line = ax.plot(idx, y, "o", ms=3, alpha=0.6, label=None if n_tasks >= 3 else s)[0]
         if n_tasks >= 3:
             coef = np.polyfit(idx, y, 2)
             ax.plot(idx, np.maximum(np.polyval(coef, idx), 0.0), "-", color=line.get_color(), label=s,
@@ -321,7 +340,8 @@ def figures(runs, out: Path, n_tasks: int) -> None:
     for ax, title in zip(axes, titles):
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("task index")
-        ax.legend(fontsize=8)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(out / "fig7.png", dpi=100)
@@ -335,3 +355,78 @@ def print_progress(done: int, total: int, elapsed: float) -> None:
         print("\r" + line, end="\n" if done == total else "", file=sys.stderr, flush=True)
     else:
         print(line, file=sys.stderr, flush=True)
+
+
+# --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
+ABLATION_AXES = {"har_error": (0.0, 0.1, 0.2, 0.3), "trust": (0.0, 0.5, 1.0), "t_max_s": (20.0, 30.0, 40.0)}
+
+
+def _ablation_cfg(base_cfg, axis: str, value: float):
+    from .collab.har import noise_for_error
+    if axis == "har_error":
+        if value == 0.0:
+            return dataclasses.replace(base_cfg, har="oracle")
+        return dataclasses.replace(base_cfg, har="model", har_noise_m=noise_for_error(value))
+    if axis == "trust":
+        return dataclasses.replace(base_cfg, trust_probability=value)
+    if axis == "t_max_s":
+        return dataclasses.replace(base_cfg, t_max_s=value)
+    raise ValueError(f"unknown ablation axis {axis!r}; known: {list(ABLATION_AXES)}")
+
+
+def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=None) -> Path:
+    """Vary one setting at a time (the others at their defaults) for both robots and the human
+    alone (who is unaffected by HAR and trust, so she is run on the t_max axis only). Writes one
+    tidy CSV, ``ablation.csv``, and a plot per axis."""
+    import csv
+    rows = []
+    points = [(axis, v) for axis, values in axes.items() for v in values]
+    for i, (axis, value) in enumerate(points):
+        conditions = CONDITIONS if axis == "t_max_s" else CONDITIONS[:2]
+        folder = out / f"{axis}={value:g}"
+        cfg = _ablation_cfg(base_cfg, axis, value)
+        if progress:
+            print(f"ablation point {i + 1}/{len(points)}: {axis} = {value:g}", file=sys.stderr, flush=True)
+        _run_all(conditions, cfg, scenarios, folder, jobs, progress)
+        for c, _ in conditions:
+            for summary, _ in load_runs(folder, c, scenarios):
+                rows.append({"axis": axis, "value": value, "condition": c, "scenario": summary["scenario"],
+                             **{m: summary[m] for m in METRICS}})
+    with (out / "ablation.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, ["axis", "value", "condition", "scenario", *METRICS])
+        w.writeheader()
+        w.writerows(rows)
+    _ablation_plots(rows, axes, out)
+    return out / "ablation.csv"
+
+
+def _ablation_plots(rows, axes, out: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    shown = ("success_rate", "warnings_per_scenario", "mean_reward", "stage2_accuracy")
+    colours = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray"}
+    for axis, values in axes.items():
+        fig, panels = plt.subplots(1, len(shown), figsize=(16, 3.6))
+        for ax, m in zip(panels, shown):
+            for c in colours:
+                xs, ys, es = [], [], []
+                for v in values:
+                    vals = [r[m] for r in rows if r["axis"] == axis and r["value"] == v and r["condition"] == c
+                            and r[m] is not None]
+                    if vals:
+                        mean, half = mean_ci95(vals)
+                        xs.append(v)
+                        ys.append(mean)
+                        es.append(0.0 if math.isinf(half) else half)
+                if xs:
+                    ax.errorbar(xs, ys, yerr=es, marker="o", capsize=3, color=colours[c], label=c.replace("_", " "))
+            ax.set_title(LABELS[m], fontsize=10)
+            ax.set_xlabel(axis)
+            ax.grid(alpha=0.3)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
+        fig.suptitle(f"ablation over {axis} (mean ± 95 % t-interval over scenarios)", fontsize=11)
+        fig.tight_layout()
+        fig.savefig(out / f"ablation_{axis}.png", dpi=100)
+        plt.close(fig)

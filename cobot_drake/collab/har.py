@@ -202,3 +202,24 @@ def _train(config: HARConfig):
 
 def overall_error(confusion: np.ndarray) -> float:
     return float(1.0 - np.mean(np.diag(confusion)))
+
+
+@functools.lru_cache(maxsize=32)
+def noise_for_error(target_error: float, per_class: int = 200, seed: int = 11, iterations: int = 10) -> float:
+    """Sensor noise σ (m) at which the recognizer's overall error is ``target_error`` (bisection;
+    the error grows with σ). 0 means the oracle; errors below the noiseless floor give σ = 0."""
+    if not 0.0 <= target_error < 0.8:
+        raise ValueError(f"target HAR error must be in [0, 0.8), got {target_error!r}")
+    if target_error == 0.0:
+        return 0.0
+
+    def error(sigma):
+        return overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=sigma)).confusion(per_class, seed))
+
+    low, high = 0.0, 0.4
+    if error(high) < target_error:
+        raise ValueError(f"HAR error {target_error:.0%} is not reachable with sensor noise up to {high} m")
+    for _ in range(iterations):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if error(mid) < target_error else (low, mid)
+    return 0.5 * (low + high)

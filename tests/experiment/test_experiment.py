@@ -70,3 +70,36 @@ def test_experiment_cli_and_settings_guard(tmp_path):
     assert other.returncode == 2 and "other settings" in other.stderr
     bad = subprocess.run(cmd[:3] + ["--scenarios", "0"], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
+
+
+def test_noise_calibration_hits_the_target_error():
+    from cobot_drake.collab.har import ActivityRecognizer, HARConfig, noise_for_error, overall_error
+    sigma = noise_for_error(0.2)
+    measured = overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=sigma)).confusion(300, seed=21))
+    assert abs(measured - 0.2) < 0.03 and noise_for_error(0.0) == 0.0
+    assert noise_for_error(0.1) < sigma < noise_for_error(0.3)
+    with pytest.raises(ValueError):
+        noise_for_error(0.95)
+
+
+def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
+    import csv
+    from cobot_drake.experiment import run_ablation
+    axes = {"har_error": (0.0, 0.2), "trust": (1.0,), "t_max_s": (20.0,)}
+    path = run_ablation(StationConfig(tasks=2), axes, 1, tmp_path, jobs=2)
+    rows = list(csv.DictReader(path.open()))
+    assert {r["axis"] for r in rows} == set(axes)
+    assert {r["condition"] for r in rows if r["axis"] == "t_max_s"} == {"proactive", "reactive", "human_alone"}
+    assert {r["condition"] for r in rows if r["axis"] == "trust"} == {"proactive", "reactive"}
+    assert len(rows) == 2 * 2 + 2 + 3
+    for axis in axes:
+        assert (tmp_path / f"ablation_{axis}.png").read_bytes()[:4] == b"\x89PNG"
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--trust", "2"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "trust values must lie in [0, 1]" in proc.stderr
+
+
+def test_offline_robot_row(tmp_path):
+    table = run_experiment(StationConfig(tasks=2), 1, tmp_path, jobs=2, offline_robot=True)
+    assert "proactive_offline" in table
+    assert "offline policy" in (tmp_path / "table1.md").read_text()
