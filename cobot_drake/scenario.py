@@ -17,11 +17,7 @@ An unknown key or a bad value is an error naming the file, the key and the value
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
-
-import yaml
-
-from .collab.config import ConfigError
+from .collab.config import ConfigError, load_yaml
 from .station import StationConfig
 
 CHOICES = {"robot": ("proactive", "reactive", "none"), "har": ("model", "oracle"), "planner": ("despot", "offline")}
@@ -52,16 +48,6 @@ def check_value(file, key: str, value):
 
 
 def load_scenario(path, base: StationConfig = StationConfig()) -> StationConfig:
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(path, "<file>", str(path), f"cannot read: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(path, "<file>", str(path), f"not valid YAML: {str(exc).splitlines()[0]}") from None
-    if data is None:
-        data = {}
-    if not isinstance(data, dict):
-        raise ConfigError(path, "<top level>", data, "expected a mapping of settings")
+    path, data = load_yaml(path, allow_empty=True)
     values = {k: check_value(path, k, v) for k, v in data.items()}
     return dataclasses.replace(base, **values)

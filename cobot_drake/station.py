@@ -10,7 +10,7 @@ Systems are added with AddNamedSystem and connected by port name only.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from pydrake.math import RigidTransform
@@ -90,7 +90,6 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
         raise ValueError(f"robot must be proactive, reactive or none, got {cfg.robot!r}")
     timing = load_timing()
     if cfg.t_max_s is not None:
-        from dataclasses import replace
         timing = replace(timing, t_max=cfg.t_max_s)
     seeds = np.random.SeedSequence(cfg.seed).spawn(4)
     rng_human, rng_har, rng_planner, rng_person = (np.random.default_rng(s) for s in seeds)
@@ -98,7 +97,6 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
     types.update(dict(cfg.human_models))
     reactions = load_reactions()
     if cfg.trust_probability is not None:
-        from dataclasses import replace
         reactions = replace(reactions, trust_probability=cfg.trust_probability)
     human = Human.create(rng_human, types, reactions, load_schedule())
     person = Person.sample(rng_person)

@@ -36,7 +36,8 @@ def model_path(name: str) -> Path:
     return MODELS_DIR / name
 
 
-def load_yaml(path) -> tuple[Path, dict]:
+def load_yaml(path, allow_empty: bool = False) -> tuple[Path, dict]:
+    """Read a YAML mapping; ``allow_empty`` reads an empty file as an empty mapping."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -44,6 +45,8 @@ def load_yaml(path) -> tuple[Path, dict]:
         raise ConfigError(path, "<file>", str(path), f"cannot read: {exc.strerror}") from None
     except yaml.YAMLError as exc:
         raise ConfigError(path, "<file>", str(path), f"not valid YAML: {str(exc).splitlines()[0]}") from None
+    if data is None and allow_empty:
+        data = {}
     if not isinstance(data, dict):
         raise ConfigError(path, "<top level>", data, "expected a mapping")
     return path, data

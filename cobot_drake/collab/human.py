@@ -84,7 +84,7 @@ def load_human_type(path) -> HumanType:
             continue
         if not trans.has(s):
             raise ConfigError(path, f"transitions.{s}", None, "missing (every non-terminal state needs a row)")
-        rows = trans.sub(s, HUMAN_ACTIONS + ("'*'", "*"))
+        rows = trans.sub(s, HUMAN_ACTIONS + ("*",))
         for a in HUMAN_ACTIONS:
             key = a if rows.has(a) else "*"
             if not rows.has(key):

@@ -17,7 +17,7 @@ from ..pomdp.belief import Recovery, update
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
-from .config import Fields, load_yaml, model_path
+from .config import ConfigError, Fields, load_yaml, model_path
 from .observation import Observation
 
 
@@ -167,7 +167,6 @@ def load_timing(path=None) -> Timing:
                r.number("lift_after", low=0), r.number("point", low=0), r.number("cancel", low=0),
                k.number("t_max", low=1.0), k.number("drop_after", low=0), k.number("har_window", low=0.05))
     if not t.lift_after <= t.release_after <= t.grasp_motion:
-        from .config import ConfigError
         raise ConfigError(path, "robot.release_after", t.release_after,
                           "need lift_after <= release_after <= grasp_motion")
     return t

@@ -168,3 +168,13 @@ def test_first_task_is_always_normal(types):
         h = _human(types, seed)
         h.start_task(1)
         assert h.type_name == "normal"
+
+
+def test_a_type_loads_from_a_pomdpx_mdp(tmp_path, types):
+    from cobot_drake.collab.human import load_human_type_pomdpx
+    from cobot_drake.pomdp import write_pomdpx
+    path = tmp_path / "tired.pomdpx"
+    write_pomdpx(types["tired"].mdp, path)
+    loaded = load_human_type_pomdpx(path, "tired", policy="softmax", temperature=0.4)
+    assert np.array_equal(loaded.mdp.T, types["tired"].mdp.T) and np.array_equal(loaded.mdp.R, types["tired"].mdp.R)
+    assert np.allclose(loaded.policy, types["tired"].policy)

@@ -106,3 +106,15 @@ def test_bad_scenario_file_names_file_key_and_value(tmp_path):
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--scenario", str(bad)],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and str(bad) in proc.stderr and "'mood'" in proc.stderr and "'sad'" in proc.stderr
+
+
+def test_cli_human_model_from_pomdpx(tmp_path):
+    from cobot_drake.collab.human import default_human_types
+    from cobot_drake.pomdp import write_pomdpx
+    path = tmp_path / "normal.pomdpx"
+    write_pomdpx(default_human_types()["normal"].mdp, path)
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1",
+                           "--out", str(tmp_path / "o"), "--human-model", f"normal={path}"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "o" / "tasks.csv").read_text().count("\n") == 2
