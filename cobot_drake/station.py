@@ -25,7 +25,7 @@ from .collab.har import ActivityRecognizer as Recognizer, HARConfig, Person
 from .collab.human import Human, default_human_types, load_reactions, load_schedule
 from .collab.messages import Decision, Recognized
 from .collab.robot_models import load_proactive_model, load_reactive_model, reactive_help_timeout
-from .collab.robots import ProactiveRobot, ReactiveRobot, Timing, load_timing
+from .collab.robots import ProactiveRobot, ReactiveRobot, load_timing
 from .pomdp import DESPOT, DESPOTConfig, AlphaVectorPolicy, solve
 from .resources import make_parser, models_dir
 from .systems.activity_recognizer import ActivityRecognizer
@@ -137,9 +137,8 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
         systems.update(activity_recognizer=har, robot_planner=planner)
         builder.Connect(human_sim.GetOutputPort("joints"), har.GetInputPort("joints"))
         builder.Connect(human_sim.GetOutputPort("human_step"), har.GetInputPort("human_step"))
-        for name in ("recognized",):
-            builder.Connect(har.GetOutputPort(name), planner.GetInputPort(name))
-            builder.Connect(har.GetOutputPort(name), executor.GetInputPort(name))
+        builder.Connect(har.GetOutputPort("recognized"), planner.GetInputPort("recognized"))
+        builder.Connect(har.GetOutputPort("recognized"), executor.GetInputPort("recognized"))
         builder.Connect(scene.GetOutputPort("product_status"), planner.GetInputPort("product_status"))
         builder.Connect(scheduler.GetOutputPort("task_info"), planner.GetInputPort("task_info"))
         builder.Connect(executor.GetOutputPort("arm_status"), planner.GetInputPort("arm_status"))
@@ -148,8 +147,7 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
     builder.Connect(scheduler.GetOutputPort("task_info"), human_sim.GetInputPort("task_info"))
     builder.Connect(executor.GetOutputPort("arm_status"), human_sim.GetInputPort("arm_status"))
     builder.Connect(scheduler.GetOutputPort("task_info"), executor.GetInputPort("task_info"))
-    for name in ("task_info",):
-        builder.Connect(scheduler.GetOutputPort(name), scene.GetInputPort(name))
+    builder.Connect(scheduler.GetOutputPort("task_info"), scene.GetInputPort("task_info"))
     builder.Connect(human_sim.GetOutputPort("human_step"), scene.GetInputPort("human_step"))
     builder.Connect(human_sim.GetOutputPort("joints"), scene.GetInputPort("joints"))
     builder.Connect(executor.GetOutputPort("arm_status"), scene.GetInputPort("arm_status"))

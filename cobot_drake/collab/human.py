@@ -227,15 +227,11 @@ def _bands(file, f: Fields, key: str, low=0.0, high=1.0) -> Bands:
         values = b.raw("values")
         if not (isinstance(values, list) and len(values) == 2):
             raise ConfigError(file, b.name("values"), values, "expected [value at first, value at last]")
-        start = _value(file, b.name("values[0]"), values[0], low, high)
-        end = _value(file, b.name("values[1]"), values[1], low, high)
+        start = check_number(file, b.name("values[0]"), values[0], low, high, reasoned=False)
+        end = check_number(file, b.name("values[1]"), values[1], low, high, reasoned=False)
         b.string("why")
         out.append((tasks[0], tasks[1], start, end))
     return Bands(tuple(out))
-
-
-def _value(file, field, v, low, high):
-    return check_number(file, field, v, low, high, reasoned=False)
 
 
 def load_schedule(path=None) -> Schedule:

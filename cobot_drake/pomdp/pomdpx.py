@@ -270,7 +270,9 @@ class _Reader:
             parents, full, out = self._table(cp, w, with_var=True)
             if parents:
                 raise POMDPXError(f"{w}: initial belief tables take no parents")
-            out = [v if v.kind == "prev" else self._prev_of(v, w) for v in out]
+            named_curr = [v.name for v in out if v.kind != "prev"]
+            if named_curr:
+                raise POMDPXError(f"{w}: initial belief must name previous-step variables, not {named_curr}")
             full = self._check_cond(full, [], out, w)
             b0 = b0 * self._expand(full, out, prev, w)
             covered.update(v.name for v in out)
@@ -369,9 +371,6 @@ class _Reader:
         for t in target:
             shape.append(next(it) if t is not None else 1)
         return arr.reshape(shape)
-
-    def _prev_of(self, var: _Var, where: str) -> _Var:
-        raise POMDPXError(f"{where}: initial belief must name the previous-step variable, not '{var.name}'")
 
     def _section(self, tag: str) -> ET.Element:
         el = self.root.find(tag)

@@ -1,7 +1,5 @@
 """Bad YAML gives an error naming the file, the field and the value."""
 
-import shutil
-
 import pytest
 
 from cobot_drake.collab.config import ConfigError, model_path

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cobot_drake.experiment import METRICS, PAPER, permutation_test, run_experiment, table_markdown
+from cobot_drake.experiment import METRICS, permutation_test, run_experiment
 from cobot_drake.station import StationConfig
 
 REPO = Path(__file__).resolve().parents[2]

@@ -117,6 +117,8 @@ def test_wildcards_shorthands_numvalues_and_summed_rewards(tmp_path):
     (("<Discount>0.9</Discount>", "<Discount>x</Discount>"), r"<Discount>: not a number"),
     (("</pomdpx>", ""), r"not well-formed XML"),
     (("<Instance>stay - -</Instance>", "<Instance>stay -</Instance>"), r"<Instance> has 2 values, expected 3"),
+    (("<Var>s0</Var><Parent>null</Parent>", "<Var>s1</Var><Parent>null</Parent>"),
+     r"<InitialStateBelief>/<CondProb> 1: initial belief must name previous-step variables, not \['s1'\]"),
 ])
 def test_parse_errors_name_element_and_reason(tmp_path, change, message):
     p = tmp_path / "bad.pomdpx"

@@ -3,13 +3,12 @@
 import filecmp
 import subprocess
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from cobot_drake.collab.arm_motion import AT_PRODUCT, PRODUCT_AT, inverse_kinematics
+from cobot_drake.collab.arm_motion import PRODUCT_AT, inverse_kinematics
 from cobot_drake.station import StationConfig, build_station
 
 REPO = Path(__file__).resolve().parents[2]

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
 
 from cobot_drake.collab.har import GESTURES, JOINTS, ActivityRecognizer as Recognizer, Person, pose
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.messages import (ArmStatus, Decision, HumanStep, ProductStatus, Recognized, TaskInfo)
 from cobot_drake.collab.robot_models import load_reactive_model
 from cobot_drake.collab.robots import ReactiveRobot, Timing
-from cobot_drake.resources import models_dir
 from systems.activity_recognizer import ActivityRecognizer
 from systems.human_simulator import HumanSimulator
 from systems.robot_executor import RobotExecutor
@@ -39,9 +39,10 @@ def test_task_scheduler_starts_ends_and_monitors():
     sim.AdvanceTo(0.4)
     info = sched.GetOutputPort("task_info").Eval(ctx)
     assert (info.running, info.outcome, info.who, info.done) == (False, "success", "robot", True)
-    assert sched.monitor(ctx).severity() == sched.monitor(ctx).severity()  # callable on a root context
-    sim.AdvanceTo(1.5)
-    assert "tasks ended" in sched.monitor(ctx).message()
+    assert sched.monitor(ctx).severity() == EventStatus.Severity.kDidNothing  # still settling
+    sim.AdvanceTo(1.5)  # past the 1 s settle time after the last task
+    status = sched.monitor(ctx)
+    assert status.severity() == EventStatus.Severity.kReachedTermination and "tasks ended" in status.message()
 
 
 def test_task_scheduler_runs_the_belt_at_t_max():
