@@ -7,7 +7,7 @@
     planner: despot         # despot | offline
     despot_scenarios: 200
     despot_trials: 30
-    har_noise_m: 0.04       # optional
+    har_noise_m: 0.022      # optional
     trust_probability: 0.67 # optional
     t_max_s: 30.0           # optional
 

@@ -24,7 +24,7 @@ from pydrake.common.value import AbstractValue
 from .collab.har import ActivityRecognizer as Recognizer, HARConfig, Person
 from .collab.human import Human, default_human_types, load_reactions, load_schedule
 from .collab.messages import Decision, Recognized
-from .collab.robot_models import load_proactive_model, load_reactive_model, reactive_help_timeout
+from .collab.robot_models import load_proactive_clock, load_proactive_model, load_reactive_model, reactive_help_timeout
 from .collab.robots import ProactiveRobot, ReactiveRobot, load_timing
 from .pomdp import DESPOT, DESPOTConfig, AlphaVectorPolicy, solve
 from .resources import make_parser, models_dir
@@ -131,7 +131,7 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
         cfg_har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
         har = builder.AddNamedSystem("activity_recognizer",
                                      ActivityRecognizer(Recognizer(cfg_har, oracle=cfg.har == "oracle"), rng_har))
-        robot = _make_robot(cfg, rng_planner)
+        robot = _make_robot(cfg, rng_planner, timing.t_max)
         reward_fn = robot.reward
         planner = builder.AddNamedSystem("robot_planner", RobotPlanner(robot, p))
         systems.update(activity_recognizer=har, robot_planner=planner)
@@ -183,13 +183,13 @@ def build_station(cfg: StationConfig, meshcat=None, on_task=None) -> Station:
     return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems)
 
 
-def _make_robot(cfg: StationConfig, rng):
+def _make_robot(cfg: StationConfig, rng, t_max_s: float):
     if cfg.robot == "reactive":
         return ReactiveRobot(load_reactive_model(), reactive_help_timeout())
-    model = load_proactive_model()
+    model, clock = load_proactive_model(), load_proactive_clock(t_max_s)
     if cfg.planner == "offline":
-        return ProactiveRobot(model, AlphaVectorPolicy(solve(model, time_limit=30.0, target_gap=0.02)))
+        return ProactiveRobot(model, AlphaVectorPolicy(solve(model, time_limit=30.0, target_gap=0.02)), clock=clock)
     if cfg.planner != "despot":
         raise ValueError(f"planner must be despot or offline, got {cfg.planner!r}")
     return ProactiveRobot(model, DESPOT(model, rng, DESPOTConfig(scenarios=cfg.despot_scenarios, budget_s=None,
-                                                                 max_trials=cfg.despot_trials)))
+                                                                 max_trials=cfg.despot_trials)), clock=clock)

@@ -1,7 +1,7 @@
 # How the simulated human answers the robot (paper §4.1); each number [value, "reason"].
 description: Reaction rules of cobot_drake.collab.human.Reactions.
 warn_when_not_needed: [0.9, "still grasping, evaluating or only briefly distracted: she nearly always stops the robot"]
-approve_when_tired: [0.95, "the intervention is right when she is tired (paper §4.1)"]
+approve_when_tired: [0.95, "the intervention is right when she is tired or walking away to recover (paper §4.1)"]
 distraction_steps_for_full_approval: [4.0, "approval grows with time distracted; after ~4 steps (~15 s) she welcomes help"]
 approve_after_failure: [0.8, "after failing to lift she is more likely to approve, unless still trying"]
 trust_probability: [0.6667, "trust in the robot is drawn per scenario, yes with p = 2/3 (reference §4)"]

@@ -31,7 +31,7 @@ class _State(CheapCopy):
 class RobotPlanner(LeafSystem):
     def __init__(self, robot, period: float):
         super().__init__()
-        self.states = tuple(robot.model.states)
+        self.states = tuple(robot.situations)  # the belief port is over situations (phases summed out)
         self.n_states = len(self.states)
         abstract_input(self, "recognized", Recognized())
         abstract_input(self, "product_status", ProductStatus())
@@ -60,18 +60,11 @@ class RobotPlanner(LeafSystem):
             obs = Observation(rec.gesture, rec.detected, tray, rec.confidence)
             estimate = s.robot.observe(obs, context.get_time() - info.start_s)
             action = s.robot.decide()
-            belief = tuple(float(x) for x in getattr(s.robot, "belief", ()))
+            belief = tuple(float(x) for x in s.robot.situation_belief)
             s.decision = Decision(info.index, rec.step, action, estimate, obs.name, belief, s.robot.planned,
                                   context.get_time())
             s.decisions = s.decisions + (s.decision,)
         state.get_mutable_abstract_state(0).set_value(s)
 
     def _belief(self, context, output):
-        s = context.get_abstract_state(0).get_value()
-        robot = s.robot
-        if hasattr(robot, "belief"):
-            output.SetFromVector(np.asarray(robot.belief))
-        else:  # the reactive robot's observed state, one-hot
-            b = np.zeros(self.n_states)
-            b[robot.model.state_index(robot.state)] = 1.0
-            output.SetFromVector(b)
+        output.SetFromVector(np.asarray(context.get_abstract_state(0).get_value().robot.situation_belief))

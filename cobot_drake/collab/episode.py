@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .har import ActivityRecognizer, Person, Repetition, window
+from .har import ActivityRecognizer, Person, Repetition, onset_phase, window
 from .human import Human
 from .metrics import Decision, TaskLog, proactive_truth, reactive_truth
 from .observation import Observation
@@ -52,7 +52,8 @@ class ScenarioRunner:
 
     def observe(self, action: str, world: TaskWorld) -> Observation:
         rep = Repetition.sample(self.rng)
-        joints = window(action, self.person, rep, 0.0, self.recognizer.config, self.rng)
+        cfg = self.recognizer.config
+        joints = window(action, self.person, rep, onset_phase(self.rng, cfg), cfg, self.rng)
         rec = self.recognizer.classify(joints, action)
         detected = self.human.present and action != "walkAway"
         return Observation(rec.gesture, detected, world.tray, rec.confidence)

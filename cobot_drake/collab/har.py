@@ -113,7 +113,7 @@ class HARConfig:
 
     rate_hz: float = 10.0
     window_s: float = 1.0
-    sensor_noise_m: float = 0.04  # calibrated: 10.0 % overall error, grasp↔warn the main confusion
+    sensor_noise_m: float = 0.022  # calibrated on onset windows: 10.1 % overall error (1000/class), grasp↔warn 19 % each way
     train_per_class: int = 400
     train_seed: int = 20180305  # HRI 2018 opened on 5 March 2018
     ridge: float = 1e-3
@@ -142,9 +142,17 @@ def features(joints: np.ndarray) -> np.ndarray:
     return np.concatenate([rel.mean(axis=0).ravel(), rel.std(axis=0).ravel(), motion, [torso[:, 2].mean()]])
 
 
+def onset_phase(rng: np.random.Generator, config: HARConfig) -> float:
+    """Where the first frame falls after a gesture's onset: anywhere within one sensor period."""
+    return float(rng.uniform(0.0, 1.0 / config.rate_hz))
+
+
 def sample_window(gesture: str, rng: np.random.Generator, config: HARConfig) -> np.ndarray:
+    """A window as the loop sees it: the first ``window_s`` seconds of a gesture by a random
+    person. The robot labels each step from its onset, so training and calibration use the same
+    windows (later windows of a grasp and a stop gesture are easier to tell apart)."""
     person, rep = Person.sample(rng), Repetition.sample(rng)
-    return window(gesture, person, rep, float(rng.uniform(0.3, 1.5)), config, rng)
+    return window(gesture, person, rep, onset_phase(rng, config), config, rng)
 
 
 @dataclass(frozen=True)

@@ -148,6 +148,8 @@ class Reactions:
     def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool) -> float:
         if action == "graspAttempt":  # still trying: never wants the robot in the way
             p = 0.0
+        elif action == "walkAway":  # leaving the product to the robot: as when tired (paper §4.1)
+            p = self.approve_when_tired
         elif state in ("Tired", "Recovery"):
             p = self.approve_when_tired
         elif state == "NoAttention":
@@ -351,6 +353,8 @@ class Human:
         warned = action == "warnRobot"
         approved = False
         grasp_ok = False
+        if action == "walkAway":
+            self.away = True  # she has left, whatever the robot does meanwhile
         if s in OUTCOME_STATES or s == "TaskRobot":
             nxt = s
         elif robot_action in ROBOT_INTERVENTIONS and s not in ("WarningTheRobot", "RobotIsWarned"):
@@ -365,8 +369,6 @@ class Human:
         else:
             p = self.type.next_state_probabilities(s, action).copy()
             p[[_S[o] for o in OUTCOME_STATES]] = 0.0
-            if action == "walkAway":
-                self.away = True
             nxt = HUMAN_STATES[int(rng.choice(len(HUMAN_STATES), p=p / p.sum()))] if p.sum() > 0 else s
         if self.away and nxt not in ("TaskRobot",) + OUTCOME_STATES:
             nxt = "Recovery"

@@ -5,6 +5,13 @@ the human is detected at the workplace, and the tray sensors (none / success = a
 is occupied / fail = the red container is occupied). The code is
 ``index = (gesture * 2 + detected) * 3 + tray`` over GESTURES × (absent, present) × TRAYS, 30
 symbols; names read ``gesture|present|tray``. A walking-away human is not detected.
+
+The proactive robot adds two facts of its own to each observation (:class:`TaskClock`,
+:func:`context_code`): whether her last grasp attempt just failed (the previous step was read as
+an attempt and no container is occupied) and the phase of the task clock (early / middle / late).
+Both are plain sensing, the tray sensor over time and the clock, but they tell a failed lift from
+a first one and a stall from a start. That alphabet has 30 × 2 × 3 = 180 symbols, named
+``gesture|present|tray|attempt|phase``.
 """
 
 from __future__ import annotations
@@ -16,6 +23,9 @@ from .har import GESTURES
 DETECTION = ("absent", "present")
 TRAYS = ("none", "success", "fail")
 OBSERVATIONS = tuple(f"{g}|{d}|{t}" for g in GESTURES for d in DETECTION for t in TRAYS)
+ATTEMPTS = ("noFailure", "justFailed")
+PHASES = ("early", "middle", "late")
+CONTEXT_OBSERVATIONS = tuple(f"{o}|{a}|{c}" for o in OBSERVATIONS for a in ATTEMPTS for c in PHASES)
 
 
 @dataclass(frozen=True)
@@ -58,3 +68,28 @@ def reference_code(obs: Observation) -> int:
     if not obs.detected or obs.gesture == "walkAway":
         return 0
     return {"warnRobot": 6, "graspAttempt": 4, "lookAround": 8, "idle": 9}[obs.gesture]
+
+
+@dataclass(frozen=True)
+class TaskClock:
+    """Phase of the task clock: early before ``middle_after_s``, late from ``late_after_s``."""
+
+    middle_after_s: float = 8.0
+    late_after_s: float = 18.0
+
+    def __post_init__(self):
+        if not 0.0 <= self.middle_after_s <= self.late_after_s:
+            raise ValueError(f"need 0 <= middle_after_s <= late_after_s, got {self.middle_after_s}, "
+                             f"{self.late_after_s}")
+
+    def phase(self, task_time_s: float) -> str:
+        if task_time_s >= self.late_after_s:
+            return "late"
+        return "middle" if task_time_s >= self.middle_after_s else "early"
+
+
+def context_code(obs: Observation, just_failed: bool, phase: str) -> int:
+    """Index in :data:`CONTEXT_OBSERVATIONS`."""
+    if phase not in PHASES:
+        raise ValueError(f"bad phase {phase!r}; known: {PHASES}")
+    return (obs.index * 2 + int(bool(just_failed))) * 3 + PHASES.index(phase)

@@ -2,7 +2,15 @@
 
 Both share one reward table (``models/robot_rewards.yaml``, R(a, s')) and the observation code of
 :mod:`.observation`. The proactive model's observation function is factored and does not depend
-on the action: O(g, d, t | s') = P(gesture g | s') · P(detected d | s') · P(tray t | s'). Every
+on the action: O(g, d, t, f, c | s') = P(gesture g | s') · P(detected d | s') · P(tray t | s') ·
+P(attempt f | s') · [c = phase of s'], where f says whether her last attempt just failed and c is
+the task phase of the robot's clock (:class:`.observation.TaskClock`).
+
+The proactive model's states pair the human's situation (:data:`PROACTIVE_STATES`) with the task
+phase, ``NeedsHelp@late``, as the product can only fall once the clock has run out: a row's
+GlobalFail mass applies in the late phase and is spread over its other outcomes before. The phase
+advances by a per-step probability and is observed exactly, so the belief over it stays sharp.
+:func:`situation` maps a state name back to its situation. Every
 number carries its reason; the models are designed from the task, without any data from the
 human simulator (the paper's rule, §4.1).
 """
@@ -14,13 +22,14 @@ import numpy as np
 from ..pomdp.model import POMDP, ModelError, reward_on_next_state
 from .config import ConfigError, Fields, load_yaml, model_path, probability_row
 from .har import GESTURES
-from .observation import DETECTION, OBSERVATIONS, TRAYS
+from .observation import ATTEMPTS, CONTEXT_OBSERVATIONS, DETECTION, PHASES, TRAYS, TaskClock
 
 PROACTIVE_STATES = ("TaskHuman", "MayNotBeCapable", "MayBeTired", "NoFocus", "NeedsToBeReminded", "NeedsHelp",
                     "NoNeedHelp", "WarningReceived", "GlobalSuccess", "GlobalFail", "TaskRobot")
 PROACTIVE_ACTIONS = ("idle", "graspPlanning", "point", "grasp", "cancel")
 REACTIVE_STATES = ("TaskHuman", "HumanNeedsHelp", "WarningReceived", "GlobalSuccess", "GlobalFail", "TaskRobot")
 REACTIVE_ACTIONS = ("idle", "grasp", "cancel")
+SITUATION_SEPARATOR = "@"
 STAGE1 = ("MayNotBeCapable", "MayBeTired", "NoFocus")
 STAGE2 = ("NeedsToBeReminded", "NeedsHelp", "NoNeedHelp")
 TERMINAL = ("GlobalSuccess", "GlobalFail")
@@ -80,20 +89,101 @@ def _create(path, **kw) -> POMDP:
         raise ConfigError(path, "<model>", None, str(exc)) from None
 
 
+def situation(state: str) -> str:
+    """The human situation of a proactive model state: ``NeedsHelp@late`` → ``NeedsHelp``."""
+    return state.split(SITUATION_SEPARATOR, 1)[0]
+
+
+def phased_states() -> tuple[str, ...]:
+    return tuple(f"{s}{SITUATION_SEPARATOR}{p}" for s in PROACTIVE_STATES if s not in TERMINAL for p in PHASES) \
+        + TERMINAL
+
+
+def _phased_transitions(path, f: Fields, advance: dict[str, float]) -> np.ndarray:
+    """T over :func:`phased_states` from per-situation rows; a row may be given per phase
+    (``idle@early``, ``*@late``). Lookup: ``a@phase``, ``a``, ``*@phase``, ``*``."""
+    situations, actions, states = PROACTIVE_STATES, PROACTIVE_ACTIONS, phased_states()
+    keys = [k for a in actions + ("*",) for k in (a,) + tuple(f"{a}{SITUATION_SEPARATOR}{p}" for p in PHASES)]
+    trans = f.sub("transitions", situations)
+    next_phase = {"early": {"early": 1 - advance["early"], "middle": advance["early"]},
+                  "middle": {"middle": 1 - advance["middle"], "late": advance["middle"]}, "late": {"late": 1.0}}
+    index = {name: i for i, name in enumerate(states)}
+    gf = situations.index("GlobalFail")
+    T = np.zeros((len(actions), len(states), len(states)))
+    for t in TERMINAL:
+        T[:, index[t], index[t]] = 1.0
+    for s in situations:
+        if s in TERMINAL:
+            continue
+        if not trans.has(s):
+            raise ConfigError(path, f"transitions.{s}", None, "missing")
+        rows = trans.sub(s, keys)
+        for p in PHASES:
+            i = index[f"{s}{SITUATION_SEPARATOR}{p}"]
+            for k, a in enumerate(actions):
+                key = next((c for c in (f"{a}@{p}", a, f"*@{p}", "*") if rows.has(c)), None)
+                if key is None:
+                    raise ConfigError(path, f"transitions.{s}.{a}", None, "missing (and no '*' default row)")
+                where = f"transitions.{s}.{key}"
+                row = np.array(probability_row(path, where, rows.raw(key), situations))
+                if p != "late":  # the product falls only when the clock has run out
+                    if row[gf] >= 1.0:
+                        raise ConfigError(path, where, rows.raw(key), f"only GlobalFail, impossible in the {p} phase")
+                    row[gf] = 0.0
+                    row /= row.sum()
+                for j, nxt in enumerate(situations):
+                    if row[j] == 0.0:
+                        continue
+                    if nxt in TERMINAL:
+                        T[k, i, index[nxt]] += row[j]
+                    else:
+                        for q, pq in next_phase[p].items():
+                            T[k, i, index[f"{nxt}{SITUATION_SEPARATOR}{q}"]] += row[j] * pq
+    return T
+
+
 def load_proactive_model(path=None, rewards_path=None) -> POMDP:
     path, data = load_yaml(path or model_path("proactive_robot.yaml"))
-    f = Fields(path, "", data, ["name", "description", "discount", "transitions", "observation"])
-    S, A = PROACTIVE_STATES, PROACTIVE_ACTIONS
-    T = _transitions(path, f, S, A)
-    obs = f.sub("observation", ["gesture", "detected", "tray"])
-    g = _factor(path, obs, "gesture", S, GESTURES)
-    d = _factor(path, obs, "detected", S, DETECTION)
-    t = _factor(path, obs, "tray", S, TRAYS)
-    joint = (g[:, :, None, None] * d[:, None, :, None] * t[:, None, None, :]).reshape(len(S), len(OBSERVATIONS))
-    O = np.broadcast_to(joint, (len(A), len(S), len(OBSERVATIONS)))
-    R = reward_on_next_state(load_rewards(rewards_path or model_path("robot_rewards.yaml"), S, A))
-    return _create(path, name=f.string("name", "proactive"), states=S, actions=A, observations=OBSERVATIONS,
+    f = Fields(path, "", data, ["name", "description", "discount", "clock", "transitions", "observation"])
+    clock = f.sub("clock", ["middle_after_s", "late_before_t_max_s", "advance"])
+    adv = clock.sub("advance", ["early", "middle"])
+    advance = {p: adv.number(p, low=0.0, high=1.0) for p in ("early", "middle")}
+    S, A = phased_states(), PROACTIVE_ACTIONS
+    T = _phased_transitions(path, f, advance)
+    obs = f.sub("observation", ["gesture", "detected", "tray", "attempt"])
+    sit = PROACTIVE_STATES
+    factors = [_factor(path, obs, "gesture", sit, GESTURES), _factor(path, obs, "detected", sit, DETECTION),
+               _factor(path, obs, "tray", sit, TRAYS), _factor(path, obs, "attempt", sit, ATTEMPTS)]
+    joint = factors[0]
+    for factor in factors[1:]:  # outer product per situation, in the order of CONTEXT_OBSERVATIONS
+        joint = (joint[:, :, None] * factor[:, None, :]).reshape(len(sit), -1)
+    O = np.zeros((len(S), len(CONTEXT_OBSERVATIONS)))
+    for i, name in enumerate(S):
+        base = joint[sit.index(situation(name))]
+        if SITUATION_SEPARATOR in name:  # the phase is the clock's: observed exactly
+            phase = np.eye(len(PHASES))[PHASES.index(name.split(SITUATION_SEPARATOR)[1])]
+        elif name == "GlobalFail":  # the product falls after t_max: late
+            phase = np.eye(len(PHASES))[PHASES.index("late")]
+        else:  # a success can come at any time
+            phase = np.full(len(PHASES), 1.0 / len(PHASES))
+        O[i] = (base[:, None] * phase[None, :]).ravel()
+    O = np.broadcast_to(O, (len(A), len(S), len(CONTEXT_OBSERVATIONS)))
+    R_sit = load_rewards(rewards_path or model_path("robot_rewards.yaml"), sit, A)
+    R = reward_on_next_state(R_sit[:, [sit.index(situation(name)) for name in S]])
+    return _create(path, name=f.string("name", "proactive"), states=S, actions=A, observations=CONTEXT_OBSERVATIONS,
                    T=T, O=O, R=R, discount=f.number("discount", low=0.0, high=0.999), terminal_states=TERMINAL)
+
+
+def load_proactive_clock(t_max_s: float, path=None) -> TaskClock:
+    """The task phases of the proactive model for a task limit of ``t_max_s`` seconds."""
+    path, data = load_yaml(path or model_path("proactive_robot.yaml"))
+    c = Fields(path, "", data).sub("clock", ["middle_after_s", "late_before_t_max_s", "advance"])
+    middle = c.number("middle_after_s", low=0.0)
+    late = t_max_s - c.number("late_before_t_max_s", low=0.0)
+    if late < middle:
+        raise ConfigError(path, "clock.late_before_t_max_s", late, f"the late phase would start ({late:g} s) before "
+                          f"the middle one ({middle:g} s) for t_max = {t_max_s:g} s")
+    return TaskClock(middle, late)
 
 
 def load_reactive_model(path=None, rewards_path=None) -> POMDP:

@@ -18,18 +18,28 @@ from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
 from .config import ConfigError, Fields, load_yaml, model_path
-from .observation import Observation
+from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code
+from .robot_models import situation
 
 
 class ProactiveRobot:
     kind = "proactive"
 
     def __init__(self, model: POMDP, planner: Planner, recovery: Recovery | str = Recovery.LIKELIHOOD,
-                 observation_code: Callable[[Observation], int] | None = None):
-        """``observation_code`` maps an observation to the model's index (default: our 30-symbol
-        code; :func:`.observation.reference_code` runs the authors' model)."""
+                 observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None):
+        """By default an observation is coded with the robot's own context (its last attempt
+        failed, the task phase of ``clock``) into :data:`.observation.CONTEXT_OBSERVATIONS`;
+        ``observation_code`` replaces that, e.g. :func:`.observation.reference_code` runs the
+        authors' 12-symbol model."""
         self.model, self.planner, self.recovery = model, planner, Recovery(recovery)
-        self.observation_code = observation_code or (lambda obs: obs.index)
+        self.observation_code = observation_code
+        self.clock = clock or TaskClock()
+        if observation_code is None and tuple(model.observations) != CONTEXT_OBSERVATIONS:
+            raise ValueError(f"model '{model.name}' has {model.n_observations} observations, not the "
+                             f"{len(CONTEXT_OBSERVATIONS)} context observations; pass observation_code")
+        names = [situation(s) for s in model.states]
+        self.situations = tuple(dict.fromkeys(names))  # the human situations, phases summed out
+        self._to_situation = np.eye(len(self.situations))[[self.situations.index(n) for n in names]]
         self.reset()
 
     def __deepcopy__(self, memo):
@@ -44,15 +54,32 @@ class ProactiveRobot:
         self.belief = self.model.initial_belief.copy()
         self.last_action = self.model.action_index("idle")
         self.planned: tuple[str, ...] = ()
+        self.previous_gesture: str | None = None  # None: no observation yet in this task
+
+    def code(self, obs: Observation, task_time_s: float) -> int:
+        if self.observation_code is not None:
+            return self.observation_code(obs)
+        just_failed = self.previous_gesture == "graspAttempt" and obs.tray == "none"
+        return context_code(obs, just_failed, self.clock.phase(task_time_s))
 
     def observe(self, obs: Observation, task_time_s: float) -> str:
-        """Fold in one observation; returns the belief's most likely state."""
-        self.belief = update(self.model, self.belief, self.last_action, self.observation_code(obs), self.recovery)
+        """Fold in one observation; returns the belief's most likely state. The task's first
+        observation shows the human in the initial state, so it is not preceded by a transition."""
+        first = self.previous_gesture is None
+        self.belief = update(self.model, self.belief, self.last_action, self.code(obs, task_time_s), self.recovery,
+                             transition=not first)
+        self.previous_gesture = obs.gesture
         return self.estimate
 
     @property
+    def situation_belief(self) -> np.ndarray:
+        """P(situation), over :attr:`situations`."""
+        return self.belief @ self._to_situation
+
+    @property
     def estimate(self) -> str:
-        return self.model.states[int(np.argmax(self.belief))]
+        """The most likely situation."""
+        return self.situations[int(np.argmax(self.situation_belief))]
 
     def decide(self) -> str:
         result = self.planner.plan(self.belief)
@@ -63,7 +90,11 @@ class ProactiveRobot:
         self.last_action = self.model.action_index(action)
 
     def reward(self, action: str, next_truth: str) -> float:
-        return float(self.model.R[self.model.action_index(action), 0, self.model.state_index(next_truth)])
+        """R(a, s') for the true next situation (rewards do not depend on the phase)."""
+        if next_truth not in self.situations:
+            raise ValueError(f"unknown situation {next_truth!r}; known: {self.situations}")
+        state = int(np.argmax(self._to_situation[:, self.situations.index(next_truth)]))
+        return float(self.model.R[self.model.action_index(action), 0, state])
 
 
 class ReactiveRobot:
@@ -78,6 +109,7 @@ class ReactiveRobot:
     def __init__(self, model: POMDP, help_timeout_s: float = 15.0):
         self.model, self.help_timeout_s = model, help_timeout_s
         self.policy = value_iteration(model).policy
+        self.situations = tuple(model.states)
         self.reset()
 
     def __deepcopy__(self, memo):
@@ -113,6 +145,11 @@ class ReactiveRobot:
             state = "TaskHuman"
         self.state = state
         return state
+
+    @property
+    def situation_belief(self) -> np.ndarray:
+        """The observed state, one-hot over :attr:`situations`."""
+        return np.eye(len(self.situations))[self.situations.index(self.state)]
 
     @property
     def estimate(self) -> str:

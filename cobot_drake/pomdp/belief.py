@@ -45,9 +45,11 @@ def observation_probabilities(model: POMDP, belief: np.ndarray, action: int) -> 
 
 
 def update(model: POMDP, belief: np.ndarray, action: int, observation: int,
-           recovery: Recovery | str = Recovery.RAISE) -> np.ndarray:
-    """One filter step; never returns NaN."""
-    unnormalized = model.O[action][:, observation] * predict(model, belief, action)
+           recovery: Recovery | str = Recovery.RAISE, transition: bool = True) -> np.ndarray:
+    """One filter step; never returns NaN. ``transition=False`` only weighs ``belief`` by the
+    observation (the first observation of an episode is of the initial state itself)."""
+    prior = predict(model, belief, action) if transition else belief
+    unnormalized = model.O[action][:, observation] * prior
     total = unnormalized.sum()
     if total > 0.0:
         return unnormalized / total

@@ -55,3 +55,14 @@ def test_oracle_passes_true_gestures():
     oracle = ActivityRecognizer(oracle=True)
     assert oracle.classify(np.zeros((10, 15, 3)), "lookAround").gesture == "lookAround"
     assert np.allclose(oracle.confusion(20), np.eye(len(GESTURES)))
+
+
+def test_the_loop_sees_the_calibrated_error():
+    """The robot labels each step from the gesture's onset; the error it sees is the one calibrated."""
+    from cobot_drake.collab.episode import ScenarioRunner, TaskWorld
+    from cobot_drake.collab.human import Human
+    from cobot_drake.collab.robots import load_timing
+    runner = ScenarioRunner(Human.create(np.random.default_rng(0)), ActivityRecognizer(), load_timing(),
+                            np.random.default_rng(4))
+    wrong = [runner.observe(g, TaskWorld()).gesture != g for g in GESTURES for _ in range(200)]
+    assert 0.07 <= np.mean(wrong) <= 0.13

@@ -178,3 +178,14 @@ def test_a_type_loads_from_a_pomdpx_mdp(tmp_path, types):
     loaded = load_human_type_pomdpx(path, "tired", policy="softmax", temperature=0.4)
     assert np.array_equal(loaded.mdp.T, types["tired"].mdp.T) and np.array_equal(loaded.mdp.R, types["tired"].mdp.R)
     assert np.allclose(loaded.policy, types["tired"].policy)
+
+
+def test_walking_away_during_a_take_over_leaves_her_away(types):
+    assert R.approval_probability("Evaluating", "walkAway", Counters(), True) == 0.95  # she leaves it to the robot
+    outcomes = Counter()
+    for seed in range(100):
+        h = _human(types, seed)
+        h.state = "Evaluating"
+        outcomes[h.step("walkAway", "grasp").next_state] += 1
+        assert not h.present and h.choose_action() == "walkAway"
+    assert set(outcomes) == {"TaskRobot", "Recovery"} and outcomes["TaskRobot"] > 80

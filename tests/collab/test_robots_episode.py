@@ -5,16 +5,21 @@ from cobot_drake.collab.episode import ScenarioRunner
 from cobot_drake.collab.har import ActivityRecognizer
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.metrics import summarize
-from cobot_drake.collab.observation import OBSERVATIONS, Observation, decode, encode, reference_code
-from cobot_drake.collab.robot_models import load_proactive_model, load_reactive_model, reactive_help_timeout
+from cobot_drake.collab.config import ConfigError
+from cobot_drake.collab.observation import (CONTEXT_OBSERVATIONS, OBSERVATIONS, PHASES, Observation, TaskClock,
+                                            context_code, decode, encode, reference_code)
+from cobot_drake.collab.robot_models import (PROACTIVE_STATES, load_proactive_clock, load_proactive_model,
+                                             load_reactive_model, reactive_help_timeout, situation)
 from cobot_drake.collab.robots import ArmSchedule, ProactiveRobot, ReactiveRobot, Timing, load_timing
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, read_pomdpx, solve, value_iteration
+from cobot_drake.pomdp.problems import tiger
 
 from ..conftest import reference_file
 
-DESIGN = {"TaskHuman": "idle", "MayNotBeCapable": "graspPlanning", "MayBeTired": "graspPlanning",
-          "NoFocus": "graspPlanning", "NeedsToBeReminded": "point", "NeedsHelp": "grasp", "NoNeedHelp": "idle",
-          "WarningReceived": "cancel", "GlobalSuccess": "idle", "GlobalFail": "idle", "TaskRobot": "grasp"}
+# the fully observed design, per phase: the deadline turns waiting into a take-over
+DESIGN = {"TaskHuman": "idle", "NoFocus": "point", "NeedsToBeReminded": "point", "NeedsHelp": "grasp",
+          "NoNeedHelp": "idle", "WarningReceived": "cancel", "TaskRobot": "grasp"}
+PASSIVE = ("idle", "graspPlanning")  # they leave the human as she is, so they tie
 
 
 def test_observation_code_round_trip():
@@ -27,11 +32,63 @@ def test_observation_code_round_trip():
 
 def test_our_proactive_model_has_the_design_policy_with_terminal_states():
     m = load_proactive_model()
-    assert m.terminal.sum() == 2 and m.n_observations == 30
-    sol = value_iteration(m)
-    assert {s: m.actions[a] for s, a in zip(m.states, sol.policy)} == DESIGN
+    assert m.terminal.sum() == 2 and m.n_observations == 180 and m.n_states == 9 * 3 + 2
+    assert m.states[0] == "TaskHuman@early" and m.initial_belief[0] == 1.0
+    policy = dict(zip(m.states, (m.actions[a] for a in value_iteration(m).policy)))
+    for s, action in DESIGN.items():
+        for phase in PHASES:
+            assert policy[f"{s}@{phase}"] == action, (s, phase)
+    for s in ("MayNotBeCapable", "MayBeTired"):  # stage 1: wait (or plan) while there is time
+        assert policy[f"{s}@early"] in PASSIVE and policy[f"{s}@middle"] in PASSIVE
+    assert policy["MayBeTired@late"] == "grasp"  # late, a tired human is helped
     b = solve(m, time_limit=30, target_gap=0.05)
     assert b.gap <= 0.05 * abs(b.lower_bound)
+
+
+def test_the_product_falls_only_in_the_late_phase_and_the_phase_is_observed():
+    m = load_proactive_model()
+    gf = m.state_index("GlobalFail")
+    late_obs = np.array([name.endswith("|late") for name in m.observations])
+    for i, s in enumerate(m.states):
+        if s.endswith("@early") or s.endswith("@middle"):
+            assert np.all(m.T[:, i, gf] == 0.0), s
+            assert np.all(m.O[:, i, late_obs] == 0.0), s
+        if s.endswith("@late"):
+            assert np.allclose(m.O[:, i, ~late_obs], 0.0), s
+            assert all(m.T[:, i, m.state_index(t)].sum() == 0 for t in m.states if t.endswith("@early"))
+    assert m.T[m.action_index("idle"), m.state_index("NeedsHelp@late"), gf] == pytest.approx(0.35)
+    # a phase ends with its advance probability, e.g. NeedsHelp stays NeedsHelp 0.6, early → middle 0.5
+    assert m.T[m.action_index("idle"), m.state_index("NeedsHelp@early"), m.state_index("NeedsHelp@middle")] == \
+        pytest.approx(0.6 / 0.65 * 0.5)
+    assert [situation(s) for s in ("NeedsHelp@late", "GlobalFail")] == ["NeedsHelp", "GlobalFail"]
+
+
+def test_proactive_clock_follows_t_max():
+    assert load_proactive_clock(30.0) == TaskClock(8.0, 18.0)
+    assert load_proactive_clock(45.0).phase(20.0) == "middle" and TaskClock().phase(7.9) == "early"
+    with pytest.raises(ConfigError, match=r"clock.late_before_t_max_s.*before the middle one"):
+        load_proactive_clock(15.0)
+
+
+def test_proactive_robot_codes_its_context_and_reports_situations():
+    m = load_proactive_model()
+    robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(0), DESPOTConfig(scenarios=50, budget_s=None,
+                                                                             max_trials=5)))
+    assert robot.observe(Observation("idle", True), 1.0) == "TaskHuman"
+    assert robot.belief[m.state_index("TaskHuman@early")] == 1.0  # the first observation is of the initial state
+    assert set(robot.situations) == set(PROACTIVE_STATES) and robot.situation_belief.sum() == pytest.approx(1.0)
+    robot.observe(Observation("graspAttempt", True), 4.0)
+    code = robot.code(Observation("idle", True), 9.3)
+    assert m.observations[code] == "idle|present|none|justFailed|middle"
+    assert m.observations[robot.code(Observation("idle", True, "success"), 19.0)] == "idle|present|success|noFailure|late"
+    assert robot.observe(Observation("idle", True), 9.3) == "MayNotBeCapable"  # a lift that failed
+    assert robot.reward("point", "TaskHuman") == -1.0 and robot.reward("idle", "GlobalSuccess") == 6.0
+    with pytest.raises(ValueError, match="unknown situation"):
+        robot.reward("idle", "TaskHuman@early")
+    with pytest.raises(ValueError, match="context observations; pass observation_code"):
+        ProactiveRobot(tiger(), None)
+    assert context_code(Observation("idle", True), True, "late") == CONTEXT_OBSERVATIONS.index(
+        "idle|present|none|justFailed|late")
 
 
 def test_reactive_model_policy():
@@ -46,7 +103,8 @@ def test_shared_rewards():
     for m in (p, r):
         gs = m.state_index("GlobalSuccess")
         assert m.R[m.action_index("idle"), 0, gs] == 6.0 and m.R[m.action_index("cancel"), 0, gs] == 3.0
-        assert m.R[m.action_index("grasp"), 0, m.state_index("WarningReceived")] == -3.0
+        wr = m.state_index("WarningReceived@middle" if m is p else "WarningReceived")
+        assert m.R[m.action_index("grasp"), 0, wr] == -3.0
 
 
 @pytest.mark.parametrize("obs, t, expected", [
@@ -104,7 +162,8 @@ def _runner(kind, seed, tasks_planner_trials=15):
     else:
         m = load_proactive_model()
         robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(ss[2]),
-                                         DESPOTConfig(scenarios=100, budget_s=None, max_trials=tasks_planner_trials)))
+                                         DESPOTConfig(scenarios=100, budget_s=None, max_trials=tasks_planner_trials)),
+                               clock=load_proactive_clock(load_timing().t_max))
     return ScenarioRunner(human, ActivityRecognizer(), load_timing(), np.random.default_rng(ss[1]), robot)
 
 
