@@ -9,6 +9,12 @@
 # nothing to cancel leave her as she was, so they share one row ('*'). Stage 2 is stage 1 that
 # persisted (another failure, more fatigue, longer distraction), not something planning causes;
 # planning is how the robot gets ready, so that a take-over starts at once when stage 2 comes.
+#
+# Time. Each situation is paired with the phase of the task clock (early, middle, late; see
+# 'clock'), as NeedsHelp@late: the product can fall only once t_max has passed, so the GlobalFail
+# entries of the rows below are late-phase hazards, spread over the other outcomes before that.
+# A row may be given for one phase ('*@early'). The robot reads the phase off its clock, and it
+# also knows whether her last attempt just failed (observation 'attempt').
 name: proactive
 description: Proactive POMDP robot with two-stage anticipation.
 discount: [0.95, "a task lasts a handful of steps; the horizon covers a whole task"]

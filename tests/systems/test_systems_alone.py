@@ -8,8 +8,9 @@ from pydrake.systems.framework import EventStatus
 from cobot_drake.collab.har import GESTURES, JOINTS, ActivityRecognizer as Recognizer, Person, pose
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.messages import (ArmStatus, Decision, HumanStep, ProductStatus, Recognized, TaskInfo)
-from cobot_drake.collab.robot_models import load_reactive_model
-from cobot_drake.collab.robots import ReactiveRobot, Timing
+from cobot_drake.collab.robot_models import load_proactive_model, load_reactive_model
+from cobot_drake.collab.robots import ProactiveRobot, ReactiveRobot, Timing
+from cobot_drake.pomdp import DESPOT, DESPOTConfig
 from systems.activity_recognizer import ActivityRecognizer
 from systems.human_simulator import HumanSimulator
 from systems.robot_executor import RobotExecutor
@@ -96,6 +97,23 @@ def test_robot_planner_decides_once_per_observed_step():
     assert len(planner.GetOutputPort("decisions").Eval(ctx)) == 1  # the same observation is not re-used
     belief = planner.GetOutputPort("belief").Eval(ctx)
     assert belief.sum() == 1.0 and planner.states[int(np.argmax(belief))] == "HumanNeedsHelp"
+
+
+def test_proactive_planner_reads_the_task_clock_and_reports_situations():
+    m = load_proactive_model()
+    robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(0), DESPOTConfig(scenarios=100, budget_s=None,
+                                                                             max_trials=20)))
+    planner = RobotPlanner(robot, P)
+    # the task began 20 s ago: the late phase, where the product can fall
+    sim, ctx = _advance(planner, 0.1, task_info=TaskInfo(1, -20.0, True), product_status=ProductStatus(1, "belt"),
+                        arm_status=ArmStatus(), recognized=Recognized(1, 1, "idle", 1.0, True, 0.05))
+    d = planner.GetOutputPort("decision").Eval(ctx)
+    belief = planner.GetOutputPort("belief").Eval(ctx)
+    assert planner.states == robot.situations and len(belief) == 11 and len(d.belief) == 11
+    assert belief.sum() == pytest.approx(1.0) and planner.states[int(np.argmax(belief))] == d.estimate
+    earlier = [i for i, s in enumerate(m.states) if s.endswith("@early") or s.endswith("@middle")]
+    robot_now = ctx.get_abstract_state(0).get_value().robot
+    assert robot_now.belief[earlier].sum() == 0.0  # the clock said late, and the phase is observed exactly
 
 
 def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
