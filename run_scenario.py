@@ -189,17 +189,21 @@ def ablation(argv) -> int:
     p.add_argument("--har-error", default=",".join(f"{v:g}" for v in ABLATION_AXES["har_error"]))
     p.add_argument("--trust", default=",".join(f"{v:g}" for v in ABLATION_AXES["trust"]))
     p.add_argument("--t-max", default=",".join(f"{v:g}" for v in ABLATION_AXES["t_max_s"]))
+    p.add_argument("--despot-trials", default=",".join(f"{v:g}" for v in ABLATION_AXES["despot_trials"]),
+                   help="DESPOT trials per decision (the online planning budget), proactive robot only")
     args = p.parse_args(argv)
     for name in ("scenarios", "tasks", "jobs"):
         if getattr(args, name) < 1:
             raise UsageError(f"run_scenario.py ablation: argument --{name}: must be >= 1, got {getattr(args, name)}")
     axes = {"har_error": _floats(args.har_error, "har-error"), "trust": _floats(args.trust, "trust"),
-            "t_max_s": _floats(args.t_max, "t-max")}
+            "t_max_s": _floats(args.t_max, "t-max"), "despot_trials": _floats(args.despot_trials, "despot-trials")}
     for name, values in axes.items():
-        low, high = {"har_error": (0.0, 0.5), "trust": (0.0, 1.0), "t_max_s": (5.0, 120.0)}[name]
-        bad = [v for v in values if not low <= v <= high]
+        low, high = {"har_error": (0.0, 0.5), "trust": (0.0, 1.0), "t_max_s": (5.0, 120.0),
+                     "despot_trials": (1.0, 1000.0)}[name]
+        bad = [v for v in values if not low <= v <= high or (name == "despot_trials" and v != int(v))]
         if bad:
-            raise UsageError(f"run_scenario.py ablation: {name} values must lie in [{low:g}, {high:g}], got {bad}")
+            raise UsageError(f"run_scenario.py ablation: {name} values must lie in [{low:g}, {high:g}]"
+                             f"{' and be whole numbers' if name == 'despot_trials' else ''}, got {bad}")
     axes = {k: v for k, v in axes.items() if v}
     csv_path = run_ablation(StationConfig(tasks=args.tasks), axes, args.scenarios, args.out, args.jobs, print_progress)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")

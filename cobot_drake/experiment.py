@@ -358,7 +358,11 @@ def print_progress(done: int, total: int, elapsed: float) -> None:
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
-ABLATION_AXES = {"har_error": (0.0, 0.1, 0.2, 0.3), "trust": (0.0, 0.5, 1.0), "t_max_s": (20.0, 30.0, 40.0)}
+ABLATION_AXES = {"har_error": (0.0, 0.1, 0.2, 0.3), "trust": (0.0, 0.5, 1.0), "t_max_s": (20.0, 30.0, 40.0),
+                 "despot_trials": (5.0, 30.0, 100.0)}
+# who is run on each axis: HAR and trust do not touch the human alone, the planning budget only the proactive robot
+ABLATION_CONDITIONS = {"har_error": CONDITIONS[:2], "trust": CONDITIONS[:2], "t_max_s": CONDITIONS,
+                       "despot_trials": CONDITIONS[:1]}
 
 
 def _ablation_cfg(base_cfg, axis: str, value: float):
@@ -371,18 +375,19 @@ def _ablation_cfg(base_cfg, axis: str, value: float):
         return dataclasses.replace(base_cfg, trust_probability=value)
     if axis == "t_max_s":
         return dataclasses.replace(base_cfg, t_max_s=value)
+    if axis == "despot_trials":
+        return dataclasses.replace(base_cfg, despot_trials=int(value))
     raise ValueError(f"unknown ablation axis {axis!r}; known: {list(ABLATION_AXES)}")
 
 
 def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=None) -> Path:
-    """Vary one setting at a time (the others at their defaults) for both robots and the human
-    alone (who is unaffected by HAR and trust, so she is run on the t_max axis only). Writes one
-    tidy CSV, ``ablation.csv``, and a plot per axis."""
+    """Vary one setting at a time (the others at their defaults) for the conditions each axis
+    touches (:data:`ABLATION_CONDITIONS`). Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
     import csv
     rows = []
     points = [(axis, v) for axis, values in axes.items() for v in values]
     for i, (axis, value) in enumerate(points):
-        conditions = CONDITIONS if axis == "t_max_s" else CONDITIONS[:2]
+        conditions = ABLATION_CONDITIONS[axis]
         folder = out / f"{axis}={value:g}"
         cfg = _ablation_cfg(base_cfg, axis, value)
         if progress:

@@ -175,15 +175,14 @@ def load_proactive_model(path=None, rewards_path=None) -> POMDP:
 
 
 def load_proactive_clock(t_max_s: float, path=None) -> TaskClock:
-    """The task phases of the proactive model for a task limit of ``t_max_s`` seconds."""
+    """The task phases of the proactive model for a task limit of ``t_max_s`` seconds. The late
+    phase starts ``late_before_t_max_s`` before t_max; with a short limit it starts at once and
+    leaves no middle phase."""
     path, data = load_yaml(path or model_path("proactive_robot.yaml"))
     c = Fields(path, "", data).sub("clock", ["middle_after_s", "late_before_t_max_s", "advance"])
     middle = c.number("middle_after_s", low=0.0)
-    late = t_max_s - c.number("late_before_t_max_s", low=0.0)
-    if late < middle:
-        raise ConfigError(path, "clock.late_before_t_max_s", late, f"the late phase would start ({late:g} s) before "
-                          f"the middle one ({middle:g} s) for t_max = {t_max_s:g} s")
-    return TaskClock(middle, late)
+    late = max(0.0, t_max_s - c.number("late_before_t_max_s", low=0.0))
+    return TaskClock(min(middle, late), late)
 
 
 def load_reactive_model(path=None, rewards_path=None) -> POMDP:

@@ -85,18 +85,22 @@ def test_noise_calibration_hits_the_target_error():
 def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     import csv
     from cobot_drake.experiment import run_ablation
-    axes = {"har_error": (0.0, 0.2), "trust": (1.0,), "t_max_s": (20.0,)}
+    axes = {"har_error": (0.0, 0.2), "trust": (1.0,), "t_max_s": (20.0,), "despot_trials": (5.0,)}
     path = run_ablation(StationConfig(tasks=2), axes, 1, tmp_path, jobs=2)
     rows = list(csv.DictReader(path.open()))
     assert {r["axis"] for r in rows} == set(axes)
     assert {r["condition"] for r in rows if r["axis"] == "t_max_s"} == {"proactive", "reactive", "human_alone"}
     assert {r["condition"] for r in rows if r["axis"] == "trust"} == {"proactive", "reactive"}
-    assert len(rows) == 2 * 2 + 2 + 3
+    assert {r["condition"] for r in rows if r["axis"] == "despot_trials"} == {"proactive"}
+    assert len(rows) == 2 * 2 + 2 + 3 + 1
     for axis in axes:
         assert (tmp_path / f"ablation_{axis}.png").read_bytes()[:4] == b"\x89PNG"
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--trust", "2"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "trust values must lie in [0, 1]" in proc.stderr
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--despot-trials", "2.5"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "despot_trials values must lie in [1, 1000]" in proc.stderr
 
 
 def test_offline_robot_row(tmp_path):
