@@ -150,7 +150,7 @@ def aggregate(out: Path, scenarios: int, base_cfg, conditions=CONDITIONS) -> dic
     (out / "table1.md").write_text(table_markdown(table))
     claims = check_claims(runs, base_cfg.tasks)
     figures(runs, out, base_cfg.tasks)
-    (out / "report.md").write_text(report_markdown(table, claims))
+    (out / "report.md").write_text(report_markdown(table, claims, breakdown_markdown(runs)))
     return table
 
 
@@ -260,7 +260,33 @@ def check_claims(runs, n_tasks: int) -> list[dict]:
     return claims
 
 
-def report_markdown(table: dict, claims: list[dict]) -> str:
+def breakdown_markdown(runs) -> str:
+    """Where the conditions differ: success per human type, and what the proactive belief made of
+    each true situation (pooled over scenarios)."""
+    from collections import Counter
+    types = ("normal", "stubborn", "distracted", "tired")
+    lines = ["## Where the conditions differ", "", "Success rate per human type (pooled tasks; n in brackets).", "",
+             "| condition | " + " | ".join(types) + " |", "|---|" + "---|" * len(types)]
+    for cond, scenario_runs in runs.items():
+        tasks = [t for _, ts in scenario_runs for t in ts]
+        cells = []
+        for ty in types:
+            sel = [t["outcome"] == "success" for t in tasks if t["human_type"] == ty]
+            cells.append(f"{100 * np.mean(sel):.1f} % ({len(sel)})" if sel else "–")
+        lines.append(f"| {cond.replace('_', ' ')} | " + " | ".join(cells) + " |")
+    if "proactive" in runs:
+        decisions = [d for _, ts in runs["proactive"] for t in ts for d in t["decisions"]]
+        lines += ["", "What the proactive belief (argmax after each observation) made of each true situation.", "",
+                  "| true situation | decisions | estimated right | most common estimates |", "|---|---|---|---|"]
+        for truth in sorted({d["truth"] for d in decisions}):
+            est = Counter(d["estimate"] for d in decisions if d["truth"] == truth)
+            n = sum(est.values())
+            top = ", ".join(f"{e} {100 * c / n:.0f} %" for e, c in est.most_common(3))
+            lines.append(f"| {truth} | {n} | {100 * est[truth] / n:.1f} % | {top} |")
+    return "\n".join(lines) + "\n"
+
+
+def report_markdown(table: dict, claims: list[dict], breakdown: str = "") -> str:
     lines = ["# Reproducing Görür et al. (HRI 2018): Table 1 and Figures 6–7", "", table_markdown(table), "",
              "![Figure 6](fig6.png)", "", "![Figure 7](fig7.png)", "", "## The paper's claims, checked", "",
              "Paired sign-flip permutation tests on per-scenario means (common random numbers: scenario k has "
@@ -270,6 +296,8 @@ def report_markdown(table: dict, claims: list[dict]) -> str:
     for c in claims:
         lines.append(f"| {c['claim']} | {c['tasks']} | {c['mean_difference']:+.3f} | {c['p_value']:.3f} | "
                      f"{c['verdict']} |")
+    if breakdown:
+        lines += ["", breakdown.rstrip("\n")]
     return "\n".join(lines) + "\n"
 
 

@@ -25,6 +25,21 @@ def test_permutation_test_by_hand():
     assert many < 0.001
 
 
+def test_breakdown_by_human_type_and_true_situation():
+    from cobot_drake.experiment import breakdown_markdown
+
+    def task(ty, ok, decisions=()):
+        return {"human_type": ty, "outcome": "success" if ok else "fail",
+                "decisions": [{"truth": t, "estimate": e} for t, e in decisions]}
+    runs = {"proactive": [({}, [task("normal", True, [("TaskHuman", "TaskHuman"), ("NeedsHelp", "MayNotBeCapable")]),
+                                task("stubborn", False, [("NeedsHelp", "NeedsHelp"), ("NeedsHelp", "MayNotBeCapable")])])],
+            "reactive": [({}, [task("stubborn", True), task("stubborn", False)])]}
+    md = breakdown_markdown(runs)
+    assert "| proactive | 100.0 % (1) | 0.0 % (1) | – | – |" in md
+    assert "| reactive | – | 50.0 % (2) | – | – |" in md
+    assert "| NeedsHelp | 3 | 33.3 % | MayNotBeCapable 67 %, NeedsHelp 33 % |" in md
+
+
 @pytest.fixture(scope="module")
 def small_experiment(tmp_path_factory):
     out = tmp_path_factory.mktemp("exp")
@@ -46,7 +61,7 @@ def test_outputs_and_table(small_experiment):
     md = (out / "table1.md").read_text()
     assert "87.0 %" in md and "13.80" in md and "71.4 %" in md  # the paper's numbers beside ours
     report = (out / "report.md").read_text()
-    assert "fig7.png" in report and "permutation" in report
+    assert "fig7.png" in report and "permutation" in report and "## Where the conditions differ" in report
     assert (out / "fig7.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
