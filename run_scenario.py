@@ -232,7 +232,8 @@ def experiment(argv) -> int:
     start = time.perf_counter()
     run_experiment(base, args.scenarios, args.out, args.jobs, print_progress, offline_robot=args.offline_robot)
     print((args.out / "table1.md").read_text())
-    print(f"{args.scenarios} scenarios x 3 conditions in {time.perf_counter() - start:.0f} s; "
+    conditions = 4 if args.offline_robot else 3
+    print(f"{args.scenarios} scenarios x {conditions} conditions in {time.perf_counter() - start:.0f} s; "
           f"report, figures and tables in {args.out}/")
     return 0
 
