@@ -70,3 +70,12 @@ def test_unreadable_and_invalid_yaml(tmp_path):
     bad.write_text("type: [normal\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_human_type(bad)
+
+
+def test_phase_row_typo_and_bad_advance(tmp_path):
+    path = _copy(tmp_path, "proactive_robot.yaml", '"*@early": {TaskHuman: [0.6,', '"*@erly": {TaskHuman: [0.6,')
+    with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.\*@erly': unknown key; allowed: idle, idle@early"):
+        load_proactive_model(path)
+    path = _copy(tmp_path, "proactive_robot.yaml", '    early: [0.5, "her steps', '    early: [1.5, "her steps')
+    with pytest.raises(ConfigError, match=r"field 'clock.advance.early': must be <= 1.0 \(value: 1.5\)"):
+        load_proactive_model(path)
