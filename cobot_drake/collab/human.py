@@ -148,9 +148,7 @@ class Reactions:
     def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool) -> float:
         if action == "graspAttempt":  # still trying: never wants the robot in the way
             p = 0.0
-        elif action == "walkAway":  # leaving the product to the robot: as when tired (paper §4.1)
-            p = self.approve_when_tired
-        elif state in ("Tired", "Recovery"):
+        elif state in ("Tired", "Recovery") or action == "walkAway":  # tired, or leaving it to the robot
             p = self.approve_when_tired
         elif state == "NoAttention":
             p = min(1.0, counters.no_attention / self.distraction_steps_for_full_approval)

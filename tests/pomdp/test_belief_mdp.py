@@ -19,6 +19,9 @@ def test_tiger_belief_by_hand():
     assert observation_probabilities(t, b1, listen) == pytest.approx([0.85 * 0.85 + 0.15 * 0.15, 0.255])
     opened = update(t, b2, t.action_index("open-left"), left)  # opening resets the tiger
     assert opened == pytest.approx([0.5, 0.5])
+    # without the transition the reset does not happen: only the observation weighs the belief
+    assert update(t, b2, t.action_index("open-left"), left, transition=False) == pytest.approx(b2)
+    assert update(t, b1, listen, left, transition=False) == pytest.approx(b2)
 
 
 def _two_state():
