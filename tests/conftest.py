@@ -10,6 +10,16 @@ REFERENCE_DIR = REPO.parent / "shared" / "reference"
 HRI2018 = REFERENCE_DIR / "hri2018"
 
 
+def edited_model(tmp_path: Path, name: str, old: str, new: str) -> Path:
+    """A copy of the shipped model file ``name`` in ``tmp_path`` with ``old`` replaced by ``new`` once."""
+    from cobot_drake.collab.config import model_path
+    text = model_path(name).read_text()
+    assert old in text, old
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
 def reference_file(name: str) -> Path:
     path = HRI2018 / name
     if not path.is_file():

@@ -2,28 +2,22 @@
 
 import pytest
 
-from cobot_drake.collab.config import ConfigError, model_path
+from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.human import load_human_type, load_schedule
 from cobot_drake.collab.robot_models import load_proactive_model
 
-
-def _copy(tmp_path, name, old, new):
-    text = model_path(name).read_text()
-    assert old in text, old
-    path = tmp_path / name
-    path.write_text(text.replace(old, new, 1))
-    return path
+from ..conftest import edited_model
 
 
 def test_missing_field(tmp_path):
-    path = _copy(tmp_path, "human_normal.yaml", 'discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]\n', "")
+    path = edited_model(tmp_path, "human_normal.yaml", 'discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]\n', "")
     with pytest.raises(ConfigError) as info:
         load_human_type(path)
     assert str(path) in str(info.value) and "field 'discount'" in str(info.value) and "missing" in str(info.value)
 
 
 def test_row_not_summing_to_one(tmp_path):
-    path = _copy(tmp_path, "human_normal.yaml", 'GlobalSuccess: [0.85, "she expects to lift it"]',
+    path = edited_model(tmp_path, "human_normal.yaml", 'GlobalSuccess: [0.85, "she expects to lift it"]',
                  'GlobalSuccess: [0.75, "she expects to lift it"]')
     with pytest.raises(ConfigError, match=r"field 'transitions.Evaluating.graspAttempt': probabilities sum to 0.9") as info:
         load_human_type(path)
@@ -31,33 +25,33 @@ def test_row_not_summing_to_one(tmp_path):
 
 
 def test_unknown_state_name(tmp_path):
-    path = _copy(tmp_path, "proactive_robot.yaml", 'WarningReceived: [0.2, "annoys a busy human"]',
+    path = edited_model(tmp_path, "proactive_robot.yaml", 'WarningReceived: [0.2, "annoys a busy human"]',
                  'WarningRecieved: [0.2, "annoys a busy human"]')
     with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.point.WarningRecieved': unknown name 'WarningRecieved'"):
         load_proactive_model(path)
 
 
 def test_number_without_reason_and_unknown_key(tmp_path):
-    path = _copy(tmp_path, "human_normal.yaml", 'temperature: [0.4, "mostly the best action, sometimes another: people are not optimal"]',
+    path = edited_model(tmp_path, "human_normal.yaml", 'temperature: [0.4, "mostly the best action, sometimes another: people are not optimal"]',
                  "temperature: 0.4")
     with pytest.raises(ConfigError, match=r"field 'policy.temperature': expected \[number, \"reason\"\] \(value: 0.4\)"):
         load_human_type(path)
-    path = _copy(tmp_path, "human_normal.yaml", "type: normal", "type: normal\nmood: grumpy")
+    path = edited_model(tmp_path, "human_normal.yaml", "type: normal", "type: normal\nmood: grumpy")
     with pytest.raises(ConfigError, match=r"field 'mood': unknown key"):
         load_human_type(path)
 
 
 def test_schedule_band_errors(tmp_path):
-    path = _copy(tmp_path, "schedule.yaml", "{tasks: [12, 16], values: [0.04, 0.12]", "{tasks: [16, 12], values: [0.04, 0.12]")
+    path = edited_model(tmp_path, "schedule.yaml", "{tasks: [12, 16], values: [0.04, 0.12]", "{tasks: [16, 12], values: [0.04, 0.12]")
     with pytest.raises(ConfigError, match=r"field 'types.tired\[0\].tasks'.*\[16, 12\]"):
         load_schedule(path)
-    path = _copy(tmp_path, "schedule.yaml", "{tasks: [32, 200], values: [0.50, 0.50]", "{tasks: [32, 200], values: [0.90, 0.90]")
+    path = edited_model(tmp_path, "schedule.yaml", "{tasks: [32, 200], values: [0.50, 0.50]", "{tasks: [32, 200], values: [0.90, 0.90]")
     with pytest.raises(ConfigError, match="exceed 1"):
         load_schedule(path)
 
 
 def test_graspless_success_is_rejected(tmp_path):
-    path = _copy(tmp_path, "human_normal.yaml", 'walkAway: {Recovery: [1.0, "leaving means a break"]}',
+    path = edited_model(tmp_path, "human_normal.yaml", 'walkAway: {Recovery: [1.0, "leaving means a break"]}',
                  'walkAway: {GlobalSuccess: [1.0, "leaving means a break"]}')
     with pytest.raises(ConfigError, match="only graspAttempt can lead to GlobalSuccess"):
         load_human_type(path)
@@ -73,9 +67,9 @@ def test_unreadable_and_invalid_yaml(tmp_path):
 
 
 def test_phase_row_typo_and_bad_advance(tmp_path):
-    path = _copy(tmp_path, "proactive_robot.yaml", '"*@early": {TaskHuman: [0.6,', '"*@erly": {TaskHuman: [0.6,')
+    path = edited_model(tmp_path, "proactive_robot.yaml", '"*@early": {TaskHuman: [0.6,', '"*@erly": {TaskHuman: [0.6,')
     with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.\*@erly': unknown key; allowed: idle, idle@early"):
         load_proactive_model(path)
-    path = _copy(tmp_path, "proactive_robot.yaml", '    early: [0.5, "her steps', '    early: [1.5, "her steps')
+    path = edited_model(tmp_path, "proactive_robot.yaml", '    early: [0.5, "her steps', '    early: [1.5, "her steps')
     with pytest.raises(ConfigError, match=r"field 'clock.advance.early': must be <= 1.0 \(value: 1.5\)"):
         load_proactive_model(path)

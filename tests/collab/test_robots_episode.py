@@ -14,7 +14,7 @@ from cobot_drake.collab.robots import ArmSchedule, ProactiveRobot, ReactiveRobot
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, read_pomdpx, solve, value_iteration
 from cobot_drake.pomdp.problems import tiger
 
-from ..conftest import reference_file
+from ..conftest import edited_model, reference_file
 
 # the fully observed design, per phase: the deadline turns waiting into a take-over
 DESIGN = {"TaskHuman": "idle", "NoFocus": "point", "NeedsToBeReminded": "point", "NeedsHelp": "grasp",
@@ -63,21 +63,12 @@ def test_the_product_falls_only_in_the_late_phase_and_the_phase_is_observed():
     assert [situation(s) for s in ("NeedsHelp@late", "GlobalFail")] == ["NeedsHelp", "GlobalFail"]
 
 
-def _with(tmp_path, old, new):
-    from cobot_drake.collab.config import model_path
-    text = model_path("proactive_robot.yaml").read_text()
-    assert old in text
-    path = tmp_path / "proactive_robot.yaml"
-    path.write_text(text.replace(old, new, 1))
-    return path
-
-
 def test_proactive_clock_follows_t_max(tmp_path):
     assert load_proactive_clock(30.0) == TaskClock(8.0, 18.0)
     assert load_proactive_clock(45.0).phase(20.0) == "middle" and TaskClock().phase(7.9) == "early"
     assert load_proactive_clock(15.0) == TaskClock(3.0, 3.0) and load_proactive_clock(10.0).phase(0.0) == "late"
     with pytest.raises(ConfigError, match=r"'clock.late_before_t_max_s': expected \[number, \"reason\"\] \(value: 12.0\)"):
-        load_proactive_clock(30.0, _with(tmp_path, "late_before_t_max_s: [12.0, ", "late_before_t_max_s: 12.0 #"))
+        load_proactive_clock(30.0, edited_model(tmp_path, "proactive_robot.yaml", "late_before_t_max_s: [12.0, ", "late_before_t_max_s: 12.0 #"))
 
 
 def test_proactive_robot_codes_its_context_and_reports_situations():
