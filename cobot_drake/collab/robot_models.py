@@ -30,6 +30,7 @@ PROACTIVE_ACTIONS = ("idle", "graspPlanning", "point", "grasp", "cancel")
 REACTIVE_STATES = ("TaskHuman", "HumanNeedsHelp", "WarningReceived", "GlobalSuccess", "GlobalFail", "TaskRobot")
 REACTIVE_ACTIONS = ("idle", "grasp", "cancel")
 SITUATION_SEPARATOR = "@"
+CLOCK_FIELDS = ("middle_after_s", "late_before_t_max_s", "advance")  # the 'clock' section of the proactive YAML
 STAGE1 = ("MayNotBeCapable", "MayBeTired", "NoFocus")
 STAGE2 = ("NeedsToBeReminded", "NeedsHelp", "NoNeedHelp")
 TERMINAL = ("GlobalSuccess", "GlobalFail")
@@ -121,7 +122,8 @@ def _phased_transitions(path, f: Fields, advance: dict[str, float]) -> np.ndarra
         for p in PHASES:
             i = index[f"{s}{SITUATION_SEPARATOR}{p}"]
             for k, a in enumerate(actions):
-                key = next((c for c in (f"{a}@{p}", a, f"*@{p}", "*") if rows.has(c)), None)
+                key = next((c for c in (f"{a}{SITUATION_SEPARATOR}{p}", a, f"*{SITUATION_SEPARATOR}{p}", "*")
+                            if rows.has(c)), None)
                 if key is None:
                     raise ConfigError(path, f"transitions.{s}.{a}", None, "missing (and no '*' default row)")
                 where = f"transitions.{s}.{key}"
@@ -145,7 +147,7 @@ def _phased_transitions(path, f: Fields, advance: dict[str, float]) -> np.ndarra
 def load_proactive_model(path=None, rewards_path=None) -> POMDP:
     path, data = load_yaml(path or model_path("proactive_robot.yaml"))
     f = Fields(path, "", data, ["name", "description", "discount", "clock", "transitions", "observation"])
-    clock = f.sub("clock", ["middle_after_s", "late_before_t_max_s", "advance"])
+    clock = f.sub("clock", CLOCK_FIELDS)
     adv = clock.sub("advance", ["early", "middle"])
     advance = {p: adv.number(p, low=0.0, high=1.0) for p in ("early", "middle")}
     S, A = phased_states(), PROACTIVE_ACTIONS
@@ -179,7 +181,7 @@ def load_proactive_clock(t_max_s: float, path=None) -> TaskClock:
     phase starts ``late_before_t_max_s`` before t_max; with a short limit it starts at once and
     leaves no middle phase."""
     path, data = load_yaml(path or model_path("proactive_robot.yaml"))
-    c = Fields(path, "", data).sub("clock", ["middle_after_s", "late_before_t_max_s", "advance"])
+    c = Fields(path, "", data).sub("clock", CLOCK_FIELDS)
     middle = c.number("middle_after_s", low=0.0)
     late = max(0.0, t_max_s - c.number("late_before_t_max_s", low=0.0))
     return TaskClock(min(middle, late), late)
