@@ -1,8 +1,14 @@
 """The paper's evaluation: proactive, reactive and human alone on common random numbers.
 
+    table = run_experiment(ScenarioConfig(tasks=40), scenarios=5, out=Path("out/exp"), jobs=2)
+
 Scenario k uses seed k in every condition. Each (condition, scenario) run is a full Drake diagram
 run in a worker process. Its folder is written to a temporary name and renamed when complete, so
 a rerun with the same output folder resumes, and Ctrl-C loses only the runs in flight.
+
+The conditions are a registry (:data:`CONDITIONS`), and every number reported comes from the
+metric registry (:data:`cobot_drake.collab.metrics.METRICS`), recomputed from each run's task
+logs (``tasks.json``): Table 1, the figures, the claims and the ablation CSV read it.
 
 Statistics: each metric's mean over scenarios with a 95 % Student-t interval over scenarios
 (``ci95`` holds the half-width). The paper's claims are checked with paired sign-flip
@@ -21,77 +27,100 @@ import shutil
 import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
 from itertools import product
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
+from .collab.metrics import METRICS, TaskLog, scenario_metrics, write_summary
 from .pomdp.evaluate import mean_ci95
+from .scenario import FIELDS, ScenarioConfig
 
-CONDITIONS = (("proactive", "proactive"), ("reactive", "reactive"), ("human_alone", "none"))
-OFFLINE = ("proactive_offline", "proactive")  # the proactive POMDP acting on its offline alpha-vector policy
-METRICS = ("success_rate", "warnings_per_scenario", "mean_reward", "mean_task_duration_s", "stage1_accuracy",
-           "stage2_accuracy")
-PAPER = {  # Görür et al. 2018, Table 1 (5 scenarios x 40 tasks)
-    "proactive": {"success_rate": 0.87, "warnings_per_scenario": 1.6, "mean_reward": 4.37,
-                  "mean_task_duration_s": 21.40, "stage1_accuracy": 0.7926, "stage2_accuracy": 0.7137},
-    "reactive": {"success_rate": 0.73, "warnings_per_scenario": 13.8, "mean_reward": 2.10,
-                 "mean_task_duration_s": 24.77, "stage1_accuracy": None, "stage2_accuracy": 0.4469},
-}
-LABELS = {"success_rate": "Success rate", "warnings_per_scenario": "Warnings per scenario",
-          "mean_reward": "Reward per task", "mean_task_duration_s": "Task duration (s)",
-          "stage1_accuracy": "Stage-1 accuracy", "stage2_accuracy": "Stage-2 accuracy"}
+
+@dataclass(frozen=True)
+class Condition:
+    """One column of Table 1: a name, a label, and how it changes the shared scenario config."""
+
+    name: str
+    label: str
+    configure: Callable[[ScenarioConfig], ScenarioConfig]
+
+    def config(self, base: ScenarioConfig, seed: int) -> ScenarioConfig:
+        return dataclasses.replace(self.configure(base), seed=seed)
+
+    def robot(self, base: ScenarioConfig) -> str:
+        return self.configure(base).robot
+
+
+def _robot(kind):
+    return lambda cfg: dataclasses.replace(cfg, robot=kind)
+
+
+CONDITIONS: dict[str, Condition] = {c.name: c for c in (
+    Condition("proactive", "proactive", _robot("proactive")),
+    Condition("reactive", "reactive", _robot("reactive")),
+    Condition("human_alone", "human alone", _robot("none")),
+    # the proactive POMDP acting on its offline alpha-vector policy
+    Condition("proactive_offline", "proactive, offline policy",
+              lambda cfg: dataclasses.replace(cfg, robot="proactive", planner=dataclasses.replace(
+                  cfg.planner, kind="offline", settings=()))),
+)}
+DEFAULT_CONDITIONS = ("proactive", "reactive", "human_alone")
+PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its order
+COLOURS = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray",
+           "proactive_offline": "tab:green"}
+
+
+def conditions_from(names) -> tuple[str, ...]:
+    """Condition names checked against :data:`CONDITIONS` (ValueError names the unknown one)."""
+    for n in names:
+        if n not in CONDITIONS:
+            raise ValueError(f"unknown condition {n!r}; known: {', '.join(CONDITIONS)}")
+    return tuple(names)
 
 
 # --- one run (in a worker) ----------------------------------------------------------------
-def run_one(condition: str, robot: str, k: int, base_cfg, out: Path) -> str:
+def run_dir(out: Path, condition: str, k: int) -> Path:
+    return out / "runs" / condition / f"scenario_{k:03d}"
+
+
+def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path) -> str:
     """Run condition ``condition`` on scenario ``k``; write its folder atomically."""
     os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
     from .station import build_station
-    final = out / "runs" / condition / f"scenario_{k:03d}"
+    final = run_dir(out, condition, k)
     if (final / "summary.json").is_file():
         return str(final)
     tmp = final.with_name(final.name + ".partial")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
-    cfg = dataclasses.replace(base_cfg, robot=robot, seed=k)
-    if condition == OFFLINE[0]:
-        cfg = dataclasses.replace(cfg, planner="offline")
+    cfg = CONDITIONS[condition].config(base_cfg, k)
     station = build_station(cfg)
     logs = station.run()
-    (tmp / "tasks.json").write_text(json.dumps([_task_dict(t) for t in logs]))
-    from .collab.metrics import summarize
-    s = summarize(logs, robot != "none")
-    summary = {"condition": condition, "robot": robot, "scenario": k, "tasks": len(logs), "success_rate": s.success_rate,
-               "warnings_per_scenario": s.warnings,
-               "mean_reward": s.mean_reward, "mean_task_duration_s": s.mean_task_duration_s,
-               "stage1_accuracy": s.stage1_accuracy, "stage2_accuracy": s.stage2_accuracy,
-               "simulated_s": station.simulated_s}
-    (tmp / "summary.json").write_text(json.dumps(summary, indent=2))
+    (tmp / "tasks.json").write_text(json.dumps([t.to_dict() for t in logs]))
+    write_summary(tmp / "summary.json", {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
+                                         "simulated_s": station.simulated_s}, logs, cfg.robot != "none")
     shutil.rmtree(final, ignore_errors=True)
     tmp.rename(final)
     return str(final)
 
 
-def _task_dict(t) -> dict:
-    return {"index": t.index, "human_type": t.human_type, "outcome": t.outcome, "who": t.who,
-            "duration_s": t.duration_s, "reward": t.reward, "warnings": t.warnings,
-            "state_time_s": t.state_time_s,
-            "decisions": [{"truth": d.truth, "estimate": d.estimate, "stage1": d.stage1_correct,
-                           "stage2": d.stage2_correct, "correct": d.estimate == d.truth} for d in t.decisions]}
-
-
 # --- the experiment ---------------------------------------------------------------------------
-def run_experiment(base_cfg, scenarios: int, out: Path, jobs: int, progress=None, offline_robot: bool = False) -> dict:
-    conditions = CONDITIONS + ((OFFLINE,) if offline_robot else ())
+def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: int, progress=None,
+                   offline_robot: bool = False, conditions=DEFAULT_CONDITIONS) -> dict:
+    """Run every condition on scenarios 0..n-1 (resuming what ``out`` holds) and write Table 1,
+    the figures and the report; returns Table 1 as a dict."""
+    conditions = conditions_from(tuple(conditions) + (("proactive_offline",) if offline_robot else ()))
     _run_all(conditions, base_cfg, scenarios, out, jobs, progress)
     return aggregate(out, scenarios, base_cfg, conditions)
 
 
 def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progress=None) -> None:
     out.mkdir(parents=True, exist_ok=True)
-    todo = [(c, r, k) for (c, r), k in product(conditions, range(scenarios))
-            if not (out / "runs" / c / f"scenario_{k:03d}" / "summary.json").is_file()]
+    todo = [(c, k) for c, k in product(conditions, range(scenarios))
+            if not (run_dir(out, c, k) / "summary.json").is_file()]
     total, done = scenarios * len(conditions), scenarios * len(conditions) - len(todo)
     start = time.perf_counter()
     if progress:
@@ -100,7 +129,7 @@ def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progres
         # spawn, not fork: the parent may already run pydrake's threads, and forking them can deadlock
         pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=multiprocessing.get_context("spawn"))
         try:
-            pending = {pool.submit(run_one, c, r, k, base_cfg, out) for c, r, k in todo}
+            pending = {pool.submit(run_one, c, k, base_cfg, out) for c, k in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in finished:
@@ -114,19 +143,23 @@ def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progres
         pool.shutdown()
 
 
-def load_runs(out: Path, condition: str, scenarios: int):
+def load_runs(out: Path, condition: str, scenarios: int) -> list[tuple[dict, list[TaskLog]]]:
+    """(summary, task logs) of each scenario of ``condition``."""
     runs = []
     for k in range(scenarios):
-        folder = out / "runs" / condition / f"scenario_{k:03d}"
-        runs.append((json.loads((folder / "summary.json").read_text()), json.loads((folder / "tasks.json").read_text())))
+        folder = run_dir(out, condition, k)
+        tasks = [TaskLog.from_dict(t) for t in json.loads((folder / "tasks.json").read_text())]
+        runs.append((json.loads((folder / "summary.json").read_text()), tasks))
     return runs
 
 
-def summarize_runs(runs) -> dict:
-    """Mean and 95 % t half-width over scenarios for each metric (None where it never applies)."""
+def summarize_runs(runs, with_robot: bool) -> dict:
+    """Mean and 95 % t half-width over scenarios for each metric (None where it never applies),
+    each recomputed from the runs' task logs."""
+    per_scenario = [scenario_metrics(tasks, with_robot) for _, tasks in runs]
     row, ci = {}, {}
     for m in METRICS:
-        values = [s[m] for s, _ in runs if s[m] is not None]
+        values = [v[m] for v in per_scenario if v[m] is not None]
         if not values:
             row[m] = ci[m] = None
             continue
@@ -136,11 +169,12 @@ def summarize_runs(runs) -> dict:
     return row
 
 
-def aggregate(out: Path, scenarios: int, base_cfg, conditions=CONDITIONS) -> dict:
+def aggregate(out: Path, scenarios: int, base_cfg: ScenarioConfig, conditions=DEFAULT_CONDITIONS) -> dict:
+    """Table 1 (json, md), the figures and the report from the runs in ``out``."""
     table = {}
-    runs = {c: load_runs(out, c, scenarios) for c, _ in conditions}
-    for c, _ in conditions:
-        row = summarize_runs(runs[c])
+    runs = {c: load_runs(out, c, scenarios) for c in conditions}
+    for c in conditions:
+        row = summarize_runs(runs[c], CONDITIONS[c].robot(base_cfg) != "none")
         row["scenarios"] = scenarios
         table[c] = row
     table["_meta"] = {"scenarios": scenarios, "tasks": base_cfg.tasks, "har": base_cfg.har,
@@ -150,8 +184,13 @@ def aggregate(out: Path, scenarios: int, base_cfg, conditions=CONDITIONS) -> dic
     (out / "table1.md").write_text(table_markdown(table))
     claims = check_claims(runs, base_cfg.tasks)
     figures(runs, out, base_cfg.tasks)
-    (out / "report.md").write_text(report_markdown(table, claims, breakdown_markdown(runs)))
+    (out / "report.md").write_text(report_markdown(table, claims, breakdown_markdown(runs, _type_order(base_cfg))))
     return table
+
+
+def _type_order(cfg: ScenarioConfig) -> tuple[str, ...]:
+    from .collab.human import load_schedule, model_file
+    return load_schedule(model_file("schedule.yaml", cfg.models_dir)).type_names
 
 
 # --- presentation -----------------------------------------------------------------------------
@@ -164,20 +203,23 @@ def _cell(v, ci=None, pct=False):
 
 
 def table_markdown(table: dict) -> str:
+    """Table 1: a row per metric of the registry; a column per condition, the paper's value beside ours."""
     meta = table["_meta"]
+    conds = [c for c in PAPER_COLUMNS if c in table] + [c for c in table if c not in PAPER_COLUMNS and c != "_meta"]
+    header, cols = ["metric"], []
+    for c in conds:
+        if any(m.paper.get(c) is not None for m in METRICS.values()):
+            header.append(f"{CONDITIONS[c].label} (paper)")
+            cols.append((c, True))
+        header.append(f"{CONDITIONS[c].label} (ours)")
+        cols.append((c, False))
     lines = [f"Table 1, the paper's numbers beside ours ({meta['scenarios']} scenarios × {meta['tasks']} tasks, "
              f"HAR {meta['har']}; ours: mean ± 95 % t-interval over scenarios).", "",
-             "| metric | reactive (paper) | reactive (ours) | proactive (paper) | proactive (ours) | human alone (ours) |"
-             + (" proactive, offline policy (ours) |" if OFFLINE[0] in table else ""),
-             "|---|---|---|---|---|---|" + ("---|" if OFFLINE[0] in table else "")]
-    for m in METRICS:
-        pct = m in ("success_rate", "stage1_accuracy", "stage2_accuracy")
-        cells = [_cell(PAPER["reactive"][m], pct=pct), _cell(table["reactive"][m], table["reactive"]["ci95"][m], pct),
-                 _cell(PAPER["proactive"][m], pct=pct), _cell(table["proactive"][m], table["proactive"]["ci95"][m], pct),
-                 _cell(table["human_alone"][m], table["human_alone"]["ci95"][m], pct)]
-        if OFFLINE[0] in table:
-            cells.append(_cell(table[OFFLINE[0]][m], table[OFFLINE[0]]["ci95"][m], pct))
-        lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
+             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for key, m in METRICS.items():
+        cells = [_cell(m.paper.get(c), pct=m.percent) if paper else _cell(table[c][key], table[c]["ci95"][key], m.percent)
+                 for c, paper in cols]
+        lines.append(f"| {m.label} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -220,26 +262,56 @@ def _per_scenario(runs, key, first, last):
     return out
 
 
-def check_claims(runs, n_tasks: int) -> list[dict]:
-    success = lambda t: t["outcome"] == "success"  # noqa: E731
-    late = (n_tasks // 2 + 1, n_tasks)
-    claims = []
+@dataclass(frozen=True)
+class Claim:
+    """A claim of the paper about one metric: ``a`` against ``b`` over the late tasks (the second
+    half) or all of them, expected larger (+1) or smaller (-1)."""
 
-    def compare(name, a, b, key, first, last, expect):
-        xa, xb = _per_scenario(runs[a], key, first, last), _per_scenario(runs[b], key, first, last)
+    text: str
+    metric: str
+    a: str
+    b: str
+    expect: int
+    tasks: str = "all"  # all | late
+
+
+CLAIMS = (
+    Claim("proactive succeeds more than reactive (long run)", "success_rate", "proactive", "reactive", +1, "late"),
+    Claim("reactive succeeds more than human alone (long run)", "success_rate", "reactive", "human_alone", +1, "late"),
+    Claim("proactive succeeds more than human alone (long run)", "success_rate", "proactive", "human_alone", +1,
+          "late"),
+    Claim("proactive draws fewer warnings than reactive", "warnings_per_scenario", "proactive", "reactive", -1),
+    Claim("proactive tasks are shorter than reactive ones", "mean_task_duration_s", "proactive", "reactive", -1),
+)
+
+
+def _per_scenario(runs, key, first, last):
+    """Per scenario, a per-task quantity averaged over tasks first..last."""
+    out = []
+    for _, tasks in runs:
+        sel = [t for t in tasks if first <= t.index <= last]
+        out.append(float(np.mean([key(t) for t in sel])) if sel else None)
+    return out
+
+
+def check_claims(runs, n_tasks: int) -> list[dict]:
+    """Each claim of :data:`CLAIMS` whose conditions were run, then parity in the first 10 tasks
+    and a growing proactive advantage, as paired permutation tests over scenarios."""
+    claims = []
+    for c in CLAIMS:
+        if c.a not in runs or c.b not in runs:
+            continue
+        first, last = (n_tasks // 2 + 1, n_tasks) if c.tasks == "late" else (1, n_tasks)
+        key = METRICS[c.metric].per_task
+        xa, xb = _per_scenario(runs[c.a], key, first, last), _per_scenario(runs[c.b], key, first, last)
         diff = [x - y for x, y in zip(xa, xb)]
         p = permutation_test(diff)
         mean = float(np.mean(diff))
-        claims.append({"claim": name, "tasks": f"{first}–{last}", "mean_difference": mean, "p_value": p,
-                       "scenarios": len(diff), "verdict": _verdict(mean, expect, p, len(diff))})
-
-    compare("proactive succeeds more than reactive (long run)", "proactive", "reactive", success, *late, +1)
-    compare("reactive succeeds more than human alone (long run)", "reactive", "human_alone", success, *late, +1)
-    compare("proactive succeeds more than human alone (long run)", "proactive", "human_alone", success, *late, +1)
-    compare("proactive draws fewer warnings than reactive", "proactive", "reactive", lambda t: t["warnings"],
-            1, n_tasks, -1)
-    compare("proactive tasks are shorter than reactive ones", "proactive", "reactive", lambda t: t["duration_s"],
-            1, n_tasks, -1)
+        claims.append({"claim": c.text, "tasks": f"{first}–{last}", "mean_difference": mean, "p_value": p,
+                       "scenarios": len(diff), "verdict": _verdict(mean, c.expect, p, len(diff))})
+    if "proactive" not in runs or "reactive" not in runs:
+        return claims
+    success = METRICS["success_rate"].per_task
     first = min(10, n_tasks)
     xa = _per_scenario(runs["proactive"], success, 1, first)
     xb = _per_scenario(runs["reactive"], success, 1, first)
@@ -260,26 +332,28 @@ def check_claims(runs, n_tasks: int) -> list[dict]:
     return claims
 
 
-def breakdown_markdown(runs) -> str:
-    """Where the conditions differ: success per human type, and what the proactive belief made of
-    each true situation (pooled over scenarios)."""
+def breakdown_markdown(runs, types=()) -> str:
+    """Where the conditions differ: success per human type (``types`` first, in their order, then
+    any other type the runs met), and what the proactive belief made of each true situation
+    (pooled over scenarios)."""
     from collections import Counter
-    types = ("normal", "stubborn", "distracted", "tired")
+    seen = [t.human_type for r in runs.values() for _, ts in r for t in ts]
+    types = tuple(types) + tuple(dict.fromkeys(t for t in seen if t not in types))
     lines = ["## Where the conditions differ", "", "Success rate per human type (pooled tasks; n in brackets).", "",
              "| condition | " + " | ".join(types) + " |", "|---|" + "---|" * len(types)]
     for cond, scenario_runs in runs.items():
         tasks = [t for _, ts in scenario_runs for t in ts]
         cells = []
         for ty in types:
-            sel = [t["outcome"] == "success" for t in tasks if t["human_type"] == ty]
+            sel = [t.outcome == "success" for t in tasks if t.human_type == ty]
             cells.append(f"{100 * np.mean(sel):.1f} % ({len(sel)})" if sel else "–")
-        lines.append(f"| {cond.replace('_', ' ')} | " + " | ".join(cells) + " |")
+        lines.append(f"| {CONDITIONS[cond].label} | " + " | ".join(cells) + " |")
     if "proactive" in runs:
-        decisions = [d for _, ts in runs["proactive"] for t in ts for d in t["decisions"]]
+        decisions = [d for _, ts in runs["proactive"] for t in ts for d in t.decisions]
         lines += ["", "What the proactive belief (argmax after each observation) made of each true situation.", "",
                   "| true situation | decisions | estimated right | most common estimates |", "|---|---|---|---|"]
-        for truth in sorted({d["truth"] for d in decisions}):
-            est = Counter(d["estimate"] for d in decisions if d["truth"] == truth)
+        for truth in sorted({d.truth for d in decisions}):
+            est = Counter(d.estimate for d in decisions if d.truth == truth)
             n = sum(est.values())
             top = ", ".join(f"{e} {100 * c / n:.0f} %" for e, c in est.most_common(3))
             lines.append(f"| {truth} | {n} | {100 * est[truth] / n:.1f} % | {top} |")
@@ -306,31 +380,41 @@ def _moving(x, w=5):
     return np.array([np.nanmean(x[max(0, i - w + 1):i + 1]) for i in range(len(x))])
 
 
+# Figure 7's first four panels: (metric, how it is drawn over the task index, title, robots only)
+FIG7_PANELS = (("mean_reward", "cumulative", "(a) cumulative reward", True),
+               ("success_rate", "moving", "(b) success rate (moving avg, 5)", False),
+               ("warnings_per_scenario", "cumulative", "(c) cumulative warnings", True),
+               ("mean_task_duration_s", "moving", "(d) task duration, s (moving avg, 5)", False))
+
+
 def figures(runs, out: Path, n_tasks: int) -> None:
+    """Figure 6 (time per human state over the task index) and Figure 7 (its panels from the
+    metric registry, :data:`FIG7_PANELS`, plus the proactive belief's accuracy)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     idx = np.arange(1, n_tasks + 1)
-    colours = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray"}
+    shown = [c for c in DEFAULT_CONDITIONS if c in runs]
 
     def per_task(cond, fn):
         m = np.full((len(runs[cond]), n_tasks), np.nan)
         for i, (_, tasks) in enumerate(runs[cond]):
             for t in tasks:
-                m[i, t["index"] - 1] = fn(t)
+                v = fn(t)
+                m[i, t.index - 1] = np.nan if v is None else v
         return m
 
     # Figure 6: average time in each human state per task index, with quadratic trend fits
     states = ["Evaluating", "NoAttention", "FailedToGrasp", "Tired", "Recovery", "WarningTheRobot"]
     unexpected = ["NoAttention", "FailedToGrasp", "Tired", "Recovery"]
     fig, ax = plt.subplots(figsize=(9, 5))
-    all_runs = [r for c, _ in CONDITIONS for r in runs[c]]
+    all_runs = [r for c in shown for r in runs[c]]
     for s in states + ["sum of unexpected behaviours"]:
         m = np.full((len(all_runs), n_tasks), np.nan)
         for i, (_, tasks) in enumerate(all_runs):
             for t in tasks:
-                st = t["state_time_s"]
-                m[i, t["index"] - 1] = sum(st.get(u, 0.0) for u in unexpected) if s.startswith("sum") else st.get(s, 0.0)
+                st = t.state_time_s
+                m[i, t.index - 1] = sum(st.get(u, 0.0) for u in unexpected) if s.startswith("sum") else st.get(s, 0.0)
         y = np.nanmean(m, axis=0)
         line = ax.plot(idx, y, "o", ms=3, alpha=0.6, label=None if n_tasks >= 3 else s)[0]
         if n_tasks >= 3:
@@ -346,27 +430,26 @@ def figures(runs, out: Path, n_tasks: int) -> None:
     plt.close(fig)
 
     # Figure 7
-    fig, axes = plt.subplots(1, 5, figsize=(20, 4))
-    for cond in ("proactive", "reactive"):
-        r = np.nanmean(np.nancumsum(per_task(cond, lambda t: t["reward"]), axis=1), axis=0)
-        axes[0].plot(idx, r, color=colours[cond], label=cond)
-        w = np.nanmean(np.nancumsum(per_task(cond, lambda t: t["warnings"]), axis=1), axis=0)
-        axes[2].plot(idx, w, color=colours[cond], label=cond)
-    for cond in ("proactive", "reactive", "human_alone"):
-        s = np.nanmean(per_task(cond, lambda t: float(t["outcome"] == "success")), axis=0)
-        axes[1].plot(idx, _moving(s), color=colours[cond], label=cond.replace("_", " "))
-        d = np.nanmean(per_task(cond, lambda t: t["duration_s"]), axis=0)
-        axes[3].plot(idx, _moving(d), color=colours[cond], label=cond.replace("_", " "))
+    fig, axes = plt.subplots(1, len(FIG7_PANELS) + 1, figsize=(20, 4))
+    with_robot = {c for c in shown if runs[c] and runs[c][0][0].get("robot") != "none"}
+    for ax, (key, how, title, robots_only) in zip(axes, FIG7_PANELS):
+        for cond in shown:
+            if robots_only and cond not in with_robot:
+                continue
+            values = per_task(cond, METRICS[key].per_task)
+            y = np.nanmean(np.nancumsum(values, axis=1), axis=0) if how == "cumulative" else \
+                _moving(np.nanmean(values, axis=0))
+            ax.plot(idx, y, color=COLOURS.get(cond), label=CONDITIONS[cond].label)
+        ax.set_title(title, fontsize=10)
 
     def acc(t):
-        flags = [d["correct"] for d in t["decisions"]]
+        flags = [d.estimate == d.truth for d in t.decisions]
         return float(np.mean(flags)) if flags else np.nan
-    a = np.nanmean(per_task("proactive", acc), axis=0)
-    axes[4].plot(idx, _moving(a), color=colours["proactive"], label="proactive")
-    titles = ["(a) cumulative reward", "(b) success rate (moving avg, 5)", "(c) cumulative warnings",
-              "(d) task duration, s (moving avg, 5)", "(e) proactive belief accuracy (moving avg, 5)"]
-    for ax, title in zip(axes, titles):
-        ax.set_title(title, fontsize=10)
+    if "proactive" in runs:
+        a = np.nanmean(per_task("proactive", acc), axis=0)
+        axes[-1].plot(idx, _moving(a), color=COLOURS["proactive"], label="proactive")
+    axes[-1].set_title("(e) proactive belief accuracy (moving avg, 5)", fontsize=10)
+    for ax in axes:
         ax.set_xlabel("task index")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
@@ -386,45 +469,75 @@ def print_progress(done: int, total: int, elapsed: float) -> None:
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
-ABLATION_AXES = {"har_error": (0.0, 0.1, 0.2, 0.3), "trust": (0.0, 0.5, 1.0), "t_max_s": (20.0, 30.0, 40.0),
-                 "despot_trials": (5.0, 30.0, 100.0)}
-# who is run on each axis: HAR and trust do not touch the human alone, the planning budget only the proactive robot
-ABLATION_CONDITIONS = {"har_error": CONDITIONS[:2], "trust": CONDITIONS[:2], "t_max_s": CONDITIONS,
-                       "despot_trials": CONDITIONS[:1]}
+@dataclass(frozen=True)
+class Axis:
+    """One ablation axis: its default values, the conditions it touches, how a value changes the
+    scenario config, and the values it accepts (from the scenario schema where it is one field)."""
+
+    name: str
+    values: tuple[float, ...]
+    conditions: tuple[str, ...]
+    apply: Callable[[ScenarioConfig, float], ScenarioConfig]
+    low: float
+    high: float
+    whole: bool = False  # only whole numbers
+    flag: str = ""  # its command-line flag (default --name-with-dashes)
+
+    @property
+    def cli(self) -> str:
+        return self.flag or "--" + self.name.replace("_", "-")
+
+    def check(self, values) -> None:
+        bad = [v for v in values if not self.low <= v <= self.high or (self.whole and v != int(v))]
+        if bad:
+            raise ValueError(f"{self.name} values must lie in [{self.low:g}, {self.high:g}]"
+                             f"{' and be whole numbers' if self.whole else ''}, got {bad}")
 
 
-def _ablation_cfg(base_cfg, axis: str, value: float):
+def _har_error(cfg, value):
     from .collab.har import noise_for_error
-    if axis == "har_error":
-        if value == 0.0:
-            return dataclasses.replace(base_cfg, har="oracle")
-        return dataclasses.replace(base_cfg, har="model", har_noise_m=noise_for_error(value))
-    if axis == "trust":
-        return dataclasses.replace(base_cfg, trust_probability=value)
-    if axis == "t_max_s":
-        return dataclasses.replace(base_cfg, t_max_s=value)
-    if axis == "despot_trials":
-        return dataclasses.replace(base_cfg, despot_trials=int(value))
-    raise ValueError(f"unknown ablation axis {axis!r}; known: {list(ABLATION_AXES)}")
+    if value == 0.0:
+        return dataclasses.replace(cfg, har="oracle")
+    return dataclasses.replace(cfg, har="model", har_noise_m=noise_for_error(value))
+
+
+def _trials_setting():
+    from .pomdp.planners import PLANNERS
+    return next(s for s in PLANNERS["despot"].settings if s.name == "trials")
+
+
+ROBOTS_ONLY = ("proactive", "reactive")  # HAR and trust do not touch the human alone
+ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
+    Axis("har_error", (0.0, 0.1, 0.2, 0.3), ROBOTS_ONLY, _har_error, 0.0, 0.5),
+    Axis("trust", (0.0, 0.5, 1.0), ROBOTS_ONLY, lambda c, v: dataclasses.replace(c, trust_probability=v),
+         FIELDS["trust_probability"].low, FIELDS["trust_probability"].high),
+    Axis("t_max_s", (20.0, 30.0, 40.0), DEFAULT_CONDITIONS, lambda c, v: dataclasses.replace(c, t_max_s=v),
+         FIELDS["t_max_s"].low, FIELDS["t_max_s"].high, flag="--t-max"),
+    # the online planning budget: the proactive robot only
+    Axis("despot_trials", (5.0, 30.0, 100.0), ("proactive",),
+         lambda c, v: dataclasses.replace(c, planner=c.planner.with_settings(trials=int(v))),
+         _trials_setting().low, _trials_setting().high, whole=True),
+)}
 
 
 def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=None) -> Path:
     """Vary one setting at a time (the others at their defaults) for the conditions each axis
-    touches (:data:`ABLATION_CONDITIONS`). Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
+    touches (:data:`ABLATION_AXES`). Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
     import csv
     rows = []
     points = [(axis, v) for axis, values in axes.items() for v in values]
     for i, (axis, value) in enumerate(points):
-        conditions = ABLATION_CONDITIONS[axis]
+        conditions = ABLATION_AXES[axis].conditions
         folder = out / f"{axis}={value:g}"
-        cfg = _ablation_cfg(base_cfg, axis, value)
+        cfg = ABLATION_AXES[axis].apply(base_cfg, value)
         if progress:
             print(f"ablation point {i + 1}/{len(points)}: {axis} = {value:g}", file=sys.stderr, flush=True)
         _run_all(conditions, cfg, scenarios, folder, jobs, progress)
-        for c, _ in conditions:
-            for summary, _ in load_runs(folder, c, scenarios):
+        for c in conditions:
+            with_robot = CONDITIONS[c].robot(cfg) != "none"
+            for summary, tasks in load_runs(folder, c, scenarios):
                 rows.append({"axis": axis, "value": value, "condition": c, "scenario": summary["scenario"],
-                             **{m: summary[m] for m in METRICS}})
+                             **scenario_metrics(tasks, with_robot)})
     with (out / "ablation.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, ["axis", "value", "condition", "scenario", *METRICS])
         w.writeheader()
@@ -437,8 +550,8 @@ def _ablation_plots(rows, axes, out: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    shown = ("success_rate", "warnings_per_scenario", "mean_reward", "stage2_accuracy")
-    colours = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray"}
+    shown = [k for k, m in METRICS.items() if m.plot]
+    colours = {c: COLOURS[c] for c in DEFAULT_CONDITIONS}
     for axis, values in axes.items():
         fig, panels = plt.subplots(1, len(shown), figsize=(16, 3.6))
         for ax, m in zip(panels, shown):
@@ -453,8 +566,8 @@ def _ablation_plots(rows, axes, out: Path) -> None:
                         ys.append(mean)
                         es.append(0.0 if math.isinf(half) else half)
                 if xs:
-                    ax.errorbar(xs, ys, yerr=es, marker="o", capsize=3, color=colours[c], label=c.replace("_", " "))
-            ax.set_title(LABELS[m], fontsize=10)
+                    ax.errorbar(xs, ys, yerr=es, marker="o", capsize=3, color=colours[c], label=CONDITIONS[c].label)
+            ax.set_title(METRICS[m].label, fontsize=10)
             ax.set_xlabel(axis)
             ax.grid(alpha=0.3)
             if ax.get_legend_handles_labels()[0]:

@@ -1,53 +1,267 @@
-"""Scenario files: a typed YAML form of :class:`~cobot_drake.station.StationConfig`.
+"""The scenario schema: one typed, validated config for a run, from YAML, the command line or code.
 
     robot: proactive        # proactive | reactive | none
     tasks: 40
     seed: 0
     har: model              # model | oracle
-    planner: despot         # despot | offline
-    despot_scenarios: 200
-    despot_trials: 30
-    har_noise_m: 0.022      # optional
+    planner: {kind: despot, scenarios: 200, trials: 30}   # or pomcp / offline (cobot_drake.pomdp.planners)
+    har_noise_m: 0.022      # optional: HAR sensor noise (default: the calibrated one)
     trust_probability: 0.67 # optional
-    t_max_s: 30.0           # optional
+    t_max_s: 30.0           # optional: the task's time limit
+    models_dir: my_models   # optional: a folder of model files replacing the shipped ones
+    human_models: {stubborn: stubborn.pomdpx}   # optional: human types from POMDPX MDPs
 
-An unknown key or a bad value is an error naming the file, the key and the value.
+:class:`ScenarioConfig` validates every field on construction (also on ``dataclasses.replace``)
+and raises :class:`~cobot_drake.collab.config.ConfigError` naming the field and the value;
+:func:`load_scenario` names the file too. The command-line flags of ``run_scenario.py`` are
+derived from :data:`FIELDS` (:func:`add_arguments`, :func:`apply_arguments`), so the YAML keys,
+the flags and their checks are one list. Pure Python: checking a scenario never imports pydrake.
 """
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
 from .collab.config import ConfigError, load_yaml
-from .station import StationConfig
+from .pomdp.planners import PLANNERS, SettingError, planner_kind
 
-CHOICES = {"robot": ("proactive", "reactive", "none"), "har": ("model", "oracle"), "planner": ("despot", "offline")}
-POSITIVE_INT = ("tasks", "despot_scenarios", "despot_trials")
-OPTIONAL_FLOAT = {"har_noise_m": (0.0, 1.0), "trust_probability": (0.0, 1.0), "t_max_s": (1.0, 3600.0)}
-SETTABLE = ("robot", "tasks", "seed", "har", "planner", "despot_scenarios", "despot_trials") + tuple(OPTIONAL_FLOAT)
+ROBOTS = ("proactive", "reactive", "none")
+HAR_KINDS = ("model", "oracle")
+# The cell's planner defaults where they differ from the engine's: a trial cap instead of a
+# wall-clock budget, so a run is a pure function of its seed, and budgets that keep a 40-task
+# scenario to about a minute on one core.
+CELL_PLANNER_DEFAULTS = {"despot": {"scenarios": 200, "trials": 30}, "pomcp": {"trials": 300},
+                         "offline": {"solve_time_s": 30.0, "target_gap": 0.02}}
+SOURCE = "scenario"  # the file name in errors raised on construction (the loaders put in the real one)
 
 
-def check_value(file, key: str, value):
-    """Validate one scenario setting; returns it converted."""
-    if key in CHOICES:
-        if value not in CHOICES[key]:
-            raise ConfigError(file, key, value, f"expected one of {list(CHOICES[key])}")
-        return value
-    if key in POSITIVE_INT or key == "seed":
-        if isinstance(value, bool) or not isinstance(value, int) or (key != "seed" and value < 1) or value < 0:
-            raise ConfigError(file, key, value, "expected a positive integer" if key != "seed" else
-                              "expected a non-negative integer")
-        return value
-    if key in OPTIONAL_FLOAT:
-        low, high = OPTIONAL_FLOAT[key]
-        if value is None:
+@dataclass(frozen=True)
+class PlannerConfig:
+    """A planner kind from :data:`~cobot_drake.pomdp.planners.PLANNERS` with all its settings."""
+
+    kind: str = "despot"
+    settings: tuple[tuple[str, Any], ...] = ()
+
+    def __post_init__(self):
+        try:
+            spec = planner_kind(self.kind)
+            given = {**CELL_PLANNER_DEFAULTS.get(self.kind, {}), **dict(self.settings)}
+            full = spec.settings_from(given)
+        except SettingError as exc:
+            field = "planner.kind" if exc.field == "kind" else f"planner.{exc.field}"
+            raise ConfigError(SOURCE, field, exc.value, exc.reason) from None
+        object.__setattr__(self, "settings", tuple(full.items()))
+
+    @classmethod
+    def parse(cls, value) -> "PlannerConfig":
+        """From ``"despot"``, ``{"kind": "pomcp", "trials": 300}`` or ``"despot:trials=50,scenarios=100"``."""
+        if isinstance(value, PlannerConfig):
+            return value
+        if isinstance(value, str):
+            kind, _, rest = value.partition(":")
+            settings = {}
+            for item in filter(None, rest.split(",")):
+                key, sep, text = item.partition("=")
+                if not sep:
+                    raise ConfigError(SOURCE, "planner", value, "expected KIND or KIND:key=value,...")
+                try:
+                    settings[key.strip()] = float(text) if any(c in text for c in ".eE") else int(text)
+                except ValueError:
+                    raise ConfigError(SOURCE, f"planner.{key.strip()}", text, "expected a number") from None
+            return cls(kind.strip(), tuple(settings.items()))
+        if isinstance(value, Mapping):
+            if "kind" not in value:
+                raise ConfigError(SOURCE, "planner.kind", None, f"missing; one of {list(PLANNERS)}")
+            return cls(value["kind"], tuple((k, v) for k, v in value.items() if k != "kind"))
+        raise ConfigError(SOURCE, "planner", value, "expected a planner kind or a mapping with 'kind'")
+
+    def get(self, name: str):
+        return dict(self.settings)[name]
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind, **dict(self.settings)}
+
+    def with_settings(self, **settings) -> "PlannerConfig":
+        return PlannerConfig(self.kind, tuple({**dict(self.settings), **settings}.items()))
+
+
+@dataclass(frozen=True)
+class Field:
+    """One scenario field: how it is checked, and its command-line flag (``flag=None``: not on
+    the command line; ``yaml=False``: set from code only)."""
+
+    name: str
+    kind: str  # choice | count | seed | number | planner | path | human_models | period
+    help: str
+    choices: tuple[str, ...] = ()
+    low: float = 0.0
+    high: float = 0.0
+    optional: bool = False
+    flag: str | None = ""  # "" → --name-with-dashes
+    yaml: bool = True
+
+    @property
+    def cli(self) -> str | None:
+        return None if self.flag is None else (self.flag or "--" + self.name.replace("_", "-"))
+
+    def check(self, value):
+        """The value converted, or :class:`ConfigError`."""
+        if value is None and self.optional:
             return None
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
-            raise ConfigError(file, key, value, f"expected a number in [{low}, {high}]")
-        return float(value)
-    raise ConfigError(file, key, value, f"unknown key; allowed: {', '.join(SETTABLE)}")
+        bad = lambda reason: ConfigError(SOURCE, self.name, value, reason)  # noqa: E731
+        if self.kind == "choice":
+            if value not in self.choices:
+                raise bad(f"expected one of {list(self.choices)}")
+            return value
+        if self.kind in ("count", "seed"):
+            if isinstance(value, bool) or not isinstance(value, int) or value < (1 if self.kind == "count" else 0):
+                raise bad("expected a positive integer" if self.kind == "count" else "expected a non-negative integer")
+            return value
+        if self.kind in ("number", "period"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not self.low <= value <= self.high:
+                raise bad(f"expected a number in [{self.low}, {self.high}]")
+            return float(value)
+        if self.kind == "planner":
+            return PlannerConfig.parse(value)
+        if self.kind == "path":
+            if not isinstance(value, (str, Path)) or not Path(value).is_dir():
+                raise bad("expected an existing folder")
+            return str(value)
+        if self.kind == "human_models":
+            pairs = tuple(value.items()) if isinstance(value, Mapping) else tuple(value)
+            for pair in pairs:
+                if not (isinstance(pair, (tuple, list)) and len(pair) == 2 and all(isinstance(x, (str, Path))
+                                                                                  for x in pair)):
+                    raise bad("expected a mapping of type: POMDPX file")
+            return tuple((str(t), str(p)) for t, p in pairs)
+        raise AssertionError(self.kind)
 
 
-def load_scenario(path, base: StationConfig = StationConfig()) -> StationConfig:
+FIELDS: dict[str, Field] = {f.name: f for f in (
+    Field("robot", "choice", "which robot works beside the human", ROBOTS),
+    Field("tasks", "count", "tasks in the scenario"),
+    Field("seed", "seed", "the scenario's seed: every random stream derives from it"),
+    Field("har", "choice", "model: the recognizer on noisy joints; oracle: the true gestures", HAR_KINDS),
+    Field("planner", "planner", "the proactive robot's planner: KIND or KIND:key=value,... "
+          f"(kinds: {', '.join(PLANNERS)})"),
+    Field("har_noise_m", "number", "HAR sensor noise σ in metres (default: the calibrated 0.022)", low=0.0, high=1.0,
+          optional=True),
+    Field("trust_probability", "number", "P(the human trusts the robot), per scenario", low=0.0, high=1.0,
+          optional=True),
+    Field("t_max_s", "number", "the task's time limit in seconds", low=1.0, high=3600.0, optional=True),
+    Field("models_dir", "path", "a folder of model files (human types, schedule, ...) replacing the shipped ones",
+          optional=True),
+    Field("human_models", "human_models", "human types from POMDPX MDPs, TYPE=FILE", flag="--human-model"),
+    Field("period_s", "period", "tick of the scheduler, human, planner and executor", low=1e-3, high=1.0, flag=None,
+          yaml=False),
+    Field("time_step_s", "period", "the plant's time step", low=1e-4, high=0.1, flag=None, yaml=False),
+)}
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """One run of the cell. Every field is checked on construction (see :data:`FIELDS`)."""
+
+    robot: str = "proactive"
+    tasks: int = 40
+    seed: int = 0
+    har: str = "model"
+    planner: PlannerConfig = PlannerConfig()
+    har_noise_m: float | None = None  # None: the calibrated default
+    trust_probability: float | None = None
+    t_max_s: float | None = None
+    models_dir: str | None = None  # None: the shipped models
+    human_models: tuple[tuple[str, str], ...] = ()  # (type, POMDPX file)
+    period_s: float = 0.05
+    time_step_s: float = 0.01
+
+    def __post_init__(self):
+        for name, spec in FIELDS.items():
+            object.__setattr__(self, name, spec.check(getattr(self, name)))
+        if self.human_models:
+            from .collab.human import load_schedule, model_file
+            known = load_schedule(model_file("schedule.yaml", self.models_dir)).type_names
+            for type_name, file in self.human_models:
+                if type_name not in known:
+                    raise ConfigError(SOURCE, f"human_models.{type_name}", type_name,
+                                      f"not a registered human type; registered: {', '.join(known)}")
+                if not Path(file).is_file():
+                    raise ConfigError(SOURCE, f"human_models.{type_name}", file, "no such file")
+
+    def as_dict(self) -> dict:
+        """Plain values (the planner as a mapping), e.g. for JSON."""
+        d = dataclasses.asdict(self)
+        d["planner"] = self.planner.as_dict()
+        d["human_models"] = dict(self.human_models)
+        return d
+
+
+def _with_source(source, exc: ConfigError) -> ConfigError:
+    return ConfigError(source, exc.field, exc.value, exc.reason)
+
+
+def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConfig:
+    """A scenario YAML file over ``base``; relative paths are read from the file's folder.
+    Errors name the file, the key and the value."""
     path, data = load_yaml(path, allow_empty=True)
-    values = {k: check_value(path, k, v) for k, v in data.items()}
-    return dataclasses.replace(base, **values)
+    values = {}
+    for key, value in data.items():
+        spec = FIELDS.get(key)
+        if spec is None or not spec.yaml:
+            allowed = ", ".join(n for n, f in FIELDS.items() if f.yaml)
+            raise ConfigError(path, key, value, f"unknown key; allowed: {allowed}")
+        if key == "models_dir" and isinstance(value, str):
+            value = str(path.parent / value)
+        if key == "human_models" and isinstance(value, Mapping):
+            value = {t: str(path.parent / str(p)) for t, p in value.items()}
+        values[key] = value
+    try:
+        return dataclasses.replace(base, **values)
+    except ConfigError as exc:
+        raise _with_source(path, exc) from None
+
+
+# --- the command line ---------------------------------------------------------------------------
+def add_arguments(parser: argparse.ArgumentParser, names=None) -> None:
+    """Add a flag for each scenario field named (default: all that have one), derived from :data:`FIELDS`."""
+    for name, spec in FIELDS.items():
+        if spec.cli is None or (names is not None and name not in names):
+            continue
+        kw: dict = {"dest": name, "default": None, "help": spec.help}
+        if spec.kind == "choice":
+            kw["choices"] = list(spec.choices)
+        elif spec.kind in ("count", "seed"):
+            kw["type"] = int
+        elif spec.kind == "number":
+            kw["type"] = float
+        elif spec.kind == "human_models":
+            kw.update(action="append", metavar="TYPE=FILE")
+        parser.add_argument(spec.cli, **kw)
+
+
+def apply_arguments(cfg: ScenarioConfig, args: argparse.Namespace, names=None) -> ScenarioConfig:
+    """``cfg`` with every flag given on the command line; errors name the flag (field ``--flag``)."""
+    for name, spec in FIELDS.items():
+        if spec.cli is None or (names is not None and name not in names):
+            continue
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        if spec.kind == "human_models":
+            pairs = []
+            for item in value:
+                type_name, sep, file = item.partition("=")
+                if not sep or not type_name or not file:
+                    raise ConfigError("command line", spec.cli, item, "expected TYPE=FILE")
+                pairs.append((type_name, file))
+            value = tuple(pairs)
+        try:
+            cfg = dataclasses.replace(cfg, **{name: value})
+        except ConfigError as exc:
+            flag = spec.cli if exc.field == name else f"{spec.cli} ({exc.field})"
+            raise ConfigError("command line", flag, exc.value, exc.reason) from None
+    return cfg

@@ -6,6 +6,10 @@
 # planning model (the simulator takes the real outcome from the grasp physics and the trays).
 type: distracted
 description: Looks around a lot and stalls in evaluating (paper §3.3, type iii).
+colour: [0.6, 0.3, 0.8]  # purple: the marker of this type in the Meshcat view
+ground_truth:  # how her steps read as the proactive robot's situations (cobot_drake.collab.ground_truth)
+  long_evaluation: NoFocus
+  why: "a distracted worker who stalls in evaluating has lost focus even before she looks around"
 discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]
 policy:
   kind: softmax

@@ -6,6 +6,7 @@
 # planning model (the simulator takes the real outcome from the grasp physics and the trays).
 type: normal
 description: Evaluates briefly, grasps, succeeds most of the time (paper §3.3, type i).
+colour: [0.6, 0.6, 0.6]  # grey: the marker of this type in the Meshcat view
 discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]
 policy:
   kind: softmax

@@ -6,6 +6,7 @@
 # planning model (the simulator takes the real outcome from the grasp physics and the trays).
 type: stubborn
 description: Fails to lift more often and keeps retrying rather than accept help (paper §3.3, type ii).
+colour: [0.95, 0.55, 0.1]  # orange: the marker of this type in the Meshcat view
 discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]
 policy:
   kind: softmax

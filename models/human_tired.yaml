@@ -6,6 +6,11 @@
 # planning model (the simulator takes the real outcome from the grasp physics and the trays).
 type: tired
 description: Stalls in evaluating, gets exhausted and walks away to recover (paper §3.3, type iv).
+colour: [0.2, 0.4, 0.9]  # blue: the marker of this type in the Meshcat view
+ground_truth:  # how her steps read as the proactive robot's situations (cobot_drake.collab.ground_truth)
+  evaluating: MayBeTired
+  no_attention: MayBeTired
+  why: "a tired worker who stalls or looks away is tired, whatever the counters say (reference §3: mood tired)"
 discount: [0.95, "a task lasts a handful of steps; the human plans over about 20"]
 policy:
   kind: softmax

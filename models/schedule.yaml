@@ -1,23 +1,26 @@
 # Which human type runs each task (task index from 1), and how often a grasp fails.
-# Type bands are linear from the first to the last task of a band; 'normal' takes what is left.
+# Type bands are linear from the first to the last task of a band; default_type takes what is left
+# and the first task. Every type named here is the file human_<type>.yaml beside this one; the
+# order (default type first, then the bands) is the order in which a task's type is drawn.
 # Default preset: the authors' mood table (reference §6), with their thinker column read as our
 # stubborn type (both stall and retry) and their default column as our normal type.
 description: Type schedule and grasp-failure bands (cobot_drake.collab.human.Schedule).
+default_type: normal
 types:
   stubborn:
     - {tasks: [2, 11], values: [0.06, 0.24], why: "(t+2)/50: stubbornness creeps in from the second task"}
     - {tasks: [12, 16], values: [0.26, 0.30], why: "keeps growing"}
     - {tasks: [17, 21], values: [0.32, 0.34], why: "near its plateau"}
     - {tasks: [22, 200], values: [0.30, 0.30], why: "plateau of the reference table"}
+  distracted:
+    - {tasks: [17, 21], values: [0.04, 0.04], why: "distraction appears in the second half"}
+    - {tasks: [22, 31], values: [0.12, 0.12], why: "more often later"}
+    - {tasks: [32, 200], values: [0.20, 0.20], why: "one late task in five"}
   tired:
     - {tasks: [12, 16], values: [0.04, 0.12], why: "fatigue appears after about ten tasks"}
     - {tasks: [17, 21], values: [0.14, 0.22], why: "and grows"}
     - {tasks: [22, 31], values: [0.32, 0.50], why: "becomes the most common type"}
     - {tasks: [32, 200], values: [0.50, 0.50], why: "half of the late tasks"}
-  distracted:
-    - {tasks: [17, 21], values: [0.04, 0.04], why: "distraction appears in the second half"}
-    - {tasks: [22, 31], values: [0.12, 0.12], why: "more often later"}
-    - {tasks: [32, 200], values: [0.20, 0.20], why: "one late task in five"}
 grasp_failure:
   - {tasks: [1, 20], values: [0.025, 0.5], why: "k/40: lifting gets harder as the shift goes on (reference §4)"}
   - {tasks: [21, 30], values: [0.6, 0.6], why: "12/20 in the third quarter"}

@@ -1,6 +1,9 @@
-"""Helpers shared by the systems: abstract ports and state holding plain Python objects."""
+"""Helpers shared by the systems: abstract ports, and the periodic update that runs a process of
+:mod:`cobot_drake.collab.task` on the system's abstract state."""
 
 from __future__ import annotations
+
+import copy
 
 from pydrake.common.value import AbstractValue
 
@@ -23,19 +26,15 @@ def state_vector_output(system, name: str, size: int, calc):
                                           prerequisites_of_calc={system.time_ticket(), system.all_state_ticket()})
 
 
+def process_update(system, period: float, step) -> None:
+    """Every ``period`` seconds: copy abstract state 0, let ``step(context, s)`` change the copy, store it.
+    (Drake gives unrestricted updates a state to write; the processes change their state in place.)"""
+    def update(context, state):
+        s = copy.deepcopy(context.get_abstract_state(0).get_value())
+        step(context, s)
+        state.get_mutable_abstract_state(0).set_value(s)
+    system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)
+
+
 def read(system, context, name: str):
     return system.GetInputPort(name).Eval(context)
-
-
-class CheapCopy:
-    """Mixin for abstract-state objects: Drake copies abstract state around every unrestricted
-    update; messages are frozen, so a copy only needs to duplicate what :meth:`_copy_mutable` says."""
-
-    def __deepcopy__(self, memo):
-        twin = object.__new__(type(self))
-        twin.__dict__.update(self.__dict__)
-        twin._copy_mutable()
-        return twin
-
-    def _copy_mutable(self) -> None:
-        pass

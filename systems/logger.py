@@ -1,4 +1,4 @@
-"""ScenarioLogger: turns what the systems report into per-task logs (cobot_drake.collab.metrics).
+"""ScenarioLogger: turns what the systems report into per-task logs (cobot_drake.collab.task.task_log).
 
 Like a log sink it keeps its records on the Python object, outside the context: build a fresh
 diagram for each run (rebuilding is also what makes runs reproducible)."""
@@ -8,7 +8,8 @@ from __future__ import annotations
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.messages import ProductStatus, TaskInfo
-from cobot_drake.collab.metrics import Decision, TaskLog
+from cobot_drake.collab.metrics import TaskLog
+from cobot_drake.collab.task import logged_through, task_log
 
 from ._ports import abstract_input, read
 
@@ -28,27 +29,11 @@ class ScenarioLogger(LeafSystem):
 
     def _publish(self, context):
         finished = read(self, context, "finished_task")
-        if finished == 0 or (self.tasks and self.tasks[-1].index >= finished):
+        if logged_through(self.tasks, finished):
             return
-        info, product = read(self, context, "task_info"), read(self, context, "product_status")
-        steps = [s for s in read(self, context, "resolved_steps") if s.task == finished]
-        decisions = {d.step: d for d in read(self, context, "decisions") if d.task == finished}
-        executed = dict(read(self, context, "executed_actions")) if decisions else {}
-        end = product.event_s if product.task == finished and product.event_s is not None else context.get_time()
-        log = TaskLog(index=finished, human_type=steps[0].type_name if steps else "normal",
-                      outcome=info.outcome if info.index == finished else product.tray.replace("none", "fail"),
-                      who=info.who if info.index == finished else "none", duration_s=end - info.start_s)
-        for s in steps:
-            log.state_time_s[s.state] = log.state_time_s.get(s.state, 0.0) + \
-                max(0.0, min(s.start_s + s.duration_s, end) - s.start_s)
-            log.warnings += s.action == "warnRobot"
-            d = decisions.get(s.step)
-            if d is None or self.robot_kind is None:
-                continue
-            action = executed.get(s.step, d.action)
-            nxt = s.next_truth if self.robot_kind == "proactive" else s.next_reactive_truth
-            log.decisions.append(Decision(d.time_s - info.start_s, s.state, s.truth, d.estimate, self.robot_kind,
-                                          d.observation, action, self.reward_fn(action, nxt)))
+        log = task_log(finished, *(read(self, context, n) for n in ("task_info", "product_status", "resolved_steps",
+                                                                      "decisions", "executed_actions")),
+                       context.get_time(), self.robot_kind, self.reward_fn)
         self.tasks.append(log)
         if self.on_task:
             self.on_task(log)

@@ -1,11 +1,11 @@
-"""Scene: where the product is (belt, gripper, a container) and the kinematic geometry of the
-products and the human mannequin, registered with SceneGraph from models/products.sdf and
-models/mannequin.sdf. Products are not plant bodies (no contact cost): a carried product follows
-the gripper's pose from the plant, inside the diagram."""
+"""Scene: the product's place by the task rules (cobot_drake.collab.task.Product) and the
+kinematic geometry of the products and the human mannequin, registered with SceneGraph from
+models/products.sdf and models/mannequin.sdf at the places of the cell layout (models/layout.yaml).
+Products are not plant bodies (no contact cost): a carried product follows the gripper's pose
+from the plant, inside the diagram."""
 
 from __future__ import annotations
 
-import copy
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -19,18 +19,12 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.har import JOINTS, Person, pose
-from cobot_drake.collab.messages import ArmStatus, HumanStep, ProductStatus, TaskInfo
-from cobot_drake.collab.robots import Timing
+from cobot_drake.collab.layout import Layout
+from cobot_drake.collab.messages import ArmStatus, BodyView, ProductStatus, TaskInfo
+from cobot_drake.collab.task import CheapCopy, Product
 
-from ._ports import CheapCopy, abstract_input, abstract_output, read
+from ._ports import abstract_input, abstract_output, process_update, read
 
-HUMAN_AT = np.array([0.0, -0.6, 0.0])  # the worker stands facing the belt (her x axis = world +y)
-PRODUCT_AT = np.array([0.0, 0.0, 0.84])
-PLACES = {"green_human": np.array([0.55, -0.45, 0.66]), "green_robot": np.array([0.55, 0.5, 0.66]),
-          "red": np.array([1.75, 0.0, 0.06])}
-BELT_END_X = 1.5
-ARRIVAL_S = 1.0  # the belt brings each new product into the shared workspace over its first second
-BELT_START_X = -1.3
 BONES = [("head", "neck"), ("neck", "torso"), ("neck", "l_shoulder"), ("l_shoulder", "l_elbow"), ("l_elbow", "l_hand"),
          ("neck", "r_shoulder"), ("r_shoulder", "r_elbow"), ("r_elbow", "r_hand"), ("torso", "l_hip"),
          ("l_hip", "l_knee"), ("l_knee", "l_foot"), ("torso", "r_hip"), ("r_hip", "r_knee"), ("r_knee", "r_foot")]
@@ -64,11 +58,11 @@ def _shape(kind, dims, length=None):
     return Sphere(dims[0])
 
 
-def to_world(p_local):
-    """Worker frame (x toward the belt) to world."""
+def to_world(p_local, worker_at):
+    """Worker frame (x toward the belt) to world, for a worker standing at ``worker_at``."""
     p = np.asarray(p_local)
-    return np.array([-p[..., 1], p[..., 0], p[..., 2]]).T + HUMAN_AT if p.ndim == 2 else \
-        np.array([-p[1], p[0], p[2]]) + HUMAN_AT
+    return np.array([-p[..., 1], p[..., 0], p[..., 2]]).T + worker_at if p.ndim == 2 else \
+        np.array([-p[1], p[0], p[2]]) + worker_at
 
 
 @dataclass
@@ -78,17 +72,18 @@ class _State(CheapCopy):
 
 
 class Scene(LeafSystem):
-    def __init__(self, scene_graph, products_sdf, mannequin_sdf, timing: Timing, person: Person, period: float,
-                 gripper_body_index=None, belt_speed: float = 0.5):
+    def __init__(self, scene_graph, products_sdf, mannequin_sdf, product: Product, layout: Layout, person: Person,
+                 period: float, gripper_body_index=None):
         super().__init__()
-        self.timing, self.belt_speed, self.gripper_body_index = timing, belt_speed, gripper_body_index
+        self.product, self.layout, self.gripper_body_index = product, layout, gripper_body_index
+        self.t_max = product.rules.timing.t_max
         abstract_input(self, "task_info", TaskInfo())
-        abstract_input(self, "human_step", HumanStep())
+        abstract_input(self, "body", BodyView())
         abstract_input(self, "arm_status", ArmStatus())
         self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
         self.body_poses_port = self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
         self.DeclareAbstractState(AbstractValue.Make(_State()))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
+        process_update(self, period, self._update)
         abstract_output(self, "product_status", ProductStatus(), lambda s: s.product)
 
         self.source_id = scene_graph.RegisterSource("scene")
@@ -120,55 +115,40 @@ class Scene(LeafSystem):
         self.DeclareAbstractOutputPort("geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self._output,
                                        prerequisites_of_calc={self.all_state_ticket()})
 
-    # -- where the product is ------------------------------------------------------------
-    def _update(self, context, state):
-        t = context.get_time()
-        s = copy.copy(context.get_abstract_state(0).get_value())
-        info, step, arm = (read(self, context, n) for n in ("task_info", "human_step", "arm_status"))
-        p = s.product
-        if info.running and p.task != info.index:
-            p = ProductStatus(info.index, "belt")
-        elif info.running and p.tray == "none":
-            drop = info.start_s + self.timing.t_max + self.timing.drop_after
-            if step.task == info.index and step.placed_s is not None and p.where == "belt":
-                p = ProductStatus(p.task, "green_human", "success", t)
-            elif arm.task == info.index and arm.released_s is not None and p.where == "gripper":
-                p = ProductStatus(p.task, "green_robot", "success", t)
-            elif arm.task == info.index and arm.holds and p.where == "belt":
-                p = ProductStatus(p.task, "gripper")
-            elif p.where == "gripper" and not (arm.task == info.index and arm.holds):
-                p = ProductStatus(p.task, "belt")  # the take-over was cancelled: put back on the belt
-            elif t >= drop - 1e-9 and p.where == "belt":
-                p = ProductStatus(p.task, "red", "fail", t)
-        s.product = p
-        s.poses = self._poses(context, p, info)
-        state.get_mutable_abstract_state(0).set_value(s)
+    # -- where the product is: the task rules ----------------------------------------------------
+    def _update(self, context, s):
+        info = read(self, context, "task_info")
+        s.product = self.product.update(s.product, info, read(self, context, "body"), read(self, context, "arm_status"),
+                                        context.get_time())
+        s.poses = self._poses(context, s.product, info)
 
     # -- geometry ----------------------------------------------------------------------------
     def _product_pose(self, context, p: ProductStatus, info: TaskInfo) -> RigidTransform:
+        lay = self.layout
+        spot, red = lay.product_spot, lay.red
         if p.where == "belt":
             since = context.get_time() - info.start_s
-            if since < ARRIVAL_S:
-                x = BELT_START_X + (PRODUCT_AT[0] - BELT_START_X) * max(0.0, since) / ARRIVAL_S
-                return RigidTransform([x, 0.0, PRODUCT_AT[2]])
-            late = context.get_time() - (info.start_s + self.timing.t_max)
-            x = PRODUCT_AT[0] + max(0.0, late) * self.belt_speed
-            if x > BELT_END_X:  # falling off the end toward the red container
-                fall = (x - BELT_END_X) / self.belt_speed
-                return RigidTransform([min(x, PLACES["red"][0]), 0.0, max(0.06, PRODUCT_AT[2] - 4.9 * fall ** 2)])
-            return RigidTransform([x, 0.0, PRODUCT_AT[2]])
+            if since < lay.arrival_s:
+                x = lay.belt_start_x + (spot[0] - lay.belt_start_x) * max(0.0, since) / lay.arrival_s
+                return RigidTransform([x, 0.0, spot[2]])
+            late = context.get_time() - (info.start_s + self.t_max)
+            x = spot[0] + max(0.0, late) * lay.belt_speed
+            if x > lay.belt_end_x:  # falling off the end toward the red container
+                fall = (x - lay.belt_end_x) / lay.belt_speed
+                return RigidTransform([min(x, red[0]), 0.0, max(red[2], spot[2] - 4.9 * fall ** 2)])
+            return RigidTransform([x, 0.0, spot[2]])
         if p.where == "gripper" and self.gripper_body_index is not None:
             poses = self.body_poses_port.Eval(context)
             return poses[int(self.gripper_body_index)] @ RigidTransform([0.0, 0.0, 0.1])
-        return RigidTransform(PLACES.get(p.where, np.array([0.0, 0.0, -5.0])))
+        return RigidTransform(lay.place(p.where))
 
     def _poses(self, context, p: ProductStatus, info: TaskInfo) -> tuple:
-        hidden = RigidTransform([0.0, 0.0, -5.0])
+        hidden = RigidTransform(self.layout.hidden)
         current = (p.task - 1) % len(self.product_frames) if p.task > 0 else -1
         out = []
         for i, f in enumerate(self.product_frames):
             out.append((f, self._product_pose(context, p, info) if i == current and p.where != "none" else hidden))
-        joints = to_world(self.GetInputPort("joints").Eval(context).reshape(len(JOINTS), 3))
+        joints = to_world(self.GetInputPort("joints").Eval(context).reshape(len(JOINTS), 3), self.layout.worker_at)
         for j, f in enumerate(self.joint_frames):
             out.append((f, RigidTransform(joints[j])))
         for a, b, f in self.bone_frames:
@@ -183,7 +163,7 @@ class Scene(LeafSystem):
         output.set_value(poses)
 
     def _initial_poses(self):
-        hidden = RigidTransform([0.0, 0.0, -5.0])
+        hidden = RigidTransform(self.layout.hidden)
         return tuple((f, hidden) for f in self.product_frames + self.joint_frames + [f for _, _, f in self.bone_frames])
 
 

@@ -23,6 +23,9 @@ class ConfigError(ValueError):
         self.file, self.field, self.value, self.reason = str(file), field, value, reason
         super().__init__(f"{file}: field '{field}': {reason} (value: {value!r})")
 
+    def __reduce__(self):  # so an error raised in a worker process reaches the parent intact
+        return ConfigError, (self.file, self.field, self.value, self.reason)
+
 
 def model_path(name: str) -> Path:
     """A file shipped in ``models/`` (installed as package data of ``cobot_drake.models``)."""

@@ -1,113 +1,95 @@
-"""A whole scenario in plain Python: human, HAR, robot and task rules on one event timeline.
+"""A whole scenario in plain Python: the diagram's processes ticked in the diagram's order, without
+the plant.
 
-Each loop is one human step: she picks an action; after the HAR window the robot observes
-(gesture, detected, trays), updates and decides; the arm rules execute the decision; the step
-ends at the first of her action's end, the robot's release into a green container, or the
-product's drop into the red container at t_max + drop time. The Drake diagram runs the same core
-objects on the simulator clock; this runner is its reference and the fast path for tests.
+The Drake station (:func:`cobot_drake.station.build_station`) runs each process of
+:mod:`.task` inside a LeafSystem; this runner calls the very same processes on the very same
+objects (:func:`cobot_drake.cell.make_cell`) and mimics how Drake's Simulator orders them:
+
+* every process ticks at the scheduler's period, HAR at its own rate (times k·period, as Drake
+  computes them, so coinciding ticks coincide exactly);
+* at a tick, every update reads what the others showed *before* the tick (Drake computes all
+  unrestricted updates due at a time from the same context), then all are applied;
+* the logger's periodic publish and the monitor at a tick see the state after the previous tick
+  (Drake publishes at the end of the step that reaches that time, before that time's updates).
+
+The plant carries the arm, whose motion no rule reads (the executor's schedule decides holding
+and release), so leaving it out changes nothing: on the same config the runner gives the
+diagram's task logs (``tests/test_parity.py``). Use it for tests and benchmarks that need many
+scenarios fast:
+
+    logs = ScenarioRunner.from_config(ScenarioConfig(robot="reactive", tasks=10, seed=3)).run()
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-import numpy as np
-
-from .har import ActivityRecognizer, Person, Repetition, onset_phase, window
-from .human import Human
-from .metrics import Decision, TaskLog, proactive_truth, reactive_truth
-from .observation import Observation
-from .robots import ArmSchedule, Timing
+from .arm_motion import ArmPoses
+from .har import pose
+from .messages import Decision, ProductStatus, Recognized
+from .metrics import TaskLog
+from .task import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, Product,
+                   RecognizerProcess, RecognizerState, Scheduler, SchedulerState, logged_through, task_log)
 
 
-@dataclass
-class TaskWorld:
-    """Physical state of one task: where the product is, and when."""
-
-    placed_by: str | None = None  # "human" | "robot" once in a green container
-    failed: bool = False
-    event_time: float | None = None
-
-    @property
-    def tray(self) -> str:
-        return "success" if self.placed_by else ("fail" if self.failed else "none")
-
-
-@dataclass
 class ScenarioRunner:
-    human: Human
-    recognizer: ActivityRecognizer
-    timing: Timing
-    rng: np.random.Generator  # HAR sensor noise and gesture variation
-    robot: object | None = None  # ProactiveRobot | ReactiveRobot | None (human alone)
-    person: Person = field(default_factory=Person)
+    def __init__(self, cell):
+        """``cell``: the scenario's objects, from :func:`cobot_drake.cell.make_cell`."""
+        self.cell = cell
 
-    def run(self, n_tasks: int, first_task: int = 1, on_task=None) -> list[TaskLog]:
-        logs = []
-        for k in range(first_task, first_task + n_tasks):
-            logs.append(self.run_task(k))
-            if on_task:
-                on_task(logs[-1])
+    @classmethod
+    def from_config(cls, cfg) -> "ScenarioRunner":
+        from ..cell import make_cell
+        return cls(make_cell(cfg))
+
+    def run(self, on_task=None) -> list[TaskLog]:
+        """Every task of the scenario; ``on_task(log)`` is called as each one ends."""
+        cell, cfg = self.cell, self.cell.config
+        robot = cell.robot
+        scheduler, product = Scheduler(cell.rules), Product(cell.rules)
+        human = HumanProcess(cell.timing, cell.person)
+        executor = ExecutorProcess(cell.timing, ArmPoses.from_layout(cell.layout))
+        sched_s, human_s, exec_s = SchedulerState(), HumanState(cell.human), executor.new_state()
+        prod = ProductStatus()
+        har = RecognizerProcess(cell.recognizer) if robot is not None else None
+        har_s = RecognizerState(cell.rng_har) if robot is not None else None
+        plan_s = PlannerState(robot) if robot is not None else None
+        no_decision, no_recognition = Decision(), Recognized()
+        period, har_period = cfg.period_s, (har.period_s if har else None)
+        horizon = cfg.tasks * (cell.timing.t_max + 10.0) + 10.0
+        logs: list[TaskLog] = []
+        k = m = 0
+        while True:
+            t_logic = k * period
+            t_har = m * har_period if har else float("inf")
+            t = min(t_logic, t_har)
+            if t > horizon:
+                raise RuntimeError(f"runner reached {horizon:.0f} s with {len(logs)} of {cfg.tasks} tasks logged")
+            logic, sensing = t_logic == t, t_har == t
+            # what every process shows now (before this tick's updates)
+            info, step, arm = sched_s.info, human_s.step, exec_s.status
+            decision = plan_s.decision if robot is not None else no_decision
+            recognized = har_s.recognized if robot is not None else no_recognition
+            if logic and not logged_through(logs, human_s.finished):  # the logger's publish
+                log = task_log(human_s.finished, info, prod, human_s.resolved,
+                               plan_s.decisions if robot is not None else (), exec_s.executed, t,
+                               robot.kind if robot is not None else None, robot.reward if robot is not None else None)
+                logs.append(log)
+                if on_task:
+                    on_task(log)
+            if scheduler.finished(sched_s, t):  # the monitor
+                break
+            body = HumanProcess.body(human_s)
+            if sensing:
+                har.update(har_s, body, lambda: pose(step.action, max(0.0, t - step.start_s), cell.person,
+                                                     step.repetition), t, step.action if har.recognizer.oracle else None)
+            if logic:
+                scheduler.update(sched_s, prod, t)
+                human.update(human_s, info, arm, t)
+                if robot is not None:
+                    PlannerProcess.update(plan_s, info, recognized, prod, arm, t)
+                executor.update(exec_s, info, decision, recognized, t)
+                prod = product.update(prod, info, body, arm, t)
+            k += logic
+            m += sensing
+        if len(logs) != cfg.tasks:
+            raise RuntimeError(f"the scenario ended with {len(logs)} of {cfg.tasks} tasks logged")
         return logs
-
-    def observe(self, action: str, world: TaskWorld) -> Observation:
-        rep = Repetition.sample(self.rng)
-        cfg = self.recognizer.config
-        joints = window(action, self.person, rep, onset_phase(self.rng, cfg), cfg, self.rng)
-        rec = self.recognizer.classify(joints, action)
-        detected = self.human.present and action != "walkAway"
-        return Observation(rec.gesture, detected, world.tray, rec.confidence)
-
-    def run_task(self, k: int) -> TaskLog:
-        h, tm, robot = self.human, self.timing, self.robot
-        h.start_task(k)
-        log = TaskLog(index=k, human_type=h.type_name)
-        arm = ArmSchedule(tm)
-        world = TaskWorld()
-        if robot is not None:
-            robot.reset()
-        t = 0.0
-        drop_time = tm.t_max + tm.drop_after
-        while world.event_time is None:
-            state, counters = h.state, h.counters
-            truth = proactive_truth(state, counters, h.type_name, h.trust)
-            action = h.choose_action()
-            grasp_ok = h.draw_grasp_success() if action == "graspAttempt" else None
-            duration = tm.human_duration(action, bool(grasp_ok))
-            end = t + duration
-            t_obs = min(t + tm.har_window, end)
-            executed, estimate, obs = None, None, None
-            if robot is not None:
-                obs = self.observe(action, world)
-                estimate = robot.observe(obs, t_obs)
-                decision = robot.decide()
-                executed = arm.start(decision, t_obs, warned=obs.gesture == "warnRobot")
-                robot.executed(executed)
-            # what ends first: robot release, the t_max drop, or her action
-            release = arm.release_time
-            stop, outcome = end, None
-            if release is not None and release <= end:
-                stop, outcome = release, ("success", "robot")
-            if drop_time <= stop and not arm.holds_product(drop_time):
-                stop, outcome = drop_time, ("fail", "none")
-            if outcome is None and action == "graspAttempt" and grasp_ok and not arm.grasping:
-                outcome = ("success", "human")
-            log.state_time_s[state] = log.state_time_s.get(state, 0.0) + (stop - t)
-            if action == "warnRobot":
-                log.warnings += 1
-            h.step(action, executed, grasp_ok)
-            if outcome is not None:
-                world.placed_by = outcome[1] if outcome[0] == "success" else None
-                world.failed = outcome[0] == "fail"
-                world.event_time = stop
-                h.set_outcome(outcome[0] == "success")
-            if robot is not None:
-                nxt = (proactive_truth(h.state, h.counters, h.type_name, h.trust) if robot.kind == "proactive"
-                       else reactive_truth(h.state, h.trust))
-                log.decisions.append(Decision(t_obs, state, truth, estimate, robot.kind, obs.name, executed,
-                                              robot.reward(executed, nxt)))
-            t = stop
-        log.outcome = "success" if world.placed_by else "fail"
-        log.who = world.placed_by or "none"
-        log.duration_s = world.event_time
-        return log

@@ -1,7 +1,10 @@
 """The simulated human: MDP types from YAML, reactions to the robot, grasp physics, type schedule.
 
-A human *type* (normal, stubborn, distracted, tired) is an MDP over :data:`HUMAN_STATES` and
-:data:`HUMAN_ACTIONS` whose policy comes from value iteration (greedy or softmax). The
+A human *type* is an MDP over :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS` whose policy comes
+from value iteration (greedy or softmax). The types are a registry kept as data: every type named
+in ``schedule.yaml`` is the file ``human_<type>.yaml`` beside it (its MDP, its ground-truth
+readings and its display colour). Adding a type is adding that file and its schedule entry
+(:func:`load_human_types`); a type name that is not registered is an error, never "normal". The
 :class:`Human` runs one step at a time: it picks an action in its state, and its next state comes
 from, in this order, (1) the robot's reaction rules (:class:`Reactions`, paper §4.1), (2) the
 physical grasp outcome for a grasp attempt, (3) the type's transition table. GlobalSuccess and
@@ -20,11 +23,11 @@ from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP, ModelError
 from ..pomdp.pomdpx import read_pomdpx
 from .config import ConfigError, Fields, check_number, load_yaml, model_path, probability_row
+from .ground_truth import TruthProfile
 
 HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tired", "Recovery",
                 "WarningTheRobot", "RobotIsWarned", "GlobalSuccess", "GlobalFail", "TaskRobot")
 HUMAN_ACTIONS = ("graspAttempt", "lookAround", "idle", "walkAway", "warnRobot")
-HUMAN_TYPES = ("normal", "stubborn", "distracted", "tired")
 OUTCOME_STATES = ("GlobalSuccess", "GlobalFail")  # set by the trays, never sampled
 ROBOT_INTERVENTIONS = ("grasp",)
 
@@ -41,6 +44,8 @@ class HumanType:
     policy: np.ndarray  # (S, A) action probabilities
     grasp_failure_scale: float = 1.0
     source: str = ""
+    truth: TruthProfile = TruthProfile()  # how its steps read as the proactive robot's situations
+    colour: tuple[float, float, float] = (0.6, 0.6, 0.6)  # of its marker in the Meshcat view
 
     def action_probabilities(self, state: str) -> np.ndarray:
         return self.policy[_S[state]]
@@ -62,8 +67,12 @@ def load_human_type(path) -> HumanType:
     """A human type from its YAML file (see ``models/human_normal.yaml`` for the format)."""
     path, data = load_yaml(path)
     f = Fields(path, "", data, ["type", "description", "discount", "policy", "grasp_failure_scale",
-                                "rewards", "action_costs", "transitions"])
-    name = f.string("type", choices=HUMAN_TYPES)
+                                "rewards", "action_costs", "transitions", "ground_truth", "colour"])
+    name = f.string("type")
+    if not name.isidentifier():
+        raise ConfigError(path, "type", name, "a type name is a single word (letters, digits, _)")
+    truth = _truth_profile(path, f)
+    colour = _colour(path, f)
     discount = f.number("discount", low=0.0, high=0.999)
     pol = f.sub("policy", ["kind", "temperature"])
     kind = pol.string("kind", choices=("greedy", "softmax"))
@@ -105,12 +114,39 @@ def load_human_type(path) -> HumanType:
                            T=T, R=R, discount=discount, terminal_states=OUTCOME_STATES)
     except ModelError as exc:
         raise ConfigError(path, "transitions", None, str(exc)) from None
-    return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path))
+    return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path), truth, colour)
+
+
+def _truth_profile(path, f: Fields) -> TruthProfile:
+    if not f.has("ground_truth"):
+        return TruthProfile()
+    g = f.sub("ground_truth", ["evaluating", "no_attention", "long_evaluation", "why"])
+    g.string("why")
+    values = {}
+    for key in ("evaluating", "no_attention", "long_evaluation"):
+        if g.has(key):
+            values[key] = g.string(key)
+    try:
+        return TruthProfile(**values)
+    except ValueError as exc:
+        key = str(exc).split(":")[0].split(".")[-1]
+        raise ConfigError(path, f"ground_truth.{key}", values.get(key), str(exc).split(": ", 1)[1]) from None
+
+
+def _colour(path, f: Fields) -> tuple[float, float, float]:
+    if not f.has("colour"):
+        return HumanType.colour
+    v = f.raw("colour")
+    if not (isinstance(v, list) and len(v) == 3 and all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                                        and 0 <= x <= 1 for x in v)):
+        raise ConfigError(path, "colour", v, "expected [red, green, blue], each in [0, 1]")
+    return tuple(float(x) for x in v)
 
 
 def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", temperature: float = 1.0,
-                           grasp_failure_scale: float = 1.0) -> HumanType:
-    """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`."""
+                           grasp_failure_scale: float = 1.0, base: HumanType | None = None) -> HumanType:
+    """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`.
+    ``base``, the registered type it replaces, lends its ground-truth readings and colour."""
     path = Path(path)
     mdp = read_pomdpx(path, OUTCOME_STATES)
     missing = [s for s in HUMAN_STATES if s not in mdp.states] + [a for a in HUMAN_ACTIONS if a not in mdp.actions]
@@ -122,11 +158,41 @@ def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", tempera
     R = mdp.R[np.ix_(order_a, order_s, order_s)]
     mdp = POMDP.create(name=f"human-{type_name}", states=HUMAN_STATES, actions=HUMAN_ACTIONS, observations=None,
                        T=T, R=R, discount=mdp.discount, terminal_states=OUTCOME_STATES)
-    return HumanType(type_name, mdp, _policy_from(mdp, policy, temperature), grasp_failure_scale, str(path))
+    extra = {} if base is None else {"truth": base.truth, "colour": base.colour}
+    return HumanType(type_name, mdp, _policy_from(mdp, policy, temperature), grasp_failure_scale, str(path), **extra)
+
+
+def model_file(name: str, models_dir=None) -> Path:
+    """``name`` in ``models_dir``, or the shipped model file of that name."""
+    return Path(models_dir) / name if models_dir is not None else model_path(name)
+
+
+def load_human_types(models_dir=None, schedule: "Schedule | None" = None) -> dict[str, HumanType]:
+    """The registered human types, in the schedule's order: for each type the schedule names,
+    ``human_<type>.yaml`` from ``models_dir`` (default: the shipped models). A scheduled type
+    without its file, a file whose ``type`` is not its name, and a type file the schedule never
+    names are errors."""
+    schedule = schedule or load_schedule(model_file("schedule.yaml", models_dir))
+    folder = model_file("schedule.yaml", models_dir).parent
+    types = {}
+    for name in schedule.type_names:
+        path = folder / f"human_{name}.yaml"
+        if not path.is_file():
+            raise ConfigError(schedule.source, f"types.{name}", name, f"no model file {path}")
+        t = load_human_type(path)
+        if t.name != name:
+            raise ConfigError(path, "type", t.name, f"the file human_{name}.yaml must define type '{name}'")
+        types[name] = t
+    for path in sorted(folder.glob("human_*.yaml")):
+        name = path.stem[len("human_"):]
+        if name not in types:
+            raise ConfigError(schedule.source, "types", name, f"{path.name} defines a human type that the schedule "
+                              f"never names; add it under 'types' (or 'default_type')")
+    return types
 
 
 def default_human_types() -> dict[str, HumanType]:
-    return {t: load_human_type(model_path(f"human_{t}.yaml")) for t in HUMAN_TYPES}
+    return load_human_types()
 
 
 # --- reaction rules --------------------------------------------------------------------
@@ -162,7 +228,7 @@ class Reactions:
 
 
 def load_reactions(path=None) -> Reactions:
-    path, data = load_yaml(path or model_path("human_reactions.yaml"))
+    path, data = load_yaml(path or model_path("reactions_paper.yaml"))
     f = Fields(path, "", data, ["description", "warn_when_not_needed", "approve_when_tired",
                                 "distraction_steps_for_full_approval", "approve_after_failure",
                                 "trust_probability", "distrust_approval_scale"])
@@ -192,22 +258,31 @@ class Bands:
 
 @dataclass(frozen=True)
 class Schedule:
-    """P(type | task index) and P(grasp fails | task index); task indices start at 1."""
+    """P(type | task index) and P(grasp fails | task index); task indices start at 1. The first
+    task and whatever probability the bands leave go to ``default_type``."""
 
-    type_bands: dict[str, Bands]  # for every type but normal; normal takes the rest
+    type_bands: dict[str, Bands]  # for every type but the default one
     grasp_failure: Bands
+    default_type: str = "normal"
+    source: str = "schedule"
+
+    @property
+    def type_names(self) -> tuple[str, ...]:
+        """Every scheduled type: the default one first, then the banded ones in file order."""
+        return (self.default_type,) + tuple(self.type_bands)
 
     def type_probabilities(self, task: int) -> dict[str, float]:
-        p = {t: self.type_bands[t].at(task) for t in HUMAN_TYPES if t != "normal"}
-        p["normal"] = 1.0 - sum(p.values())
-        if p["normal"] < -1e-9:
+        d = self.default_type
+        p = {t: self.type_bands[t].at(task) for t in self.type_bands}
+        p[d] = 1.0 - sum(p.values())
+        if p[d] < -1e-9:
             raise ValueError(f"schedule: type probabilities for task {task} exceed 1: {p}")
-        p["normal"] = max(p["normal"], 0.0)
-        return {t: p[t] for t in HUMAN_TYPES}
+        p[d] = max(p[d], 0.0)
+        return {t: p[t] for t in self.type_names}
 
     def draw_type(self, task: int, rng: np.random.Generator) -> str:
         p = self.type_probabilities(task)
-        return str(rng.choice(HUMAN_TYPES, p=np.array(list(p.values())) / sum(p.values())))
+        return str(rng.choice(self.type_names, p=np.array(list(p.values())) / sum(p.values())))
 
     def grasp_failure_probability(self, task: int) -> float:
         return self.grasp_failure.at(task)
@@ -236,10 +311,14 @@ def _bands(file, f: Fields, key: str, low=0.0, high=1.0) -> Bands:
 
 def load_schedule(path=None) -> Schedule:
     path, data = load_yaml(path or model_path("schedule.yaml"))
-    f = Fields(path, "", data, ["description", "types", "grasp_failure"])
-    types = f.sub("types", [t for t in HUMAN_TYPES if t != "normal"])
-    type_bands = {t: _bands(path, types, t) for t in HUMAN_TYPES if t != "normal"}
-    sched = Schedule(type_bands, _bands(path, f, "grasp_failure"))
+    f = Fields(path, "", data, ["description", "default_type", "types", "grasp_failure"])
+    default = f.string("default_type", "normal")
+    types = f.sub("types")
+    for name in types.data:
+        if not isinstance(name, str) or not name.isidentifier() or name == default:
+            raise ConfigError(path, f"types.{name}", name, "a type name is a single word, other than default_type")
+    type_bands = {t: _bands(path, types, t) for t in types.data}
+    sched = Schedule(type_bands, _bands(path, f, "grasp_failure"), default, str(path))
     for k in range(1, 201):
         try:
             sched.type_probabilities(k)
@@ -303,9 +382,12 @@ class Human:
         return cls(types or default_human_types(), reactions, schedule or load_schedule(), rng, trust)
 
     def start_task(self, task: int, type_name: str | None = None) -> None:
-        """New product: the type is drawn from the schedule (first task: normal), state TaskHuman."""
+        """New product: the type is drawn from the schedule (first task: its default type), state TaskHuman."""
         self.task = task
-        self.type_name = type_name or ("normal" if task == 1 else self.schedule.draw_type(task, self.rng))
+        first = self.schedule.default_type
+        self.type_name = type_name or (first if task == 1 else self.schedule.draw_type(task, self.rng))
+        if self.type_name not in self.types:
+            raise KeyError(f"human type {self.type_name!r} is not registered; known: {sorted(self.types)}")
         self.state = "TaskHuman"
         self.counters = Counters()
         self.away = False

@@ -19,7 +19,9 @@ class TaskInfo:
 
 @dataclass(frozen=True)
 class HumanStep:
-    """The human's current step: chosen at ``start_s`` in ``state``, lasting ``duration_s``."""
+    """The human's current step: chosen at ``start_s`` in ``state``, lasting ``duration_s``.
+    Ground truth (her state, type, trust, the robot-view truths): only the logger and the display
+    read it; the robot's side sees :class:`BodyView` and the joints."""
 
     task: int = 0
     step: int = 0
@@ -29,13 +31,26 @@ class HumanStep:
     state: str = "TaskHuman"
     truth: str = "TaskHuman"  # proactive-view ground truth of ``state``
     reactive_truth: str = "TaskHuman"
-    type_name: str = "normal"
+    type_name: str = ""
     trust: bool = True
     present: bool = True
     repetition: Repetition = Repetition()
     placed_s: float | None = None  # she put the product in her green container at this time
     next_truth: str | None = None  # truth after the step resolved (for the robot's reward)
     next_reactive_truth: str | None = None
+
+
+@dataclass(frozen=True)
+class BodyView:
+    """What a camera sees of the worker's current step, beside the joints: that a new movement
+    began (task, step, start), whether she is at the workplace, and when she put the product into
+    her green container."""
+
+    task: int = 0
+    step: int = 0
+    start_s: float = 0.0
+    present: bool = True
+    placed_s: float | None = None
 
 
 @dataclass(frozen=True)

@@ -1,30 +1,7 @@
-"""Ground truth for scoring the robots, and the paper's metrics. Exact definitions:
-
-**Ground truth (proactive view)**, from the human's true state, counters (steps in Evaluating E,
-NoAttention N, FailedToGrasp F, Tired T, all reset at TaskHuman/TaskRobot and each new task), type
-and trust. Starts from the authors' rules (reference §3) with their defects fixed:
-
-* TaskHuman / GlobalSuccess / GlobalFail / TaskRobot → the same name.
-* Evaluating: tired type → MayBeTired; E ≤ 2 → TaskHuman; N > 0 → NoFocus; F > 0 →
-  MayNotBeCapable; distracted type → NoFocus; else TaskHuman.
-  *Fix:* the authors' always-true "previous ≠ MNC or previous ≠ NH" guards are dropped, and a
-  long stall of the distracted type (E > 2, no look-around yet) counts as NoFocus.
-* FailedToGrasp: F = 1 → NeedsHelp if trust and E > 1, else MayNotBeCapable; F ≥ 2 → NeedsHelp if
-  trust, else NoNeedHelp.
-* NoAttention: tired type → MayBeTired; N = 1 → NoFocus; N ≥ 2 → NeedsToBeReminded.
-* Tired: T = 1 → NeedsHelp if trust and (N > 1 or E > 2), else MayBeTired; T ≥ 2 → NeedsHelp if
-  trust, else NoNeedHelp.
-* Recovery → NeedsHelp; WarningTheRobot → WarningReceived; RobotIsWarned → NoNeedHelp.
-  *Fix:* counters are reset at each task start (the authors' first row repeated the last task's
-  state), and every state has a rule, so no "previous value" is carried.
-
-**Ground truth (reactive view)**: TaskHuman/Evaluating/NoAttention → TaskHuman; FailedToGrasp and
-Tired → HumanNeedsHelp if trust, else TaskHuman; Recovery → HumanNeedsHelp; WarningTheRobot →
-WarningReceived; RobotIsWarned → TaskHuman (*fix:* the authors sent WarningReceived under a
-TaskHuman name); GlobalSuccess, GlobalFail, TaskRobot → the same.
+"""The paper's metrics: per-decision and per-task records, and the registry of scenario metrics.
 
 **Accuracy**, per decision: the robot's estimate after observing step k (belief argmax, or the
-reactive robot's observed state) against the ground truth of step k.
+reactive robot's observed state) against the ground truth of step k (:mod:`.ground_truth`).
 
 * Stage-1 accuracy (proactive): over decisions whose proactive-view truth is in stage 1
   {MayNotBeCapable, MayBeTired, NoFocus}, the share whose estimate equals it.
@@ -35,65 +12,22 @@ reactive robot's observed state) against the ground truth of step k.
 
 **Per task**: reward = sum of the robot's rewards R(a_k, truth_{k+1}); warnings = human stop
 gestures; outcome success/fail; who succeeded (human/robot/none); duration = tray event time −
-task start. **Per scenario**: success rate, total warnings, mean reward, mean duration, and
-stage-1/2 accuracy pooled over the scenario's decisions (None when no decision qualified).
+task start.
+
+**Per scenario**: every entry of :data:`METRICS` (its definition says how it is computed).
+Table 1, the per-task CSV columns, the ablation CSV and plots, Figure 7 and the claims all read
+that registry, so a metric is added with one :class:`Metric` entry.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import json
 from dataclasses import dataclass, field
-from typing import Sequence
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
 
-from .human import Counters
 from .robot_models import STAGE1, STAGE2
-
-
-def proactive_truth(state: str, c: Counters, type_name: str, trust: bool) -> str:
-    if state in ("TaskHuman", "GlobalSuccess", "GlobalFail", "TaskRobot"):
-        return state
-    if state == "Evaluating":
-        if type_name == "tired":
-            return "MayBeTired"
-        if c.evaluating <= 2:
-            return "TaskHuman"
-        if c.no_attention > 0:
-            return "NoFocus"
-        if c.failed > 0:
-            return "MayNotBeCapable"
-        return "NoFocus" if type_name == "distracted" else "TaskHuman"
-    if state == "FailedToGrasp":
-        if c.failed <= 1:
-            return "NeedsHelp" if trust and c.evaluating > 1 else "MayNotBeCapable"
-        return "NeedsHelp" if trust else "NoNeedHelp"
-    if state == "NoAttention":
-        if type_name == "tired":
-            return "MayBeTired"
-        return "NoFocus" if c.no_attention <= 1 else "NeedsToBeReminded"
-    if state == "Tired":
-        if c.tired <= 1:
-            return "NeedsHelp" if trust and (c.no_attention > 1 or c.evaluating > 2) else "MayBeTired"
-        return "NeedsHelp" if trust else "NoNeedHelp"
-    if state == "Recovery":
-        return "NeedsHelp"
-    if state == "WarningTheRobot":
-        return "WarningReceived"
-    if state == "RobotIsWarned":
-        return "NoNeedHelp"
-    raise ValueError(f"unknown human state {state!r}")
-
-
-def reactive_truth(state: str, trust: bool) -> str:
-    if state in ("TaskHuman", "Evaluating", "NoAttention", "RobotIsWarned"):
-        return "TaskHuman"
-    if state in ("FailedToGrasp", "Tired"):
-        return "HumanNeedsHelp" if trust else "TaskHuman"
-    if state == "Recovery":
-        return "HumanNeedsHelp"
-    if state == "WarningTheRobot":
-        return "WarningReceived"
-    if state in ("GlobalSuccess", "GlobalFail", "TaskRobot"):
-        return state
-    raise ValueError(f"unknown human state {state!r}")
 
 
 @dataclass(frozen=True)
@@ -108,6 +42,7 @@ class Decision:
     observation: str
     action: str
     reward: float
+    human_action: str = ""  # what she was doing in this step (the gesture HAR had to recognise)
 
     @property
     def stage1_correct(self) -> bool | None:
@@ -139,6 +74,15 @@ class TaskLog:
     def accuracy(self, stage: int) -> float | None:
         return _share([getattr(d, f"stage{stage}_correct") for d in self.decisions])
 
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: Mapping) -> "TaskLog":
+        d = dict(data)
+        d["decisions"] = [Decision(**x) for x in d.get("decisions", ())]
+        return cls(**d)
+
 
 def _share(flags: Sequence[bool | None]) -> float | None:
     scored = [f for f in flags if f is not None]
@@ -146,27 +90,87 @@ def _share(flags: Sequence[bool | None]) -> float | None:
 
 
 @dataclass(frozen=True)
-class ScenarioSummary:
-    tasks: int
-    success_rate: float
-    warnings: int
-    mean_reward: float | None
-    mean_task_duration_s: float
-    stage1_accuracy: float | None
-    stage2_accuracy: float | None
+class Metric:
+    """One scenario metric: Table 1 row, CSV column and plot, computed from a scenario's task logs.
+
+    ``scenario(tasks)`` gives the scenario's value (None where it does not apply); ``per_task``
+    gives the metric's value for one task (Figure 7 and the claims average it over tasks), and
+    ``task_column`` / ``task_format`` put that in ``tasks.csv``.
+    ``robot_only`` metrics are None for the human alone. ``paper`` holds Table 1 of the paper by
+    condition (None: not reported)."""
+
+    key: str
+    label: str
+    unit: str  # "%" (a share, shown as a percentage), "s", "count" or "reward"
+    definition: str
+    scenario: Callable[[Sequence[TaskLog]], float | None]
+    per_task: Callable[[TaskLog], float | None] | None = None
+    task_column: str | None = None
+    task_format: str = "{:.2f}"
+    robot_only: bool = False
+    paper: Mapping[str, float | None] = field(default_factory=dict)
+    plot: bool = False  # one of the panels of the ablation plots
+
+    @property
+    def percent(self) -> bool:
+        return self.unit == "%"
 
 
-def summarize(tasks: Sequence[TaskLog], with_robot: bool = True) -> ScenarioSummary:
+def _pooled(stage: int, robots=("proactive", "reactive")):
+    def compute(tasks):
+        return _share([getattr(d, f"stage{stage}_correct") for t in tasks for d in t.decisions if d.robot in robots])
+    return compute
+
+
+METRICS: dict[str, Metric] = {m.key: m for m in (
+    Metric("success_rate", "Success rate", "%", "share of the scenario's tasks whose product reached a green "
+           "container", lambda ts: sum(t.outcome == "success" for t in ts) / len(ts),
+           per_task=lambda t: float(t.outcome == "success"), paper={"proactive": 0.87, "reactive": 0.73}, plot=True),
+    Metric("warnings_per_scenario", "Warnings per scenario", "count", "the human's stop gestures over the scenario",
+           lambda ts: sum(t.warnings for t in ts), per_task=lambda t: t.warnings, task_column="warnings",
+           task_format="{:d}", paper={"proactive": 1.6, "reactive": 13.8}, plot=True),
+    Metric("mean_reward", "Reward per task", "reward", "mean over tasks of the sum of the robot's rewards "
+           "R(a_k, truth_k+1)", lambda ts: sum(t.reward for t in ts) / len(ts), per_task=lambda t: t.reward,
+           task_column="reward", robot_only=True, paper={"proactive": 4.37, "reactive": 2.10}, plot=True),
+    Metric("mean_task_duration_s", "Task duration (s)", "s", "mean time from task start to the tray event",
+           lambda ts: sum(t.duration_s for t in ts) / len(ts), per_task=lambda t: t.duration_s,
+           task_column="duration_s", paper={"proactive": 21.40, "reactive": 24.77}),
+    Metric("stage1_accuracy", "Stage-1 accuracy", "%", "over the proactive robot's decisions whose truth is a "
+           "stage-1 situation, the share estimated exactly (pooled over the scenario)", _pooled(1, ("proactive",)),
+           per_task=lambda t: t.accuracy(1), task_column="stage1_accuracy", task_format="{:.4f}",
+           paper={"proactive": 0.7926, "reactive": None}),
+    Metric("stage2_accuracy", "Stage-2 accuracy", "%", "over decisions whose truth is a stage-2 situation, the "
+           "share whose does-she-need-help judgement is right (pooled over the scenario)", _pooled(2),
+           per_task=lambda t: t.accuracy(2), task_column="stage2_accuracy", task_format="{:.4f}",
+           paper={"proactive": 0.7137, "reactive": 0.4469}, plot=True),
+)}
+TASK_ID_COLUMNS = ("index", "human_type", "outcome", "who_succeeded")
+
+
+def scenario_metrics(tasks: Sequence[TaskLog], with_robot: bool = True) -> dict[str, float | None]:
+    """Every registered metric of one scenario, by key."""
     if not tasks:
         raise ValueError("no tasks to summarise")
-    decisions = [d for t in tasks for d in t.decisions]
-    return ScenarioSummary(
-        tasks=len(tasks),
-        success_rate=sum(t.outcome == "success" for t in tasks) / len(tasks),
-        warnings=sum(t.warnings for t in tasks),
-        mean_reward=sum(t.reward for t in tasks) / len(tasks) if with_robot else None,
-        mean_task_duration_s=sum(t.duration_s for t in tasks) / len(tasks),
-        # stage 1 is the proactive robot's own anticipation; the reactive robot has none
-        stage1_accuracy=_share([d.stage1_correct for d in decisions if d.robot == "proactive"]),
-        stage2_accuracy=_share([d.stage2_correct for d in decisions]),
-    )
+    return {k: (None if m.robot_only and not with_robot else m.scenario(tasks)) for k, m in METRICS.items()}
+
+
+
+def task_columns() -> list[str]:
+    """The columns of ``tasks.csv``: the task's identity, then each metric's per-task column."""
+    return list(TASK_ID_COLUMNS) + [m.task_column for m in METRICS.values() if m.task_column]
+
+
+def task_row(t: TaskLog) -> dict:
+    row = {"index": t.index, "human_type": t.human_type, "outcome": t.outcome, "who_succeeded": t.who}
+    for m in METRICS.values():
+        if m.task_column:
+            value = m.per_task(t)
+            row[m.task_column] = "" if value is None else m.task_format.format(value)
+    return row
+
+
+def write_summary(path: Path, header: Mapping, tasks: Sequence[TaskLog], with_robot: bool) -> dict:
+    """The one writer of ``summary.json``: ``header`` (who ran what), the task count and every metric."""
+    summary = {**header, "tasks": len(tasks), **scenario_metrics(tasks, with_robot)}
+    Path(path).write_text(json.dumps(summary, indent=2) + "\n")
+    return summary

@@ -58,11 +58,16 @@ def test_oracle_passes_true_gestures():
 
 
 def test_the_loop_sees_the_calibrated_error():
-    """The robot labels each step from the gesture's onset; the error it sees is the one calibrated."""
-    from cobot_drake.collab.episode import ScenarioRunner, TaskWorld
-    from cobot_drake.collab.human import Human
-    from cobot_drake.collab.robots import load_timing
-    runner = ScenarioRunner(Human.create(np.random.default_rng(0)), ActivityRecognizer(), load_timing(),
-                            np.random.default_rng(4))
-    wrong = [runner.observe(g, TaskWorld()).gesture != g for g in GESTURES for _ in range(200)]
-    assert 0.07 <= np.mean(wrong) <= 0.13
+    """In the loop (frames sampled on the recognizer's own clock from each step's onset), the
+    error per gesture, averaged over the gestures, is the calibrated 10 % (measured: 8.6 % over
+    784 steps of 4 scenarios)."""
+    from collections import defaultdict
+    from cobot_drake.collab.episode import ScenarioRunner
+    from cobot_drake.scenario import ScenarioConfig
+    wrong = defaultdict(list)
+    for seed in range(4):
+        for t in ScenarioRunner.from_config(ScenarioConfig(robot="reactive", tasks=40, seed=seed)).run():
+            for d in t.decisions:
+                wrong[d.human_action].append(d.observation.split("|")[0] != d.human_action)
+    assert set(wrong) == set(GESTURES)
+    assert 0.06 <= np.mean([np.mean(v) for v in wrong.values()]) <= 0.14

@@ -189,3 +189,33 @@ def test_walking_away_during_a_take_over_leaves_her_away(types):
         outcomes[h.step("walkAway", "grasp").next_state] += 1
         assert not h.present and h.choose_action() == "walkAway"
     assert set(outcomes) == {"TaskRobot", "Recovery"} and outcomes["TaskRobot"] > 80
+
+
+# --- the type registry --------------------------------------------------------------------------
+def _models_copy(tmp_path):
+    import shutil
+    from cobot_drake.collab.config import model_path
+    folder = tmp_path / "models"
+    shutil.copytree(model_path("schedule.yaml").parent, folder, ignore=shutil.ignore_patterns("__pycache__", "*.py"))
+    return folder
+
+
+def test_the_registry_is_the_schedule_and_the_type_files(tmp_path):
+    from cobot_drake.collab.config import ConfigError
+    from cobot_drake.collab.human import load_human_types
+    assert tuple(load_human_types()) == load_schedule().type_names == ("normal", "stubborn", "distracted", "tired")
+    folder = _models_copy(tmp_path)
+    (folder / "human_sleepy.yaml").write_text((folder / "human_tired.yaml").read_text().replace("type: tired",
+                                                                                              "type: sleepy"))
+    with pytest.raises(ConfigError, match="never names"):  # a type file nobody schedules is not ignored
+        load_human_types(folder)
+    (folder / "human_sleepy.yaml").unlink()
+    (folder / "human_tired.yaml").unlink()
+    with pytest.raises(ConfigError, match="no model file"):  # a scheduled type needs its file
+        load_human_types(folder)
+
+
+def test_an_unknown_type_is_an_error_not_normal(types):
+    h = _human(types)
+    with pytest.raises(KeyError, match="not registered"):
+        h.start_task(2, "grumpy")

@@ -1,9 +1,11 @@
 import pytest
 
-from cobot_drake.collab.human import Counters
-from cobot_drake.collab.metrics import Decision, TaskLog, proactive_truth, reactive_truth, summarize
+from cobot_drake.collab.ground_truth import TruthProfile, proactive_truth, reactive_truth
+from cobot_drake.collab.human import Counters, load_human_types
+from cobot_drake.collab.metrics import METRICS, Decision, TaskLog, scenario_metrics, task_columns, task_row
 
 C = Counters
+PROFILES = {name: t.truth for name, t in load_human_types().items()}  # each type's ground_truth section
 
 
 @pytest.mark.parametrize("state, counters, type_name, trust, expected", [
@@ -36,7 +38,15 @@ C = Counters
     ("RobotIsWarned", C(), "normal", True, "NoNeedHelp"),
 ])
 def test_proactive_ground_truth_row_by_row(state, counters, type_name, trust, expected):
-    assert proactive_truth(state, counters, type_name, trust) == expected
+    assert proactive_truth(state, counters, PROFILES[type_name], trust) == expected
+
+
+def test_the_type_specifics_of_the_ground_truth_are_data():
+    assert PROFILES["normal"] == PROFILES["stubborn"] == TruthProfile()
+    assert PROFILES["tired"] == TruthProfile(evaluating="MayBeTired", no_attention="MayBeTired")
+    assert PROFILES["distracted"] == TruthProfile(long_evaluation="NoFocus")
+    with pytest.raises(ValueError, match="unknown situation"):
+        TruthProfile(evaluating="Sleepy")
 
 
 @pytest.mark.parametrize("state, trust, expected", [
@@ -72,20 +82,30 @@ def test_metric_formulas_on_a_hand_made_log():
     assert t1.reward == 6.0 and t2.reward == -6.0
     assert t1.accuracy(1) == 0.5 and t1.accuracy(2) is None
     assert t2.accuracy(2) == pytest.approx(2 / 3)  # NH judged NH ✓, NNH judged NH ✗, NTR judged no-help ✓
-    s = summarize([t1, t2])
-    assert (s.tasks, s.success_rate, s.warnings, s.mean_reward) == (2, 0.5, 2, 0.0)
-    assert s.mean_task_duration_s == pytest.approx(21.2)
-    assert s.stage1_accuracy == 0.5 and s.stage2_accuracy == pytest.approx(2 / 3)
+    s = scenario_metrics([t1, t2])
+    assert (s["success_rate"], s["warnings_per_scenario"], s["mean_reward"]) == (0.5, 2, 0.0)
+    assert s["mean_task_duration_s"] == pytest.approx(21.2)
+    assert s["stage1_accuracy"] == 0.5 and s["stage2_accuracy"] == pytest.approx(2 / 3)
+    assert set(s) == set(METRICS)
+    row = task_row(t2)
+    assert list(row) == task_columns() and row["reward"] == "-6.00" and row["stage1_accuracy"] == ""
+    assert row["stage2_accuracy"] == "0.6667" and row["warnings"] == "2"
+
+
+def test_a_task_log_survives_its_json_form():
+    import json
+    t = TaskLog(3, "tired", "success", "robot", 20.5, 1, [_d("NeedsHelp", "NeedsHelp", 6.0)], {"Evaluating": 4.5})
+    assert TaskLog.from_dict(json.loads(json.dumps(t.to_dict()))) == t
 
 
 def test_reactive_robot_gets_a_stage2_figure():
     t = TaskLog(1, "tired", "success", "robot", 20.0, 0,
                 [_d("NeedsHelp", "HumanNeedsHelp", robot="reactive"), _d("NoNeedHelp", "HumanNeedsHelp", robot="reactive"),
                  _d("MayBeTired", "TaskHuman", robot="reactive")])
-    s = summarize([t])
-    assert s.stage2_accuracy == 0.5 and s.stage1_accuracy is None
+    s = scenario_metrics([t])
+    assert s["stage2_accuracy"] == 0.5 and s["stage1_accuracy"] is None
 
 
 def test_human_alone_has_no_reward():
-    s = summarize([TaskLog(1, "normal", "success", "human", 9.0)], with_robot=False)
-    assert s.mean_reward is None and s.stage1_accuracy is None
+    s = scenario_metrics([TaskLog(1, "normal", "success", "human", 9.0)], with_robot=False)
+    assert s["mean_reward"] is None and s["stage1_accuracy"] is None

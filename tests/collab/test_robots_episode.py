@@ -1,10 +1,9 @@
 import numpy as np
 import pytest
 
+from cobot_drake.cell import make_cell
 from cobot_drake.collab.episode import ScenarioRunner
-from cobot_drake.collab.har import ActivityRecognizer
-from cobot_drake.collab.human import Human
-from cobot_drake.collab.metrics import summarize
+from cobot_drake.collab.metrics import scenario_metrics
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.observation import (CONTEXT_OBSERVATIONS, OBSERVATIONS, PHASES, Observation, TaskClock,
                                             context_code, decode, encode, reference_code)
@@ -13,6 +12,8 @@ from cobot_drake.collab.robot_models import (PROACTIVE_STATES, load_proactive_cl
 from cobot_drake.collab.robots import ArmSchedule, ProactiveRobot, ReactiveRobot, Timing, load_timing
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, read_pomdpx, solve, value_iteration
 from cobot_drake.pomdp.problems import tiger
+
+from cobot_drake.scenario import PlannerConfig, ScenarioConfig
 
 from ..conftest import edited_model, reference_file
 
@@ -141,50 +142,37 @@ def test_arm_schedule_durations():
 
 def test_reference_proactive_model_runs_a_scenario():
     m = read_pomdpx(reference_file("proactive_robot_pomdp.pomdpx"), ["GlobalSuccess", "GlobalFail"])
-    robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(0), DESPOTConfig(scenarios=100, budget_s=None,
-                                                                             max_trials=10)),
-                           observation_code=reference_code)
-    ss = np.random.SeedSequence(9).spawn(2)
-    runner = ScenarioRunner(Human.create(np.random.default_rng(ss[0])), ActivityRecognizer(), load_timing(),
-                            np.random.default_rng(ss[1]), robot)
-    logs = runner.run(5)
+    cell = make_cell(ScenarioConfig(robot="proactive", tasks=5, seed=9))
+    cell.robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(0), DESPOTConfig(scenarios=100, budget_s=None,
+                                                                                  max_trials=10)),
+                                observation_code=reference_code)
+    logs = ScenarioRunner(cell).run()
     assert all(t.outcome in ("success", "fail") for t in logs)
     assert {d.action for t in logs for d in t.decisions} <= set(m.actions)
     assert reference_code(Observation("warnRobot", True)) == 6 and reference_code(Observation("idle", True, "success")) == 10
 
 
-def _runner(kind, seed, tasks_planner_trials=15):
-    ss = np.random.SeedSequence(seed).spawn(3)
-    human = Human.create(np.random.default_rng(ss[0]))
-    if kind == "none":
-        robot = None
-    elif kind == "reactive":
-        robot = ReactiveRobot(load_reactive_model(), reactive_help_timeout())
-    else:
-        m = load_proactive_model()
-        robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(ss[2]),
-                                         DESPOTConfig(scenarios=100, budget_s=None, max_trials=tasks_planner_trials)),
-                               clock=load_proactive_clock(load_timing().t_max))
-    return ScenarioRunner(human, ActivityRecognizer(), load_timing(), np.random.default_rng(ss[1]), robot)
+def _runner(kind, seed, tasks, trials=15):
+    planner = PlannerConfig("despot", (("scenarios", 100), ("trials", trials)))
+    return ScenarioRunner.from_config(ScenarioConfig(robot=kind, tasks=tasks, seed=seed, planner=planner))
 
 
 @pytest.mark.parametrize("kind", ["none", "reactive", "proactive"])
 def test_scenario_runs_and_is_reproducible(kind):
-    a = _runner(kind, 3).run(8)
-    b = _runner(kind, 3).run(8)
-    assert [(t.outcome, t.who, t.duration_s, t.reward, t.warnings) for t in a] == \
-           [(t.outcome, t.who, t.duration_s, t.reward, t.warnings) for t in b]
+    a = _runner(kind, 3, 8).run()
+    b = _runner(kind, 3, 8).run()
+    assert [t.to_dict() for t in a] == [t.to_dict() for t in b]
     tm = load_timing()
     for t in a:
-        assert t.outcome in ("success", "fail") and 0 < t.duration_s <= tm.t_max + tm.drop_after + 1e-9
+        assert t.outcome in ("success", "fail") and 0 < t.duration_s <= tm.t_max + tm.drop_after + 0.05 + 1e-9
         if t.outcome == "fail":
-            assert t.duration_s == pytest.approx(tm.t_max + tm.drop_after)
+            assert abs(t.duration_s - (tm.t_max + tm.drop_after)) <= 0.05 + 1e-9  # within one tick
         if kind == "none":
             assert t.who in ("human", "none") and not t.decisions
         else:
             assert t.decisions and all(d.robot == kind for d in t.decisions)
-    s = summarize(a, kind != "none")
-    assert 0.0 <= s.success_rate <= 1.0
+    s = scenario_metrics(a, kind != "none")
+    assert 0.0 <= s["success_rate"] <= 1.0
 
 
 def test_robots_help_over_a_long_scenario():
@@ -192,8 +180,8 @@ def test_robots_help_over_a_long_scenario():
     and the reactive robot draws more warnings than the proactive one (Table 1)."""
     rates, warnings = {}, {}
     for kind in ("none", "reactive", "proactive"):
-        logs = [t for seed in range(3) for t in _runner(kind, seed, 10).run(40)]
-        rates[kind] = summarize(logs, kind != "none").success_rate
+        logs = [t for seed in range(3) for t in _runner(kind, seed, 40, 10).run()]
+        rates[kind] = scenario_metrics(logs, kind != "none")["success_rate"]
         warnings[kind] = sum(t.warnings for t in logs)
     assert rates["reactive"] > rates["none"] and rates["proactive"] > rates["none"]
     assert warnings["reactive"] > warnings["proactive"]

@@ -7,8 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cobot_drake.experiment import METRICS, permutation_test, run_experiment
-from cobot_drake.station import StationConfig
+from cobot_drake.collab.metrics import METRICS, Decision, Metric, TaskLog
+from cobot_drake.experiment import aggregate, permutation_test, run_experiment
+from cobot_drake.scenario import ScenarioConfig
 
 REPO = Path(__file__).resolve().parents[2]
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
@@ -29,12 +30,12 @@ def test_breakdown_by_human_type_and_true_situation():
     from cobot_drake.experiment import breakdown_markdown
 
     def task(ty, ok, decisions=()):
-        return {"human_type": ty, "outcome": "success" if ok else "fail",
-                "decisions": [{"truth": t, "estimate": e} for t, e in decisions]}
+        return TaskLog(1, ty, "success" if ok else "fail", decisions=[Decision(0.0, "x", t, e, "proactive", "o", "idle",
+                                                                               0.0) for t, e in decisions])
     runs = {"proactive": [({}, [task("normal", True, [("TaskHuman", "TaskHuman"), ("NeedsHelp", "MayNotBeCapable")]),
                                 task("stubborn", False, [("NeedsHelp", "NeedsHelp"), ("NeedsHelp", "MayNotBeCapable")])])],
             "reactive": [({}, [task("stubborn", True), task("stubborn", False)])]}
-    md = breakdown_markdown(runs)
+    md = breakdown_markdown(runs, ("normal", "stubborn", "distracted", "tired"))
     assert "| proactive | 100.0 % (1) | 0.0 % (1) | – | – |" in md
     assert "| reactive | – | 50.0 % (2) | – | – |" in md
     assert "| NeedsHelp | 3 | 33.3 % | MayNotBeCapable 67 %, NeedsHelp 33 % |" in md
@@ -43,7 +44,7 @@ def test_breakdown_by_human_type_and_true_situation():
 @pytest.fixture(scope="module")
 def small_experiment(tmp_path_factory):
     out = tmp_path_factory.mktemp("exp")
-    table = run_experiment(StationConfig(tasks=3), 2, out, jobs=2)
+    table = run_experiment(ScenarioConfig(tasks=3), 2, out, jobs=2)
     return out, table
 
 
@@ -69,7 +70,7 @@ def test_rerun_resumes_without_recomputing(small_experiment):
     out, _ = small_experiment
     summary = out / "runs" / "proactive" / "scenario_000" / "summary.json"
     before = summary.stat().st_mtime_ns
-    run_experiment(StationConfig(tasks=3), 2, out, jobs=1)
+    run_experiment(ScenarioConfig(tasks=3), 2, out, jobs=1)
     assert summary.stat().st_mtime_ns == before
     assert not list(out.glob("runs/*/*.partial"))
 
@@ -101,7 +102,7 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     import csv
     from cobot_drake.experiment import run_ablation
     axes = {"har_error": (0.0, 0.2), "trust": (1.0,), "t_max_s": (20.0,), "despot_trials": (5.0,)}
-    path = run_ablation(StationConfig(tasks=2), axes, 1, tmp_path, jobs=2)
+    path = run_ablation(ScenarioConfig(tasks=2), axes, 1, tmp_path, jobs=2)
     rows = list(csv.DictReader(path.open()))
     assert {r["axis"] for r in rows} == set(axes)
     assert {r["condition"] for r in rows if r["axis"] == "t_max_s"} == {"proactive", "reactive", "human_alone"}
@@ -115,10 +116,44 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     assert proc.returncode == 2 and "trust values must lie in [0, 1]" in proc.stderr
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--despot-trials", "2.5"],
                           capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2 and "despot_trials values must lie in [1, 1000]" in proc.stderr
+    assert proc.returncode == 2 and "despot_trials values must lie in [1, 1e+07]" in proc.stderr
 
 
 def test_offline_robot_row(tmp_path):
-    table = run_experiment(StationConfig(tasks=2), 1, tmp_path, jobs=2, offline_robot=True)
+    table = run_experiment(ScenarioConfig(tasks=2), 1, tmp_path, jobs=2, offline_robot=True)
     assert "proactive_offline" in table
     assert "offline policy" in (tmp_path / "table1.md").read_text()
+
+
+def test_a_metric_added_to_the_registry_appears_in_table_1(small_experiment, tmp_path, monkeypatch):
+    import shutil
+    out = tmp_path / "copy"
+    shutil.copytree(small_experiment[0], out)
+    extra = Metric("robot_share", "Tasks the robot won", "%", "share of tasks the robot put in a green container",
+                   lambda ts: sum(t.who == "robot" for t in ts) / len(ts), per_task=lambda t: float(t.who == "robot"),
+                   paper={"proactive": 0.21})
+    monkeypatch.setitem(METRICS, "robot_share", extra)
+    table = aggregate(out, 2, ScenarioConfig(tasks=3))
+    assert 0.0 <= table["proactive"]["robot_share"] <= 1.0 and table["human_alone"]["robot_share"] == 0.0
+    md = (out / "table1.md").read_text()
+    assert "| Tasks the robot won | " in md and "21.0 %" in md
+
+
+def test_a_fifth_human_type_is_one_file_and_a_schedule_entry(tmp_path):
+    """A new type on a copy of the models: its YAML file and its schedule entry, nothing else."""
+    import shutil
+    from cobot_drake.collab.config import model_path
+    models = tmp_path / "models"
+    shutil.copytree(model_path("schedule.yaml").parent, models, ignore=shutil.ignore_patterns("__pycache__", "*.py"))
+    text = (models / "human_normal.yaml").read_text().replace("type: normal", "type: careful", 1)
+    (models / "human_careful.yaml").write_text(text.replace("colour: [0.6, 0.6, 0.6]", "colour: [0.1, 0.8, 0.8]"))
+    sched = (models / "schedule.yaml").read_text().replace("types:\n", "types:\n  careful:\n    - {tasks: [2, 10], "
+                                                         "values: [0.5, 0.5], why: \"half of the tasks\"}\n", 1)
+    (models / "schedule.yaml").write_text(sched)
+    out = tmp_path / "exp"
+    run_experiment(ScenarioConfig(tasks=6, models_dir=str(models)), 1, out, jobs=1, conditions=("human_alone",))
+    report = (out / "report.md").read_text()
+    header = next(line for line in report.splitlines() if line.startswith("| condition |"))
+    assert header == "| condition | normal | careful | stubborn | distracted | tired |"
+    tasks = json.loads((out / "runs" / "human_alone" / "scenario_000" / "tasks.json").read_text())
+    assert "careful" in {t["human_type"] for t in tasks}

@@ -8,14 +8,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cobot_drake.collab.arm_motion import PRODUCT_AT, inverse_kinematics
-from cobot_drake.station import StationConfig, build_station
+from cobot_drake.collab.arm_motion import inverse_kinematics
+from cobot_drake.collab.layout import load_layout
+from cobot_drake.scenario import ScenarioConfig
+from cobot_drake.station import build_station
 
 REPO = Path(__file__).resolve().parents[2]
 
 
 def test_scene_parses_and_finalizes():
-    st = build_station(StationConfig(robot="proactive", tasks=1))
+    st = build_station(ScenarioConfig(robot="proactive", tasks=1))
     plant = st.plant
     assert plant.is_finalized() and plant.num_positions() == 8 and plant.num_actuators() == 8
     names = {st.diagram.GetSubsystemByName(n).get_name() for n in
@@ -24,18 +26,45 @@ def test_scene_parses_and_finalizes():
 
 
 def test_inverse_kinematics_reaches_the_product():
-    st = build_station(StationConfig(robot="none", tasks=1))
+    st = build_station(ScenarioConfig(robot="none", tasks=1))
     plant = st.plant
     ctx = plant.CreateDefaultContext()
     arm = plant.GetModelInstanceByName("arm")
-    plant.SetPositions(ctx, arm, np.concatenate([inverse_kinematics(PRODUCT_AT), [0.0, 0.0]]))
+    spot = load_layout().product_spot
+    plant.SetPositions(ctx, arm, np.concatenate([inverse_kinematics(spot), [0.0, 0.0]]))
     palm = plant.GetBodyByName("palm", arm)
     tip = plant.EvalBodyPoseInWorld(ctx, palm).multiply(np.array([0.0, 0.0, 0.1]))
-    assert np.linalg.norm(tip - PRODUCT_AT) < 0.03, tip
+    assert np.linalg.norm(tip - spot) < 0.03, tip
+
+
+def test_the_cell_sdf_agrees_with_the_layout():
+    """models/cell.sdf draws what models/layout.yaml says: containers, belt and pedestal."""
+    import xml.etree.ElementTree as ET
+    from cobot_drake.resources import models_dir
+    lay = load_layout()
+    poses = {v.get("name"): np.array([float(x) for x in v.find("pose").text.split()[:3]])
+             for v in ET.parse(models_dir() / "cell.sdf").getroot().iter("visual")}
+    sizes = {v.get("name"): np.array([float(x) for x in v.find("geometry/box/size").text.split()])
+             for v in ET.parse(models_dir() / "cell.sdf").getroot().iter("visual")}
+    for name in ("green_human", "green_robot", "red"):
+        floor = poses[f"{name}_floor"]
+        assert np.allclose(floor[:2], getattr(lay, name)[:2]) and floor[2] < getattr(lay, name)[2], name
+    assert np.allclose(poses["pedestal"][:2], lay.arm_base[:2])
+    assert poses["pedestal"][2] + sizes["pedestal"][2] / 2 == pytest.approx(lay.arm_base[2])  # the weld is on top
+    belt_top = poses["belt"][2] + sizes["belt"][2] / 2
+    assert lay.belt_end_x == pytest.approx(sizes["belt"][0] / 2) and belt_top < lay.product_spot[2]
+
+
+def test_a_run_that_stops_before_the_scenario_ends_is_an_error(monkeypatch):
+    from cobot_drake.collab.task import Scheduler
+    monkeypatch.setattr(Scheduler, "finished", lambda self, s, t: False)  # the monitor never ends the run
+    st = build_station(ScenarioConfig(robot="none", tasks=1, t_max_s=5.0))
+    with pytest.raises(RuntimeError, match="before the scenario ended"):
+        st.run()
 
 
 def test_three_task_run_ends_by_its_monitor():
-    st = build_station(StationConfig(robot="proactive", tasks=3, seed=4))
+    st = build_station(ScenarioConfig(robot="proactive", tasks=3, seed=4))
     logs = st.run()
     assert [t.index for t in logs] == [1, 2, 3]
     assert all(t.outcome in ("success", "fail") and t.decisions for t in logs)
@@ -45,7 +74,7 @@ def test_a_task_nobody_completes_fails_at_t_max(monkeypatch):
     # a human who only looks around and a robot that never acts: the belt drops the product
     import cobot_drake.collab.human as human_mod
     monkeypatch.setattr(human_mod.Human, "choose_action", lambda self: "lookAround")
-    st = build_station(StationConfig(robot="none", tasks=1, t_max_s=12.0, period_s=0.05))
+    st = build_station(ScenarioConfig(robot="none", tasks=1, t_max_s=12.0, period_s=0.05))
     log, = st.run()
     timing_drop = 12.0 + 2.4
     assert log.outcome == "fail" and log.who == "none"
@@ -91,7 +120,10 @@ def _recorded_paths_contain(html: str, needle: bytes) -> bool:
 @pytest.mark.parametrize("argv, message", [
     (["--robot", "robo"], "invalid choice"),
     (["--robot", "none", "--tasks", "0"], "positive integer"),
-    (["--robot", "none", "--human-model", "grumpy=x.pomdpx"], "expected TYPE=FILE"),
+    (["--robot", "none", "--human-model", "normal"], "expected TYPE=FILE"),
+    (["--robot", "none", "--human-model", "grumpy=x.pomdpx"], "not a registered human type"),
+    (["--robot", "none", "--planner", "pomcp:trials=0"], "planner.trials"),
+    (["--robot", "none", "--planner", "sarsop"], "unknown planner"),
 ])
 def test_cli_misuse_exit_2(argv, message):
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), *argv], capture_output=True, text=True,
@@ -117,3 +149,16 @@ def test_cli_human_model_from_pomdpx(tmp_path):
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "o" / "tasks.csv").read_text().count("\n") == 2
+
+
+def test_a_scenario_yaml_chooses_pomcp(tmp_path):
+    yaml_file = tmp_path / "pomcp.yaml"
+    yaml_file.write_text("robot: proactive\ntasks: 2\nseed: 3\nplanner: {kind: pomcp, trials: 100}\n")
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--scenario", str(yaml_file),
+                           "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    import json
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["robot"] == "proactive" and summary["tasks"] == 2
+    steps = (tmp_path / "o" / "steps.csv").read_text().splitlines()
+    assert len(steps) > 2  # the POMCP robot decided every observed step

@@ -7,9 +7,11 @@ from pydrake.systems.framework import EventStatus
 
 from cobot_drake.collab.har import GESTURES, JOINTS, ActivityRecognizer as Recognizer, Person, pose
 from cobot_drake.collab.human import Human
-from cobot_drake.collab.messages import (ArmStatus, Decision, HumanStep, ProductStatus, Recognized, TaskInfo)
+from cobot_drake.collab.messages import (ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized,
+                                         TaskInfo)
 from cobot_drake.collab.robot_models import load_proactive_model, load_reactive_model
 from cobot_drake.collab.robots import ProactiveRobot, ReactiveRobot, Timing
+from cobot_drake.collab.task import ExecutorProcess, HumanProcess, RecognizerProcess, TaskRules
 from cobot_drake.pomdp import DESPOT, DESPOTConfig
 from systems.activity_recognizer import ActivityRecognizer
 from systems.human_simulator import HumanSimulator
@@ -31,7 +33,7 @@ def _advance(system, t, **inputs):
 
 
 def test_task_scheduler_starts_ends_and_monitors():
-    sched = TaskScheduler(n_tasks=1, t_max=30.0, period=P)
+    sched = TaskScheduler(TaskRules(1, Timing()), period=P)
     sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
     info = sched.GetOutputPort("task_info").Eval(ctx)
     assert (info.index, info.running, info.outcome) == (1, True, None)
@@ -47,28 +49,30 @@ def test_task_scheduler_starts_ends_and_monitors():
 
 
 def test_task_scheduler_runs_the_belt_at_t_max():
-    sched = TaskScheduler(n_tasks=1, t_max=2.0, period=P)
+    sched = TaskScheduler(TaskRules(1, Timing(t_max=2.0)), period=P)
     sim, ctx = _advance(sched, 2.1, product_status=ProductStatus())
     assert sched.GetOutputPort("belt_speed").Eval(ctx)[0] > 0.0
 
 
 def test_human_simulator_steps_and_poses(tmp_path):
     human = Human.create(np.random.default_rng(0))
-    hs = HumanSimulator(human, Timing(), Person(), P)
+    hs = HumanSimulator(HumanProcess(Timing(), Person()), human, P)
     sim, ctx = _advance(hs, 0.1, task_info=TaskInfo(1, 0.0, True), arm_status=ArmStatus())
-    step = hs.GetOutputPort("human_step").Eval(ctx)
+    step = hs.GetOutputPort("ground_truth").Eval(ctx)
     assert (step.task, step.step, step.action, step.state) == (1, 1, "idle", "TaskHuman")
+    body = hs.GetOutputPort("body").Eval(ctx)  # what a camera sees: no state, type or truth
+    assert body == BodyView(1, 1, step.start_s, True, None)
     joints = hs.GetOutputPort("joints").Eval(ctx)
     assert joints.shape == (3 * len(JOINTS),)
     assert np.allclose(joints.reshape(-1, 3), pose("idle", ctx.get_time() - step.start_s, Person(), step.repetition))
     sim.AdvanceTo(3.2)  # the first look lasts 3 s, then the next step begins
-    step = hs.GetOutputPort("human_step").Eval(ctx)
+    step = hs.GetOutputPort("ground_truth").Eval(ctx)
     resolved = hs.GetOutputPort("resolved_steps").Eval(ctx)
     assert step.step == 2 and len(resolved) == 1 and resolved[0].next_truth is not None
 
 
 def test_human_simulator_follows_the_outcome():
-    hs = HumanSimulator(Human.create(np.random.default_rng(0)), Timing(), Person(), P)
+    hs = HumanSimulator(HumanProcess(Timing(), Person()), Human.create(np.random.default_rng(0)), P)
     sim, ctx = _advance(hs, 0.1, task_info=TaskInfo(1, 0.0, True), arm_status=ArmStatus())
     hs.GetInputPort("task_info").FixValue(ctx, TaskInfo(1, 0.0, False, "fail", "none"))
     sim.AdvanceTo(0.3)
@@ -78,9 +82,10 @@ def test_human_simulator_follows_the_outcome():
 
 @pytest.mark.parametrize("gesture", GESTURES)
 def test_activity_recognizer_labels_a_window(gesture):
-    rec = ActivityRecognizer(Recognizer(oracle=True), np.random.default_rng(0))
+    rec = ActivityRecognizer(RecognizerProcess(Recognizer(oracle=True)), np.random.default_rng(0))
     step = HumanStep(task=1, step=1, action=gesture, start_s=0.0, duration_s=5.0, present=gesture != "walkAway")
-    sim, ctx = _advance(rec, 0.5, human_step=step, joints=pose(gesture, 0.5).ravel())
+    sim, ctx = _advance(rec, 0.5, body=BodyView(1, 1, 0.0, gesture != "walkAway"), ground_truth=step,
+                        joints=pose(gesture, 0.5).ravel())
     assert rec.GetOutputPort("recognized").Eval(ctx).step == 0  # not a full window yet
     sim.AdvanceTo(1.05)
     out = rec.GetOutputPort("recognized").Eval(ctx)
@@ -117,7 +122,7 @@ def test_proactive_planner_reads_the_task_clock_and_reports_situations():
 
 
 def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
-    ex = RobotExecutor(Timing(), P)
+    ex = RobotExecutor(ExecutorProcess(Timing()), P)
     sim, ctx = _advance(ex, 0.1, task_info=TaskInfo(1, 0.0, True), recognized=Recognized(),
                         decision=Decision(1, 1, "grasp", time_s=0.05))
     st = ex.GetOutputPort("arm_status").Eval(ctx)
@@ -129,7 +134,7 @@ def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
     assert q.shape == (16,) and np.all(np.isfinite(q))
     sim.AdvanceTo(0.1 + 3.0 + 7.7)
     assert ex.GetOutputPort("arm_status").Eval(ctx).released_s is not None
-    ex2 = RobotExecutor(Timing(), P)
+    ex2 = RobotExecutor(ExecutorProcess(Timing()), P)
     sim, ctx = _advance(ex2, 0.1, task_info=TaskInfo(1, 0.0, True), recognized=Recognized(),
                         decision=Decision(1, 1, "grasp"))
     ex2.GetInputPort("decision").FixValue(ctx, Decision(1, 2, "grasp"))
@@ -137,3 +142,14 @@ def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
     sim.AdvanceTo(0.3)
     st = ex2.GetOutputPort("arm_status").Eval(ctx)
     assert (st.executed, st.grasping) == ("cancel", False)
+
+
+def test_the_model_recognizer_reads_no_ground_truth():
+    """Only an oracle recognizer has a ground-truth input; the model one sees the body and the joints."""
+    model = ActivityRecognizer(RecognizerProcess(Recognizer()), np.random.default_rng(0))
+    ports = {model.get_input_port(i).get_name() for i in range(model.num_input_ports())}
+    assert ports == {"joints", "body"}
+    gesture = "graspAttempt"
+    sim, ctx = _advance(model, 1.05, body=BodyView(1, 1, 0.0, True), joints=pose(gesture, 0.5).ravel())
+    out = model.GetOutputPort("recognized").Eval(ctx)
+    assert (out.task, out.step) == (1, 1) and out.gesture in GESTURES

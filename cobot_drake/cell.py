@@ -1,0 +1,82 @@
+"""The cell's plain-Python parts for one scenario, built once from a :class:`~.scenario.ScenarioConfig`.
+
+:func:`make_cell` derives every random stream from the scenario seed (one stream per concern:
+the human, HAR sensor noise, the planner, the worker's body) and loads every model file from
+``cfg.models_dir`` (default: the shipped models). The Drake station (:func:`.station.build_station`)
+and the plant-free runner (:class:`.collab.episode.ScenarioRunner`) both start from it, so they
+run the same objects on the same random numbers. Pure Python.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .collab.har import ActivityRecognizer, HARConfig, Person
+from .collab.human import Human, HumanType, load_human_type_pomdpx, load_human_types, load_reactions, load_schedule, \
+    model_file
+from .collab.layout import Layout, load_layout
+from .collab.robot_models import load_proactive_clock, load_proactive_model, load_reactive_model, \
+    reactive_help_timeout
+from .collab.robots import ProactiveRobot, ReactiveRobot, Timing, load_timing
+from .collab.task import TaskRules
+from .scenario import ScenarioConfig
+
+
+@dataclass
+class Cell:
+    config: ScenarioConfig
+    rules: TaskRules
+    layout: Layout
+    human: Human
+    person: Person
+    types: dict[str, HumanType]
+    recognizer: ActivityRecognizer | None  # None: no robot, nothing observes her
+    rng_har: np.random.Generator
+    robot: ProactiveRobot | ReactiveRobot | None
+
+    @property
+    def timing(self) -> Timing:
+        return self.rules.timing
+
+
+def make_cell(cfg: ScenarioConfig) -> Cell:
+    """The human, the recognizer, the robot and the task rules of scenario ``cfg``."""
+    models = cfg.models_dir
+    timing = load_timing(model_file("timing.yaml", models))
+    if cfg.t_max_s is not None:
+        timing = replace(timing, t_max=cfg.t_max_s)
+    layout = load_layout(model_file("layout.yaml", models))
+    rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed)
+    rng_human, rng_har, rng_planner, rng_person = (np.random.default_rng(s)
+                                                   for s in np.random.SeedSequence(cfg.seed).spawn(4))
+    schedule = load_schedule(model_file("schedule.yaml", models))
+    types = load_human_types(models, schedule)
+    for name, file in cfg.human_models:
+        types[name] = load_human_type_pomdpx(file, name, base=types[name])
+    reactions = load_reactions(model_file("reactions_paper.yaml", models))
+    if cfg.trust_probability is not None:
+        reactions = replace(reactions, trust_probability=cfg.trust_probability)
+    human = Human.create(rng_human, types, reactions, schedule)
+    person = Person.sample(rng_person)
+    recognizer, robot = None, None
+    if cfg.robot != "none":
+        har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
+        recognizer = ActivityRecognizer(har, oracle=cfg.har == "oracle")
+        robot = make_robot(cfg, rng_planner, timing.t_max)
+    return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
+
+
+def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, t_max_s: float):
+    """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner."""
+    from .pomdp.planners import make_planner
+    models = cfg.models_dir
+    rewards = model_file("robot_rewards.yaml", models)
+    if cfg.robot == "reactive":
+        path = model_file("reactive_robot.yaml", models)
+        return ReactiveRobot(load_reactive_model(path, rewards), reactive_help_timeout(path))
+    path = model_file("proactive_robot.yaml", models)
+    model = load_proactive_model(path, rewards)
+    planner = make_planner(cfg.planner.kind, model, rng, **dict(cfg.planner.settings))
+    return ProactiveRobot(model, planner, clock=load_proactive_clock(t_max_s, path))

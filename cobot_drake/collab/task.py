@@ -1,0 +1,367 @@
+"""The task rules and the cell's processes, in plain Python, one tick at a time.
+
+Each process is the logic of one system of the Drake diagram (``systems/``): a small state
+object and an ``update(state, inputs..., t)`` that changes that state in place, plus functions
+for what its output ports show. The LeafSystems only translate ports to these calls, and the
+plant-free runner (:mod:`.episode`) ticks the same processes in the diagram's order, so each
+task rule exists once, here:
+
+* :class:`Scheduler`: a task starts 1 s after the last one ended, and ends at the first tray
+  event; the belt restarts at t_max; the scenario ends once every task has ended.
+* :class:`Product`: the product's place (belt, gripper, a container) and its tray event: her
+  successful grasp puts it in her green container unless the arm holds it; the robot's release
+  puts it in the robot's green container; a cancelled take-over puts it back on the belt; on the
+  belt at t_max + drop time it falls into the red container.
+* :class:`HumanProcess`: one human step after another (action, grasp outcome, duration), each
+  resolved by :meth:`.human.Human.step` against what the arm executed during it, and the
+  ground truth of every step.
+* :class:`RecognizerProcess`, :class:`PlannerProcess`, :class:`ExecutorProcess`: HAR, the robot's
+  decision once per recognised step, and the arm's execution rules (:class:`.robots.ArmSchedule`).
+* :func:`task_log`: a finished task's log from its steps and decisions.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import arm_motion
+from .ground_truth import proactive_truth, reactive_truth
+from .har import JOINTS, ActivityRecognizer, Person, Repetition, pose
+from .human import Human
+from .messages import ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized, TaskInfo
+from .metrics import Decision as LoggedDecision, TaskLog
+from .observation import Observation
+from .robots import ArmSchedule, Timing
+
+WHO = {"green_human": "human", "green_robot": "robot"}  # which green container, who succeeded
+
+
+class CheapCopy:
+    """Mixin for process states: Drake copies abstract state around every unrestricted update;
+    messages are frozen, so a copy only needs to duplicate what :meth:`_copy_mutable` says."""
+
+    def __deepcopy__(self, memo):
+        twin = object.__new__(type(self))
+        twin.__dict__.update(self.__dict__)
+        twin._copy_mutable()
+        return twin
+
+    def _copy_mutable(self) -> None:
+        pass
+
+
+@dataclass(frozen=True)
+class TaskRules:
+    """The numbers of the task: how many tasks, the timing (t_max, drop time), the pause between
+    tasks and the belt's speed once t_max has passed."""
+
+    n_tasks: int
+    timing: Timing
+    gap_s: float = 1.0
+    belt_speed: float = 0.5
+
+    def drop_time(self, start_s: float) -> float:
+        """When an unattended product reaches the red container."""
+        return start_s + self.timing.t_max + self.timing.drop_after
+
+
+# --- task scheduler ---------------------------------------------------------------------------
+@dataclass
+class SchedulerState(CheapCopy):
+    info: TaskInfo = TaskInfo()
+    ended_at: float | None = None
+
+
+class Scheduler:
+    def __init__(self, rules: TaskRules):
+        self.rules = rules
+
+    def update(self, s: SchedulerState, product: ProductStatus, t: float) -> None:
+        info = s.info
+        if info.index == 0:
+            s.info = TaskInfo(index=1, start_s=t, running=True)
+        elif info.running and product.task == info.index and product.tray != "none":
+            s.info = TaskInfo(info.index, info.start_s, False, "success" if product.tray == "success" else "fail",
+                              WHO.get(product.where, "none"), done=info.index >= self.rules.n_tasks)
+            s.ended_at = t
+        elif not info.running and not info.done and s.ended_at is not None and t >= s.ended_at + self.rules.gap_s:
+            s.info = TaskInfo(index=info.index + 1, start_s=t, running=True)
+            s.ended_at = None
+
+    def belt_speed(self, s: SchedulerState, t: float) -> float:
+        late = s.info.running and t >= s.info.start_s + self.rules.timing.t_max
+        return self.rules.belt_speed if late else 0.0
+
+    def finished(self, s: SchedulerState, t: float) -> bool:
+        """Every task has ended, and the last one has settled (the human and the logger see its
+        end a tick or two later)."""
+        return s.info.done and t >= s.ended_at + self.rules.gap_s
+
+
+# --- the product ------------------------------------------------------------------------------
+class Product:
+    def __init__(self, rules: TaskRules):
+        self.rules = rules
+
+    def update(self, p: ProductStatus, info: TaskInfo, body: BodyView, arm: ArmStatus, t: float) -> ProductStatus:
+        """The product's status after this tick."""
+        if info.running and p.task != info.index:
+            return ProductStatus(info.index, "belt")
+        if not (info.running and p.tray == "none"):
+            return p
+        if body.task == info.index and body.placed_s is not None and p.where == "belt":
+            return ProductStatus(p.task, "green_human", "success", t)
+        if arm.task == info.index and arm.released_s is not None and p.where == "gripper":
+            return ProductStatus(p.task, "green_robot", "success", t)
+        if arm.task == info.index and arm.holds and p.where == "belt":
+            return ProductStatus(p.task, "gripper")
+        if p.where == "gripper" and not (arm.task == info.index and arm.holds):
+            return ProductStatus(p.task, "belt")  # the take-over was cancelled: back on the belt
+        if t >= self.rules.drop_time(info.start_s) - 1e-9 and p.where == "belt":
+            return ProductStatus(p.task, "red", "fail", t)
+        return p
+
+
+# --- the human --------------------------------------------------------------------------------
+@dataclass
+class HumanState(CheapCopy):
+    human: Human
+    step: HumanStep = HumanStep()
+    grasp_ok: bool | None = None
+    task: int = 0
+    finished: int = 0  # last task whose outcome she has seen
+    resolved: tuple[HumanStep, ...] = ()
+
+    def _copy_mutable(self) -> None:
+        self.human = copy.deepcopy(self.human)  # shares types; copies state, counters, rng
+
+
+class HumanProcess:
+    """The simulated worker on the clock: a step begins when the last one ends; it is resolved
+    against what the arm executed for it; the tray event ends the task (and her last step)."""
+
+    def __init__(self, timing: Timing, person: Person):
+        self.timing, self.person = timing, person
+
+    def _truths(self, h: Human) -> tuple[str, str]:
+        return proactive_truth(h.state, h.counters, h.type.truth, h.trust), reactive_truth(h.state, h.trust)
+
+    def _begin(self, s: HumanState, t: float, number: int) -> None:
+        h = s.human
+        truth, reactive = self._truths(h)
+        action = h.choose_action()
+        s.grasp_ok = h.draw_grasp_success() if action == "graspAttempt" else None
+        s.step = HumanStep(task=h.task, step=number, action=action, start_s=t,
+                           duration_s=self.timing.human_duration(action, bool(s.grasp_ok)), state=h.state,
+                           truth=truth, reactive_truth=reactive, type_name=h.type_name,
+                           trust=h.trust, present=h.present and action != "walkAway",
+                           repetition=Repetition.sample(h.rng))
+
+    def _close(self, s: HumanState, placed_s=None) -> None:
+        if placed_s is not None:  # her product is in the green container: the task succeeded
+            nxt = reactive_nxt = "GlobalSuccess"
+        else:
+            nxt, reactive_nxt = self._truths(s.human)
+        s.step = replace(s.step, placed_s=placed_s, next_truth=nxt, next_reactive_truth=reactive_nxt)
+        s.resolved = s.resolved + (s.step,)
+
+    def update(self, s: HumanState, info: TaskInfo, arm: ArmStatus, t: float) -> None:
+        if info.running and info.index != s.task:
+            s.human.start_task(info.index)
+            s.task, s.resolved = info.index, ()
+            self._begin(s, t, 1)
+        elif s.task == info.index and info.outcome is not None and s.finished != info.index:
+            s.human.set_outcome(info.outcome == "success")
+            if s.step.next_truth is None:
+                self._close(s)
+            s.finished = info.index
+        elif info.running and s.task == info.index and s.step.next_truth is None \
+                and t >= s.step.start_s + s.step.duration_s - 1e-9:
+            executed = arm.executed if (arm.task, arm.step) == (s.task, s.step.step) else None
+            s.human.step(s.step.action, executed, s.grasp_ok)
+            # her successful lift places the product, unless the arm has it
+            placed = t if s.step.action == "graspAttempt" and s.grasp_ok and not arm.grasping else None
+            self._close(s, placed)
+            if placed is None:
+                self._begin(s, t, s.step.step + 1)
+
+    def joints(self, s: HumanState, t: float) -> np.ndarray:
+        """The body's 15 joints (worker frame), flattened: what the camera sees."""
+        step = s.step
+        return pose(step.action, max(0.0, t - step.start_s), self.person, step.repetition).ravel()
+
+    @staticmethod
+    def body(s: HumanState) -> BodyView:
+        st = s.step
+        return BodyView(st.task, st.step, st.start_s, st.present, st.placed_s)
+
+
+# --- human-activity recognition ---------------------------------------------------------------
+@dataclass
+class RecognizerState(CheapCopy):
+    rng: np.random.Generator
+    key: tuple[int, int] = (0, 0)
+    frames: tuple = ()
+    recognized: Recognized = Recognized()
+
+    # the generator is shared, not copied: Drake commits every update of this discrete diagram in
+    # order (nothing is rolled back), so the draws are the same as with copies, at a fraction of the cost
+
+
+class RecognizerProcess:
+    """Samples the joints with sensor noise at the recognizer's rate and labels each human step
+    once a window is in. It reads only the camera's view (the joints, whether she is there and
+    when a step began); an oracle recognizer is given the performed gesture instead."""
+
+    def __init__(self, recognizer: ActivityRecognizer):
+        self.recognizer = recognizer
+
+    @property
+    def period_s(self) -> float:
+        return 1.0 / self.recognizer.config.rate_hz
+
+    def update(self, s: RecognizerState, body: BodyView, joints, t: float, gesture: str | None = None) -> None:
+        """``joints()`` gives the current flattened joints; ``gesture`` the true gesture (oracle only)."""
+        key = (body.task, body.step)
+        if key != s.key:
+            s.key, s.frames = key, ()
+        cfg = self.recognizer.config
+        if body.step > 0 and (s.recognized.task, s.recognized.step) != key:
+            frame = np.asarray(joints()).reshape(len(JOINTS), 3)
+            s.frames = s.frames + (frame + s.rng.normal(0.0, cfg.sensor_noise_m, frame.shape),)
+            if len(s.frames) >= cfg.frames:
+                rec = self.recognizer.classify(np.stack(s.frames), gesture)
+                s.recognized = Recognized(body.task, body.step, rec.gesture, rec.confidence, body.present, t)
+
+
+# --- the robot's decisions --------------------------------------------------------------------
+@dataclass
+class PlannerState(CheapCopy):
+    robot: object
+    task: int = 0
+    decision: Decision = Decision()
+    decisions: tuple[Decision, ...] = ()
+
+    def _copy_mutable(self) -> None:
+        self.robot = copy.deepcopy(self.robot)  # copies belief / rule state; shares model and planner
+
+
+class PlannerProcess:
+    """Once per recognised human step: fold in the observation (gesture, detected, tray) and decide."""
+
+    @staticmethod
+    def update(s: PlannerState, info: TaskInfo, rec: Recognized, product: ProductStatus, arm: ArmStatus,
+               t: float) -> None:
+        if info.running and info.index != s.task:
+            s.robot.reset()
+            s.task, s.decisions = info.index, ()
+        fresh = (rec.task, rec.step) != (s.decision.task, s.decision.step)
+        if info.running and rec.task == info.index and rec.step > 0 and fresh:
+            if (arm.task, arm.step) == (s.decision.task, s.decision.step):
+                s.robot.executed(arm.executed)  # the action actually executed for the last decision
+            tray = product.tray if product.task == info.index else "none"
+            obs = Observation(rec.gesture, rec.detected, tray, rec.confidence)
+            estimate = s.robot.observe(obs, t - info.start_s)
+            action = s.robot.decide()
+            belief = tuple(float(x) for x in s.robot.situation_belief)
+            s.decision = Decision(info.index, rec.step, action, estimate, obs.name, belief, s.robot.planned, t)
+            s.decisions = s.decisions + (s.decision,)
+
+
+# --- the arm's execution ----------------------------------------------------------------------
+@dataclass
+class ExecutorState(CheapCopy):
+    arm: ArmSchedule
+    task: int = 0
+    status: ArmStatus = ArmStatus()
+    motion: str = "idle"
+    motion_start: float = 0.0
+    planning_s: float = 0.0
+    start_q: np.ndarray = field(default_factory=arm_motion.HOME.copy)
+    executed: tuple[tuple[int, str], ...] = ()  # (step, executed action) this task
+
+    def _copy_mutable(self) -> None:
+        self.arm = copy.copy(self.arm)
+
+
+class ExecutorProcess:
+    """Executes each decision once (:class:`.robots.ArmSchedule`: a stop gesture recognised during
+    a grasp cancels it) and reports whether the gripper holds the product and when it released it."""
+
+    def __init__(self, timing: Timing, poses: arm_motion.ArmPoses | None = None):
+        self.timing, self.poses = timing, poses or arm_motion.default_poses()
+
+    def new_state(self) -> ExecutorState:
+        return ExecutorState(ArmSchedule(self.timing))
+
+    def positions(self, s: ExecutorState, t: float):
+        """(6 arm joint angles, finger opening) at ``t``."""
+        return arm_motion.arm_positions(s.motion, t - s.motion_start, self.timing, s.planning_s, s.start_q,
+                                        self.poses)
+
+    def update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
+        if info.running and info.index != s.task:
+            s.arm.reset()
+            s.task, s.executed = info.index, ()
+            s.start_q, s.motion, s.motion_start = self.positions(s, t)[0], "cancel", t  # retreat home
+            s.status = ArmStatus(task=info.index)
+        if info.running and d.task == info.index and d.step > 0 and d.step != s.status.step:
+            warned = (rec.task, rec.step) == (d.task, d.step) and rec.gesture == "warnRobot"
+            was_grasping = s.arm.grasping
+            executed = s.arm.start(d.action, t, warned)
+            if executed != "idle" and not (executed == "grasp" and was_grasping):
+                s.start_q = self.positions(s, t)[0]
+                s.motion, s.motion_start = executed, t
+                if executed == "grasp":
+                    s.planning_s = s.arm.grasp_motion_start - s.arm.grasp_start
+                elif executed == "point":
+                    s.planning_s = s.arm.busy_until - t - self.timing.point
+                else:
+                    s.planning_s = 0.0
+            s.executed = s.executed + ((d.step, executed),)
+            s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s,
+                                 s.arm.busy_until)
+        if s.arm.grasping and info.running:
+            released = s.status.released_s
+            if released is None and t >= s.arm.release_time:
+                released = t
+            s.status = ArmStatus(s.status.task, s.status.step, s.status.executed, True, s.arm.holds_product(t), released,
+                                 s.arm.busy_until)
+
+
+# --- the log of a finished task ---------------------------------------------------------------
+def task_log(finished: int, info: TaskInfo, product: ProductStatus, steps, decisions, executed, t: float,
+             robot_kind: str | None, reward_fn) -> TaskLog:
+    """The log of task ``finished`` from its resolved human steps, the robot's decisions and the
+    actions the arm executed for them: outcome and who from the scheduler, duration to the tray
+    event, time per human state (clipped at the event), stop gestures, and each decision with the
+    robot's reward R(a, truth after the step)."""
+    steps = [s for s in steps if s.task == finished]
+    if not steps:
+        raise RuntimeError(f"task {finished} ended with no human step")
+    decisions = {d.step: d for d in decisions if d.task == finished}
+    executed = dict(executed) if decisions else {}
+    end = product.event_s if product.task == finished and product.event_s is not None else t
+    log = TaskLog(index=finished, human_type=steps[0].type_name,
+                  outcome=info.outcome if info.index == finished else product.tray.replace("none", "fail"),
+                  who=info.who if info.index == finished else "none", duration_s=end - info.start_s)
+    for s in steps:
+        log.state_time_s[s.state] = log.state_time_s.get(s.state, 0.0) + \
+            max(0.0, min(s.start_s + s.duration_s, end) - s.start_s)
+        log.warnings += s.action == "warnRobot"
+        d = decisions.get(s.step)
+        if d is None or robot_kind is None:
+            continue
+        action = executed.get(s.step, d.action)
+        nxt = s.next_truth if robot_kind == "proactive" else s.next_reactive_truth
+        log.decisions.append(LoggedDecision(d.time_s - info.start_s, s.state, s.truth, d.estimate, robot_kind,
+                                            d.observation, action, reward_fn(action, nxt), s.action))
+    return log
+
+
+def logged_through(logs: list[TaskLog], finished: int) -> bool:
+    """Whether task ``finished`` (0: none yet) is already in ``logs``."""
+    return finished == 0 or bool(logs and logs[-1].index >= finished)

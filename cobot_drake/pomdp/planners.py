@@ -1,0 +1,116 @@
+"""The planners, chosen by name: one registry for the cell, ``python -m cobot_drake.pomdp`` and
+the benchmarks.
+
+    planner = make_planner("despot", model, rng, scenarios=200, trials=30)
+    planner = make_planner("pomcp", model, rng, trials=1000)
+    planner = make_planner("offline", model, rng, solve_time_s=30, target_gap=0.02)
+
+Every planner's settings are declared once (:class:`Setting`: type, default, bounds, meaning);
+:meth:`PlannerKind.settings_from` checks a mapping of them and fills in the defaults, raising
+:class:`SettingError` (naming the setting and the value) for anything else. A time budget
+(``budget_ms``) makes a search depend on the machine; a ``trials`` cap alone keeps it a pure
+function of its seed. Adding a planner is one :class:`PlannerKind` entry in :data:`PLANNERS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Mapping
+
+import numpy as np
+
+from .despot import DESPOT, DESPOTConfig
+from .model import POMDP
+from .offline import AlphaVectorPolicy, solve
+from .planning import Planner
+from .pomcp import POMCP, POMCPConfig
+
+
+class SettingError(ValueError):
+    """A planner setting is unknown or out of range; names the setting and the value."""
+
+    def __init__(self, field: str, value, reason: str):
+        self.field, self.value, self.reason = field, value, reason
+        super().__init__(f"planner setting '{field}': {reason} (value: {value!r})")
+
+
+@dataclass(frozen=True)
+class Setting:
+    name: str
+    kind: type  # int or float
+    default: float | int | None
+    low: float
+    high: float
+    help: str
+
+    def check(self, value):
+        if value is None:
+            return None
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                (self.kind is int and value != int(value)):
+            raise SettingError(self.name, value, f"expected {'a whole number' if self.kind is int else 'a number'}")
+        if not self.low <= value <= self.high:
+            raise SettingError(self.name, value, f"expected a value in [{self.low:g}, {self.high:g}]")
+        return self.kind(value)
+
+
+@dataclass(frozen=True)
+class PlannerKind:
+    name: str
+    description: str
+    settings: tuple[Setting, ...]
+    build: Callable[[POMDP, np.random.Generator, dict], Planner]
+
+    def settings_from(self, values: Mapping) -> dict:
+        """``values`` checked, with every other setting at its default."""
+        known = {s.name: s for s in self.settings}
+        for key in values:
+            if key not in known:
+                raise SettingError(key, values[key], f"unknown setting for {self.name}; known: {', '.join(known)}")
+        return {name: s.check(values.get(name, s.default)) for name, s in known.items()}
+
+
+def _budget_s(settings: dict) -> float | None:
+    """The time per decision: ``budget_ms`` if given, else none under a trial cap, else 1 s."""
+    if settings["budget_ms"] is not None:
+        return settings["budget_ms"] / 1e3
+    return None if settings["trials"] is not None else 1.0
+
+
+_BUDGET = Setting("budget_ms", float, None, 0.1, 3.6e6, "wall-clock time per decision (default 1000 without trials)")
+_DEPTH = Setting("depth", int, 90, 1, 10_000, "search depth (the authors' DESPOT default)")
+
+PLANNERS: dict[str, PlannerKind] = {p.name: p for p in (
+    PlannerKind("despot", "anytime DESPOT (Somani et al. 2013), a fresh search from each belief", (
+        Setting("scenarios", int, 500, 1, 100_000, "K, sampled scenarios (the authors' default 500)"),
+        _DEPTH,
+        Setting("trials", int, None, 1, 10_000_000, "trial cap per decision"),
+        _BUDGET,
+        Setting("regularization", float, 0.0, 0.0, 1e3, "λ, the penalty per policy-tree node"),
+        Setting("xi", float, 0.95, 0.0, 1.0, "ξ, the target gap ratio"),
+    ), lambda m, rng, s: DESPOT(m, rng, DESPOTConfig(scenarios=s["scenarios"], depth=s["depth"], xi=s["xi"],
+                                                     regularization=s["regularization"], budget_s=_budget_s(s),
+                                                     max_trials=s["trials"]))),
+    PlannerKind("pomcp", "POMCP (Silver & Veness 2010), UCT over histories with a blind-policy leaf value", (
+        _DEPTH,
+        Setting("trials", int, None, 1, 10_000_000, "simulation cap per decision"),
+        _BUDGET,
+    ), lambda m, rng, s: POMCP(m, rng, POMCPConfig(depth=s["depth"], budget_s=_budget_s(s),
+                                                   max_simulations=s["trials"]))),
+    PlannerKind("offline", "the alpha-vector policy of the HSVI-style offline solver, solved once", (
+        Setting("solve_time_s", float, 60.0, 0.01, 86_400.0, "offline solve time"),
+        Setting("target_gap", float, 1e-3, 1e-9, 10.0, "stop once (upper - lower) / max(1, |lower|) is below this"),
+    ), lambda m, rng, s: AlphaVectorPolicy(solve(m, time_limit=s["solve_time_s"], target_gap=s["target_gap"]))),
+)}
+
+
+def planner_kind(name: str) -> PlannerKind:
+    if name not in PLANNERS:
+        raise SettingError("kind", name, f"unknown planner; known: {', '.join(PLANNERS)}")
+    return PLANNERS[name]
+
+
+def make_planner(kind: str, model: POMDP, rng: np.random.Generator, **settings) -> Planner:
+    """A planner of ``kind`` for ``model``; ``settings`` as declared in :data:`PLANNERS`."""
+    spec = planner_kind(kind)
+    return spec.build(model, rng, spec.settings_from(settings))

@@ -1,0 +1,83 @@
+"""The scenario schema: one typed config, validated on construction, read from YAML and flags."""
+
+import dataclasses
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cobot_drake.collab.config import ConfigError
+from cobot_drake.pomdp.planners import PLANNERS, make_planner
+from cobot_drake.scenario import FIELDS, PlannerConfig, ScenarioConfig, load_scenario
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_defaults_and_the_nested_planner():
+    cfg = ScenarioConfig()
+    assert (cfg.robot, cfg.tasks, cfg.seed, cfg.har) == ("proactive", 40, 0, "model")
+    assert cfg.planner.as_dict() == {"kind": "despot", "scenarios": 200, "depth": 90, "trials": 30,
+                                     "budget_ms": None, "regularization": 0.0, "xi": 0.95}
+    assert PlannerConfig.parse("pomcp").as_dict() == {"kind": "pomcp", "depth": 90, "trials": 300, "budget_ms": None}
+    assert PlannerConfig.parse("despot:trials=50,scenarios=100").get("trials") == 50
+
+
+@pytest.mark.parametrize("change, field, reason", [
+    ({"robot": "android"}, "robot", "expected one of"),
+    ({"tasks": 0}, "tasks", "positive integer"),
+    ({"seed": -1}, "seed", "non-negative"),
+    ({"t_max_s": 0.5}, "t_max_s", "expected a number in"),
+    ({"planner": {"kind": "despot", "trails": 5}}, "planner.trails", "unknown setting"),
+    ({"planner": {"kind": "sarsop"}}, "planner.kind", "unknown planner"),
+    ({"planner": "despot:trials=0"}, "planner.trials", "expected a value in"),
+    ({"human_models": {"grumpy": "x.pomdpx"}}, "human_models.grumpy", "not a registered human type"),
+    ({"models_dir": "/no/such/folder"}, "models_dir", "existing folder"),
+])
+def test_every_field_is_checked_on_construction(change, field, reason):
+    with pytest.raises(ConfigError, match=reason) as exc:
+        dataclasses.replace(ScenarioConfig(), **change)
+    assert exc.value.field == field
+
+
+def test_yaml_names_the_file_the_key_and_the_value(tmp_path):
+    good = tmp_path / "s.yaml"
+    good.write_text("robot: reactive\ntasks: 3\nplanner: {kind: pomcp, trials: 40}\n")
+    cfg = load_scenario(good)
+    assert (cfg.robot, cfg.tasks, cfg.planner.kind, cfg.planner.get("trials")) == ("reactive", 3, "pomcp", 40)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("planner: {kind: despot, scenarios: -4}\n")
+    with pytest.raises(ConfigError) as exc:
+        load_scenario(bad)
+    assert exc.value.file == str(bad) and exc.value.field == "planner.scenarios" and exc.value.value == -4
+    bad.write_text("period_s: 0.1\n")  # set from code only
+    with pytest.raises(ConfigError, match="unknown key"):
+        load_scenario(bad)
+
+
+def test_every_planner_of_the_registry_builds_from_its_settings():
+    from cobot_drake.pomdp.problems import tiger
+    import numpy as np
+    t = tiger()
+    for kind in PLANNERS:
+        settings = dict(PlannerConfig(kind).settings)
+        if kind == "offline":
+            settings["solve_time_s"] = 0.5
+        planner = make_planner(kind, t, np.random.default_rng(0), **settings)
+        assert 0 <= planner.plan(t.initial_belief).action < t.n_actions
+
+
+def test_checking_a_scenario_imports_no_pydrake(tmp_path):
+    code = ("import sys; from cobot_drake.scenario import load_scenario, ScenarioConfig; ScenarioConfig(); "
+            "from cobot_drake.cell import make_cell; from cobot_drake.collab.episode import ScenarioRunner; "
+            "assert not [m for m in sys.modules if m.startswith('pydrake')], 'pydrake imported'")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_the_flags_come_from_the_schema():
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--help"], capture_output=True, text=True,
+                          timeout=120)
+    for spec in FIELDS.values():
+        if spec.cli:
+            assert spec.cli in proc.stdout, spec.cli
