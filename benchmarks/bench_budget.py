@@ -1,7 +1,7 @@
 """Does a larger DESPOT budget help the proactive robot? Trials per decision × regularisation λ.
 
-Runs the proactive robot through whole scenarios on the pure-Python runner (the same core objects
-as the Drake diagram, without the plant) for every (trials, λ) pair, on common random numbers:
+Runs the proactive robot through whole scenarios on the plant-free runner (the Drake diagram's
+processes on the same objects, without the plant: the same task logs) for every (trials, λ) pair, on common random numbers:
 scenario k uses seed first_seed + k in every pair. Prints success, reward and warnings per
 scenario (mean ± 95 % t-interval). λ > 0 penalises large policy trees, which is how DESPOT guards
 against over-fitting its K sampled scenarios; if a bigger budget hurts at λ = 0 but not at λ > 0,
@@ -21,29 +21,20 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 
-import numpy as np
 
 from cobot_drake.collab.episode import ScenarioRunner
-from cobot_drake.collab.har import ActivityRecognizer
-from cobot_drake.collab.human import Human
-from cobot_drake.collab.metrics import summarize
-from cobot_drake.collab.robot_models import load_proactive_clock, load_proactive_model
-from cobot_drake.collab.robots import ProactiveRobot, load_timing
-from cobot_drake.pomdp import DESPOT, DESPOTConfig
+from cobot_drake.collab.metrics import scenario_metrics
 from cobot_drake.pomdp.evaluate import mean_ci95
+from cobot_drake.scenario import PlannerConfig, ScenarioConfig
 
 
 def run_scenario(seed: int, tasks: int, trials: int, regularization: float, scenarios_k: int) -> tuple:
-    """One scenario; seeds are split as in the station (human, HAR, planner)."""
-    human_seed, har_seed, planner_seed, _ = np.random.SeedSequence(seed).spawn(4)
-    timing, model = load_timing(), load_proactive_model()
-    planner = DESPOT(model, np.random.default_rng(planner_seed),
-                     DESPOTConfig(scenarios=scenarios_k, budget_s=None, max_trials=trials, regularization=regularization))
-    robot = ProactiveRobot(model, planner, clock=load_proactive_clock(timing.t_max))
-    runner = ScenarioRunner(Human.create(np.random.default_rng(human_seed)), ActivityRecognizer(), timing,
-                            np.random.default_rng(har_seed), robot)
-    s = summarize(runner.run(tasks))
-    return s.success_rate, s.mean_reward, s.warnings
+    """One scenario on the plant-free runner (the diagram's world: tests/test_parity.py)."""
+    planner = PlannerConfig("despot", (("scenarios", scenarios_k), ("trials", trials),
+                                       ("regularization", regularization)))
+    logs = ScenarioRunner.from_config(ScenarioConfig(robot="proactive", tasks=tasks, seed=seed, planner=planner)).run()
+    s = scenario_metrics(logs)
+    return s["success_rate"], s["mean_reward"], s["warnings_per_scenario"]
 
 
 def main(argv=None) -> int:

@@ -16,7 +16,8 @@ import time
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
-from cobot_drake.station import StationConfig, build_station  # noqa: E402
+from cobot_drake.scenario import ScenarioConfig  # noqa: E402
+from cobot_drake.station import build_station  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -26,7 +27,7 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
     t0 = time.perf_counter()
-    station = build_station(StationConfig(robot=args.robot, tasks=args.tasks, seed=args.seed))
+    station = build_station(ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed))
     build = time.perf_counter() - t0
     t0 = time.perf_counter()
     logs = station.run()

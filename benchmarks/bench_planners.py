@@ -19,7 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cobot_drake.pomdp import DESPOT, DESPOTConfig, evaluate, read_pomdpx, solve
+from cobot_drake.pomdp import evaluate, read_pomdpx, solve
+from cobot_drake.pomdp.planners import make_planner
 from cobot_drake.pomdp.problems import rock_sample, tiger
 
 REFERENCE = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "hri2018"
@@ -59,7 +60,7 @@ def main(argv=None) -> int:
               f"{'':>10} {'':>8} {'':>8}   ({time.perf_counter() - t0:.1f} s solve)", flush=True)
         for budget in budgets:
             seeds = np.random.SeedSequence([args.seed, int(budget)]).spawn(2)
-            planner = DESPOT(model, np.random.default_rng(seeds[0]), DESPOTConfig(budget_s=budget / 1e3))
+            planner = make_planner("despot", model, np.random.default_rng(seeds[0]), budget_ms=budget)
             ev = evaluate(model, planner, args.episodes, args.steps, np.random.default_rng(seeds[1]))
             times = ev.decision_times_s * 1e3
             mean = f"{ev.mean_return:.3f} ± {ev.ci95:.3f}"

@@ -7,13 +7,14 @@ from .evaluate import evaluate
 from .mdp import MDPSolution, value_iteration
 from .model import POMDP, ModelError
 from .offline import AlphaVectorPolicy, OfflineSolution, solve
+from .planners import PLANNERS, make_planner
 from .planning import ParticleBelief, PlanResult, SearchStats
 from .pomcp import POMCP, POMCPConfig
 from .pomdpx import POMDPXError, read_pomdpx, write_cassandra, write_pomdpx
 
 __all__ = [
     "AlphaVectorPolicy", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
-    "OfflineSolution", "POMCP", "POMCPConfig", "POMDP", "POMDPXError", "ParticleBelief", "PlanResult",
-    "Recovery", "SearchStats", "evaluate", "read_pomdpx", "solve", "update", "value_iteration",
+    "OfflineSolution", "PLANNERS", "POMCP", "POMCPConfig", "POMDP", "POMDPXError", "ParticleBelief", "PlanResult",
+    "Recovery", "SearchStats", "evaluate", "make_planner", "read_pomdpx", "solve", "update", "value_iteration",
     "write_cassandra", "write_pomdpx",
 ]

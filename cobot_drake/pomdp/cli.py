@@ -9,12 +9,15 @@ import sys
 import numpy as np
 
 from .belief import ImpossibleObservation
-from .despot import DESPOT, DESPOTConfig
 from .evaluate import evaluate
 from .model import ModelError
-from .offline import AlphaVectorPolicy, solve
-from .pomcp import POMCP, POMCPConfig
+from .offline import solve
+from .planners import PLANNERS, SettingError, make_planner
 from .pomdpx import read_pomdpx
+
+# flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
+_SETTING_OF_FLAG = {"scenarios": "scenarios", "trials": "trials", "budget_ms": "budget_ms",
+                    "offline_time": "solve_time_s"}
 
 
 class UsageError(Exception):
@@ -52,16 +55,16 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--target-gap", type=_positive(float), default=1e-3,
                    help="stop when (upper-lower)/max(1,|lower|) falls below this (default 1e-3)")
     e = sub.add_parser("evaluate", parents=[common], help="closed-loop simulation of a planner")
-    e.add_argument("--planner", choices=["despot", "pomcp", "offline"], default="despot")
+    e.add_argument("--planner", choices=list(PLANNERS), default="despot")
     e.add_argument("--episodes", type=_positive(int), default=100)
     e.add_argument("--steps", type=_positive(int), default=30)
     e.add_argument("--budget-ms", type=_positive(float), default=None,
                    help="time per decision for the online planners (default 1000 unless --trials is given)")
     e.add_argument("--trials", type=_positive(int), default=None,
                    help="trial/simulation cap per decision (with it, results do not depend on the machine)")
-    e.add_argument("--scenarios", type=_positive(int), default=500, help="DESPOT's K")
-    e.add_argument("--offline-time", type=_positive(float), default=60.0, metavar="S",
-                   help="solve time for --planner offline")
+    e.add_argument("--scenarios", type=_positive(int), default=None, help="DESPOT's K (default 500)")
+    e.add_argument("--offline-time", type=_positive(float), default=None, metavar="S",
+                   help="solve time for --planner offline (default 60)")
     e.add_argument("--seed", type=int, default=0)
     return p
 
@@ -94,17 +97,13 @@ def _evaluate(args, out):
     model = _load(args)
     seeds = np.random.SeedSequence(args.seed).spawn(2)
     world_rng, planner_rng = np.random.default_rng(seeds[0]), np.random.default_rng(seeds[1])
-    if args.budget_ms is not None:
-        budget = args.budget_ms / 1e3
-    else:
-        budget = None if args.trials is not None else 1.0
-    if args.planner == "despot":
-        planner = DESPOT(model, planner_rng, DESPOTConfig(scenarios=args.scenarios, budget_s=budget,
-                                                          max_trials=args.trials))
-    elif args.planner == "pomcp":
-        planner = POMCP(model, planner_rng, POMCPConfig(budget_s=budget, max_simulations=args.trials))
-    else:
-        planner = AlphaVectorPolicy(solve(model, time_limit=args.offline_time))
+    declared = {s.name for s in PLANNERS[args.planner].settings}
+    settings = {name: getattr(args, flag) for flag, name in _SETTING_OF_FLAG.items()
+                if name in declared and getattr(args, flag) is not None}
+    try:
+        planner = make_planner(args.planner, model, planner_rng, **settings)
+    except SettingError as exc:
+        raise UsageError(str(exc)) from None
     print(f"{model!r}, planner {args.planner}", file=out)
 
     def progress(done, total):

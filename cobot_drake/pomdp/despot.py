@@ -114,6 +114,7 @@ class DESPOT:
 
     With ``budget_s=None`` and a ``max_trials`` cap the search is a pure function of the seed;
     a wall-clock budget makes the number of trials (and so the result) depend on the machine.
+    Usually built by name: ``make_planner("despot", model, rng, scenarios=200, trials=30)``.
     """
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),

@@ -258,7 +258,9 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
 
 
 class AlphaVectorPolicy:
-    """Planner that acts greedily on an offline solution's alpha vectors (its lower bound)."""
+    """Planner that acts greedily on an offline solution's alpha vectors (its lower bound):
+    ``AlphaVectorPolicy(solve(model, time_limit=30)).plan(belief)``, or by name,
+    ``make_planner("offline", model, rng, solve_time_s=30)``."""
 
     def __init__(self, solution: OfflineSolution, plan_depth: int = 10):
         self.solution = solution

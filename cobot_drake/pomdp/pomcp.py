@@ -40,6 +40,12 @@ class _Node:
 
 
 class POMCP:
+    """POMCP planner. ``plan(belief)`` runs a fresh search from the belief given (a probability
+    vector or a :class:`~.planning.ParticleBelief`) and returns a :class:`~.planning.PlanResult`.
+
+    With ``budget_s=None`` and a ``max_simulations`` cap the search is a pure function of the
+    seed. Usually built by name: ``make_planner("pomcp", model, rng, trials=300)``."""
+
     def __init__(self, model: POMDP, rng: np.random.Generator, config: POMCPConfig = POMCPConfig()):
         if config.budget_s is None and config.max_simulations is None:
             raise ValueError("POMCP needs a time budget, a simulation cap, or both")
