@@ -23,6 +23,7 @@ import json
 import os
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -36,8 +37,9 @@ from cobot_drake import scenario as schema  # noqa: E402
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
 RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "har_noise_m", "trust_probability", "t_max_s", "models_dir",
-              "human_models")
-EXPERIMENT_FIELDS = ("har", "planner", "har_noise_m", "trust_probability", "t_max_s", "models_dir", "human_models")
+              "human_models", "strict")
+EXPERIMENT_FIELDS = ("har", "planner", "har_noise_m", "trust_probability", "t_max_s", "models_dir", "human_models",
+                     "strict")
 
 
 class UsageError(Exception):
@@ -212,7 +214,12 @@ def experiment(argv) -> int:
     return 0
 
 
+def _show_warning(message, category, *args, **kwargs):
+    print(f"warning: {message}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
+    warnings.showwarning = _show_warning  # one line on stderr, without the source line
     try:
         argv = sys.argv[1:] if argv is None else list(argv)
         if not argv:  # the main job: a short experiment

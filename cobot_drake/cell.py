@@ -9,13 +9,16 @@ run the same objects on the same random numbers. Pure Python.
 
 from __future__ import annotations
 
+import dataclasses
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .collab.config import ConfigError
 from .collab.har import ActivityRecognizer, HARConfig, Person
-from .collab.human import Human, HumanType, load_human_type_pomdpx, load_human_types, load_reactions, load_schedule, \
-    model_file
+from .collab.human import HUMAN_ACTIONS, WORKING_STATES, Human, HumanType, Schedule, load_human_type_pomdpx, \
+    load_human_types, load_reactions, load_schedule, model_file
 from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_proactive_clock, load_proactive_model, load_reactive_model, \
     reactive_help_timeout
@@ -53,8 +56,13 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
                                                    for s in np.random.SeedSequence(cfg.seed).spawn(4))
     schedule = load_schedule(model_file("schedule.yaml", models))
     types = load_human_types(models, schedule)
-    for name, file in cfg.human_models:
-        types[name] = load_human_type_pomdpx(file, name, base=types[name])
+    for name, file, terminal in cfg.human_models:
+        types[name] = load_human_type_pomdpx(file, name, base=types[name], terminal=terminal)
+        problems = check_human_type(types[name], cfg)
+        if problems and cfg.strict:
+            raise ConfigError(file, f"human_models.{name}", file, "; ".join(problems))
+        for problem in problems:
+            warnings.warn(f"human type '{name}' from {file}: {problem}", HumanModelWarning, stacklevel=2)
     reactions = load_reactions(model_file("reactions_paper.yaml", models))
     if cfg.trust_probability is not None:
         reactions = replace(reactions, trust_probability=cfg.trust_probability)
@@ -80,3 +88,27 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, t_max_s: float):
     model = load_proactive_model(path, rewards)
     planner = make_planner(cfg.planner.kind, model, rng, **dict(cfg.planner.settings))
     return ProactiveRobot(model, planner, clock=load_proactive_clock(t_max_s, path))
+
+
+class HumanModelWarning(UserWarning):
+    """A human type loaded from a file looks unable to do the task (see :func:`check_human_type`)."""
+
+
+def check_human_type(t: HumanType, cfg: ScenarioConfig, tasks: int = 10) -> list[str]:
+    """Why type ``t`` could not finish a task alone, if it could not: its most likely action is
+    never graspAttempt in a working state, or it wins none of ``tasks`` human-alone tasks (tasks
+    1..n, when grasps seldom fail) on the plant-free runner."""
+    from .collab.episode import ScenarioRunner
+    problems = []
+    likely = {s: HUMAN_ACTIONS[int(t.policy[t.mdp.state_index(s)].argmax())] for s in WORKING_STATES}
+    if "graspAttempt" not in likely.values():
+        problems.append("it never chooses graspAttempt in a working state (most likely: "
+                        + ", ".join(f"{s} → {a}" for s, a in likely.items()) + ")")
+    alone = dataclasses.replace(cfg, robot="none", tasks=tasks, seed=0, human_models=())
+    cell = make_cell(alone)
+    cell.human.types = {t.name: t}
+    cell.human.schedule = Schedule({}, cell.human.schedule.grasp_failure, t.name)
+    won = sum(log.outcome == "success" for log in ScenarioRunner(cell).run())
+    if won == 0:
+        problems.append(f"alone it won none of {tasks} tasks (every one failed at t_max)")
+    return problems

@@ -131,13 +131,30 @@ class Field:
             if not isinstance(value, (str, Path)) or not Path(value).is_dir():
                 raise bad("expected an existing folder")
             return str(value)
+        if self.kind == "flag":
+            if not isinstance(value, bool):
+                raise bad("expected true or false")
+            return value
         if self.kind == "human_models":
-            pairs = tuple(value.items()) if isinstance(value, Mapping) else tuple(value)
-            for pair in pairs:
-                if not (isinstance(pair, (tuple, list)) and len(pair) == 2 and all(isinstance(x, (str, Path))
-                                                                                  for x in pair)):
+            items = tuple(value.items()) if isinstance(value, Mapping) else tuple(value)
+            out = []
+            for item in items:
+                if isinstance(item, (tuple, list)) and len(item) == 2 and isinstance(item[1], Mapping):
+                    spec = dict(item[1])  # {file: ..., terminal: [...]}
+                    if set(spec) - {"file", "terminal"} or "file" not in spec:
+                        raise ConfigError(SOURCE, f"{self.name}.{item[0]}", spec, "expected {file: F, terminal: [S, ...]}")
+                    item = (item[0], spec["file"], spec.get("terminal"))
+                if not (isinstance(item, (tuple, list)) and len(item) in (2, 3)
+                        and all(isinstance(x, (str, Path)) for x in item[:2])):
                     raise bad("expected a mapping of type: POMDPX file")
-            return tuple((str(t), str(p)) for t, p in pairs)
+                terminal = item[2] if len(item) == 3 else None
+                if terminal is not None:
+                    if isinstance(terminal, str) or not all(isinstance(x, str) for x in terminal):
+                        raise ConfigError(SOURCE, f"{self.name}.{item[0]}.terminal", terminal,
+                                          "expected a list of state names")
+                    terminal = tuple(terminal)
+                out.append((str(item[0]), str(item[1]), terminal))
+            return tuple(out)
         raise AssertionError(self.kind)
 
 
@@ -155,7 +172,10 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
     Field("t_max_s", "number", "the task's time limit in seconds", low=1.0, high=3600.0, optional=True),
     Field("models_dir", "path", "a folder of model files (human types, schedule, ...) replacing the shipped ones",
           optional=True),
-    Field("human_models", "human_models", "human types from POMDPX MDPs, TYPE=FILE", flag="--human-model"),
+    Field("human_models", "human_models", "a human type from a POMDPX MDP, solved as the file defines it: "
+          "TYPE=FILE[:terminal=GS,GF] (terminal: force these states terminal)", flag="--human-model"),
+    Field("strict", "flag", "refuse a human type loaded from POMDPX that cannot finish a task alone "
+          "(default: warn on stderr)"),
     Field("period_s", "period", "tick of the scheduler, human, planner and executor", low=1e-3, high=1.0, flag=None,
           yaml=False),
     Field("time_step_s", "period", "the plant's time step", low=1e-4, high=0.1, flag=None, yaml=False),
@@ -175,7 +195,8 @@ class ScenarioConfig:
     trust_probability: float | None = None
     t_max_s: float | None = None
     models_dir: str | None = None  # None: the shipped models
-    human_models: tuple[tuple[str, str], ...] = ()  # (type, POMDPX file)
+    human_models: tuple[tuple[str, str, tuple[str, ...] | None], ...] = ()  # (type, POMDPX file, terminal|None)
+    strict: bool = False
     period_s: float = 0.05
     time_step_s: float = 0.01
 
@@ -185,7 +206,7 @@ class ScenarioConfig:
         if self.human_models:
             from .collab.human import load_schedule, model_file
             known = load_schedule(model_file("schedule.yaml", self.models_dir)).type_names
-            for type_name, file in self.human_models:
+            for type_name, file, _ in self.human_models:
                 if type_name not in known:
                     raise ConfigError(SOURCE, f"human_models.{type_name}", type_name,
                                       f"not a registered human type; registered: {', '.join(known)}")
@@ -196,7 +217,8 @@ class ScenarioConfig:
         """Plain values (the planner as a mapping), e.g. for JSON."""
         d = dataclasses.asdict(self)
         d["planner"] = self.planner.as_dict()
-        d["human_models"] = dict(self.human_models)
+        d["human_models"] = {t: {"file": f, "terminal": None if term is None else list(term)}
+                             for t, f, term in self.human_models}
         return d
 
 
@@ -217,7 +239,8 @@ def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConf
         if key == "models_dir" and isinstance(value, str):
             value = str(path.parent / value)
         if key == "human_models" and isinstance(value, Mapping):
-            value = {t: str(path.parent / str(p)) for t, p in value.items()}
+            value = {t: ({**p, "file": str(path.parent / str(p["file"]))} if isinstance(p, Mapping) and "file" in p
+                         else p if isinstance(p, Mapping) else str(path.parent / str(p))) for t, p in value.items()}
         values[key] = value
     try:
         return dataclasses.replace(base, **values)
@@ -239,7 +262,9 @@ def add_arguments(parser: argparse.ArgumentParser, names=None) -> None:
         elif spec.kind == "number":
             kw["type"] = float
         elif spec.kind == "human_models":
-            kw.update(action="append", metavar="TYPE=FILE")
+            kw.update(action="append", metavar="TYPE=FILE[:terminal=GS,GF]")
+        elif spec.kind == "flag":
+            kw.update(action="store_const", const=True)
         parser.add_argument(spec.cli, **kw)
 
 
@@ -252,13 +277,14 @@ def apply_arguments(cfg: ScenarioConfig, args: argparse.Namespace, names=None) -
         if value is None:
             continue
         if spec.kind == "human_models":
-            pairs = []
+            items = []
             for item in value:
-                type_name, sep, file = item.partition("=")
+                type_name, sep, rest = item.partition("=")
+                file, opt, states = rest.rpartition(":terminal=") if ":terminal=" in rest else (rest, "", "")
                 if not sep or not type_name or not file:
-                    raise ConfigError("command line", spec.cli, item, "expected TYPE=FILE")
-                pairs.append((type_name, file))
-            value = tuple(pairs)
+                    raise ConfigError("command line", spec.cli, item, "expected TYPE=FILE[:terminal=GS,GF]")
+                items.append((type_name, file, tuple(n for n in states.split(",") if n) if opt else None))
+            value = tuple(items)
         try:
             cfg = dataclasses.replace(cfg, **{name: value})
         except ConfigError as exc:

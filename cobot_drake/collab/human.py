@@ -29,6 +29,7 @@ HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tire
                 "WarningTheRobot", "RobotIsWarned", "GlobalSuccess", "GlobalFail", "TaskRobot")
 HUMAN_ACTIONS = ("graspAttempt", "lookAround", "idle", "walkAway", "warnRobot")
 OUTCOME_STATES = ("GlobalSuccess", "GlobalFail")  # set by the trays, never sampled
+WORKING_STATES = ("Evaluating", "FailedToGrasp", "NoAttention", "Tired")  # where she works on the product herself
 ROBOT_INTERVENTIONS = ("grasp",)
 
 _S = {s: i for i, s in enumerate(HUMAN_STATES)}
@@ -143,23 +144,67 @@ def _colour(path, f: Fields) -> tuple[float, float, float]:
     return tuple(float(x) for x in v)
 
 
+STATE_ABBREVIATIONS = {"GS": "GlobalSuccess", "GF": "GlobalFail", "TR": "TaskRobot", "TH": "TaskHuman"}
+
+
+def file_terminal_states(mdp: POMDP) -> tuple[str, ...]:
+    """The states a model's own numbers make terminal: absorbing, with zero reward, under every action."""
+    idx = np.arange(mdp.n_states)
+    absorbing = np.all(mdp.T[:, idx, idx] == 1.0, axis=0)
+    rewardless = np.all(mdp.R[:, idx, idx] == 0.0, axis=0)
+    return tuple(mdp.states[i] for i in np.flatnonzero(absorbing & rewardless))
+
+
 def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", temperature: float = 1.0,
-                           grasp_failure_scale: float = 1.0, base: HumanType | None = None) -> HumanType:
-    """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`.
-    ``base``, the registered type it replaces, lends its ground-truth readings and colour."""
+                           grasp_failure_scale: float = 1.0, base: HumanType | None = None,
+                           terminal=None) -> HumanType:
+    """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`,
+    solved as its file defines it: a state is terminal only where the file makes it absorbing with
+    zero reward under every action (:func:`file_terminal_states`), or where ``terminal`` (names,
+    or GS/GF/TR/TH) says so. A DESPOT-style file, whose GlobalSuccess is absorbing and pays a
+    reward on every step there, thus keeps the value of finishing. (The simulator still takes
+    success and failure from the trays, whatever the MDP would sample.) ``base``, the registered
+    type it replaces, lends its ground-truth readings and colour."""
     path = Path(path)
-    mdp = read_pomdpx(path, OUTCOME_STATES)
+    mdp = read_pomdpx(path)
     missing = [s for s in HUMAN_STATES if s not in mdp.states] + [a for a in HUMAN_ACTIONS if a not in mdp.actions]
     if missing:
         raise ConfigError(path, "ValueEnum", missing, "the human model must name these states and actions")
+    if terminal is None:
+        terminal = file_terminal_states(mdp)
+    terminal = tuple(STATE_ABBREVIATIONS.get(t, t) for t in terminal)
+    unknown = [t for t in terminal if t not in HUMAN_STATES]
+    if unknown:
+        raise ConfigError(path, "terminal", unknown, f"unknown human state; known: {', '.join(HUMAN_STATES)}")
     order_s = [mdp.states.index(s) for s in HUMAN_STATES]
     order_a = [mdp.actions.index(a) for a in HUMAN_ACTIONS]
     T = mdp.T[np.ix_(order_a, order_s, order_s)]
     R = mdp.R[np.ix_(order_a, order_s, order_s)]
     mdp = POMDP.create(name=f"human-{type_name}", states=HUMAN_STATES, actions=HUMAN_ACTIONS, observations=None,
-                       T=T, R=R, discount=mdp.discount, terminal_states=OUTCOME_STATES)
+                       T=T, R=R, discount=mdp.discount, terminal_states=terminal)
     extra = {} if base is None else {"truth": base.truth, "colour": base.colour}
     return HumanType(type_name, mdp, _policy_from(mdp, policy, temperature), grasp_failure_scale, str(path), **extra)
+
+
+def despot_style(t: HumanType) -> POMDP:
+    """``t``'s MDP as a DESPOT user writes one: no terminal state; GlobalSuccess absorbing and
+    paying c = r(1 − γ) on every step there (r: what reaching it pays beside the action's cost).
+    Being there is then worth c / (1 − γ) = r, as our terminal GlobalSuccess is worth r on entry
+    and nothing after, so the policy is the same. Write it with :func:`cobot_drake.pomdp.write_pomdpx`."""
+    m, gs = t.mdp, HUMAN_STATES.index("GlobalSuccess")
+    R = np.array(m.R)
+    idx = np.arange(m.n_states)
+    stay = R[:, idx, idx]  # staying pays the action's cost only
+    live = [i for i in range(m.n_states) if i != gs and not m.terminal[i]]
+    r = R[:, live, gs] - stay[:, live]
+    if not np.allclose(r, r.flat[0]):
+        raise ValueError(f"{t.name}: reaching GlobalSuccess does not pay one reward beside the action costs")
+    c = float(r.flat[0]) * (1.0 - m.discount)
+    R[:, live, gs] = stay[:, live] + c
+    R[:, gs, :] = 0.0
+    R[:, gs, gs] = c
+    return POMDP.create(name=m.name, states=m.states, actions=m.actions, observations=None, T=m.T, R=R,
+                        discount=m.discount)
 
 
 def model_file(name: str, models_dir=None) -> Path:

@@ -1,0 +1,85 @@
+"""A human MDP loaded from POMDPX keeps the behaviour its file defines (issue 15)."""
+
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cobot_drake.cell import HumanModelWarning, make_cell
+from cobot_drake.collab.config import ConfigError
+from cobot_drake.collab.human import (HUMAN_ACTIONS, HUMAN_STATES, WORKING_STATES, default_human_types, despot_style,
+                                      file_terminal_states, load_human_type_pomdpx)
+from cobot_drake.pomdp import read_pomdpx, value_iteration, write_pomdpx
+from cobot_drake.scenario import ScenarioConfig
+
+REPO = Path(__file__).resolve().parents[2]
+HAND = REPO / "tests" / "data" / "human_despot_style.pomdpx"  # written by hand, DESPOT style
+
+
+def _greedy(mdp, states=WORKING_STATES):
+    policy = value_iteration(mdp).policy
+    return {s: mdp.actions[policy[mdp.state_index(s)]] for s in states}
+
+
+@pytest.mark.parametrize("name", ["normal", "stubborn", "distracted", "tired"])
+def test_each_shipped_type_round_trips_in_the_despot_style(tmp_path, name):
+    ours = default_human_types()[name]
+    path = tmp_path / f"{name}.pomdpx"
+    write_pomdpx(despot_style(ours), path)
+    written = read_pomdpx(path)
+    gs = written.state_index("GlobalSuccess")
+    assert np.all(written.T[:, gs, gs] == 1.0) and np.all(written.R[:, gs, gs] > 0)  # absorbing, paying per step
+    loaded = load_human_type_pomdpx(path, name)
+    assert not loaded.mdp.terminal[gs] and file_terminal_states(written) == ("GlobalFail",)
+    assert _greedy(loaded.mdp) == _greedy(ours.mdp)
+    others = [i for i in range(len(HUMAN_STATES)) if i != gs]  # in GlobalSuccess ours is worth 0, theirs r
+    assert np.allclose(value_iteration(loaded.mdp).values[others], value_iteration(ours.mdp).values[others])
+    assert [HUMAN_ACTIONS[a] for a in loaded.policy[[HUMAN_STATES.index(s) for s in WORKING_STATES]].argmax(1)] \
+        == list(_greedy(ours.mdp).values())
+
+
+def test_forcing_terminals_on_a_despot_style_file_flips_its_policy():
+    as_written = _greedy(read_pomdpx(HAND))
+    loaded = load_human_type_pomdpx(HAND, "stubborn")
+    assert _greedy(loaded.mdp) == as_written == {s: "graspAttempt" for s in WORKING_STATES}
+    forced = load_human_type_pomdpx(HAND, "stubborn", terminal=("GS", "GF"))
+    assert _greedy(forced.mdp) == {s: "lookAround" for s in WORKING_STATES}  # finishing is worth nothing now
+    with pytest.raises(ConfigError, match="unknown human state"):
+        load_human_type_pomdpx(HAND, "stubborn", terminal=("Done",))
+
+
+def test_the_plausibility_check_warns_on_a_type_that_never_grasps_and_strict_refuses():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the file as written is a working human: no warning
+        make_cell(ScenarioConfig(robot="none", tasks=1, human_models=(("stubborn", str(HAND), None),)))
+    forced = (("stubborn", str(HAND), ("GlobalSuccess", "GlobalFail")),)
+    with pytest.warns(HumanModelWarning) as record:
+        make_cell(ScenarioConfig(robot="none", tasks=1, human_models=forced))
+    text = " ".join(str(w.message) for w in record)
+    assert "never chooses graspAttempt" in text and "won none of 10 tasks" in text and "'stubborn'" in text
+    with pytest.raises(ConfigError, match="never chooses graspAttempt"):
+        make_cell(ScenarioConfig(robot="none", tasks=1, human_models=forced, strict=True))
+
+
+def test_the_cli_takes_terminal_states_and_warns_on_stderr(tmp_path):
+    base = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(tmp_path)]
+    ok = subprocess.run(base + ["--human-model", f"normal={HAND}"], capture_output=True, text=True, timeout=300)
+    assert ok.returncode == 0 and "warning" not in ok.stderr, ok.stderr
+    warned = subprocess.run(base + ["--human-model", f"normal={HAND}:terminal=GS,GF"], capture_output=True,
+                            text=True, timeout=300)
+    assert warned.returncode == 0 and "warning: human type 'normal'" in warned.stderr and "Traceback" not in warned.stderr
+    strict = subprocess.run(base + ["--human-model", f"normal={HAND}:terminal=GS,GF", "--strict"],
+                            capture_output=True, text=True, timeout=300)
+    assert strict.returncode == 2 and "never chooses graspAttempt" in strict.stderr
+
+
+def test_a_scenario_yaml_names_the_terminal_states(tmp_path):
+    from cobot_drake.scenario import load_scenario
+    (tmp_path / "h.pomdpx").write_bytes(HAND.read_bytes())
+    f = tmp_path / "s.yaml"
+    f.write_text("robot: none\nhuman_models:\n  tired: {file: h.pomdpx, terminal: [GlobalSuccess]}\n")
+    cfg = load_scenario(f)
+    assert cfg.human_models == (("tired", str(tmp_path / "h.pomdpx"), ("GlobalSuccess",)),)
