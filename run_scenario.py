@@ -36,10 +36,9 @@ from cobot_drake.pomdp.model import ModelError  # noqa: E402
 from cobot_drake import scenario as schema  # noqa: E402
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
-RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "har_noise_m", "trust_probability", "t_max_s", "models_dir",
-              "human_models", "strict")
-EXPERIMENT_FIELDS = ("har", "planner", "har_noise_m", "trust_probability", "t_max_s", "models_dir", "human_models",
-                     "strict")
+RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "har_noise_m",
+              "trust_probability", "t_max_s", "models_dir", "human_models", "strict")
+EXPERIMENT_FIELDS = RUN_FIELDS[3:]  # all but robot, tasks and seed, which the experiment sets
 
 
 class UsageError(Exception):
@@ -189,7 +188,7 @@ def ablation(argv) -> int:
 
 
 def experiment(argv) -> int:
-    from cobot_drake.experiment import conditions_from, print_progress, run_experiment
+    from cobot_drake.experiment import CONDITIONS, conditions_from, print_progress, run_experiment
     prog = "run_scenario.py experiment"
     args = _experiment_parser().parse_args(argv)
     _check_counts(args, prog)
@@ -197,6 +196,8 @@ def experiment(argv) -> int:
     try:
         conditions = conditions_from([c.strip() for c in args.conditions.split(",") if c.strip()]
                                      + (["proactive_offline"] if args.offline_robot else []))
+        for c in conditions:
+            CONDITIONS[c].config(base, 0)
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
     meta = args.out / "experiment.json"

@@ -20,8 +20,8 @@ from .collab.har import ActivityRecognizer, HARConfig, Person
 from .collab.human import HUMAN_ACTIONS, WORKING_STATES, Human, HumanType, Schedule, load_human_type_pomdpx, \
     load_human_types, load_reactions, load_schedule, model_file
 from .collab.layout import Layout, load_layout
-from .collab.robot_models import load_proactive_clock, load_proactive_model, load_reactive_model, \
-    reactive_help_timeout
+from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
+    load_reactive_model, reactive_help_timeout
 from .collab.robots import ProactiveRobot, ReactiveRobot, Timing, load_timing
 from .collab.task import TaskRules
 from .scenario import ScenarioConfig
@@ -83,11 +83,14 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, t_max_s: float):
     rewards = model_file("robot_rewards.yaml", models)
     if cfg.robot == "reactive":
         path = model_file("reactive_robot.yaml", models)
-        return ReactiveRobot(load_reactive_model(path, rewards), reactive_help_timeout(path))
+        return ReactiveRobot(load_reactive_model(path, rewards), reactive_help_timeout(path), cfg.reactive_rules)
     path = model_file("proactive_robot.yaml", models)
-    model = load_proactive_model(path, rewards)
+    if cfg.robot_model is not None:
+        model, code = load_pomdpx_robot(cfg.robot_model)
+    else:
+        model, code = load_proactive_model(path, rewards), None
     planner = make_planner(cfg.planner.kind, model, rng, **dict(cfg.planner.settings))
-    return ProactiveRobot(model, planner, clock=load_proactive_clock(t_max_s, path))
+    return ProactiveRobot(model, planner, observation_code=code, clock=load_proactive_clock(t_max_s, path))
 
 
 class HumanModelWarning(UserWarning):

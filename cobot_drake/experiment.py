@@ -41,11 +41,13 @@ from .scenario import FIELDS, ScenarioConfig
 
 @dataclass(frozen=True)
 class Condition:
-    """One column of Table 1: a name, a label, and how it changes the shared scenario config."""
+    """One column of Table 1: a name, a label, how it changes the shared scenario config, and
+    which of the paper's columns it reproduces (``paper``: a key of each metric's ``paper``)."""
 
     name: str
     label: str
     configure: Callable[[ScenarioConfig], ScenarioConfig]
+    paper: str | None = None
 
     def config(self, base: ScenarioConfig, seed: int) -> ScenarioConfig:
         return dataclasses.replace(self.configure(base), seed=seed)
@@ -54,23 +56,40 @@ class Condition:
         return self.configure(base).robot
 
 
+# the authors' proactive robot (GPL data beside the checkout, never copied into the project)
+AUTHORS_PROACTIVE_MODEL = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "hri2018" / \
+    "proactive_robot_pomdp.pomdpx"
+
+
 def _robot(kind):
-    return lambda cfg: dataclasses.replace(cfg, robot=kind)
+    """Our robot of ``kind`` (a ``robot_model`` in the shared config is for the authors' condition)."""
+    return lambda cfg: dataclasses.replace(cfg, robot=kind, robot_model=None)
+
+
+def _authors_proactive(cfg: ScenarioConfig) -> ScenarioConfig:
+    model = cfg.robot_model or str(AUTHORS_PROACTIVE_MODEL)
+    if not Path(model).is_file():
+        raise ValueError(f"the authors_proactive condition needs the authors' model: {model} is missing; "
+                         f"give one with --robot-model FILE.pomdpx")
+    return dataclasses.replace(cfg, robot="proactive", robot_model=model)
 
 
 CONDITIONS: dict[str, Condition] = {c.name: c for c in (
-    Condition("proactive", "proactive", _robot("proactive")),
-    Condition("reactive", "reactive", _robot("reactive")),
+    Condition("proactive", "proactive", _robot("proactive"), paper="proactive"),
+    Condition("reactive", "reactive", _robot("reactive"), paper="reactive"),
     Condition("human_alone", "human alone", _robot("none")),
     # the proactive POMDP acting on its offline alpha-vector policy
     Condition("proactive_offline", "proactive, offline policy",
-              lambda cfg: dataclasses.replace(cfg, robot="proactive", planner=dataclasses.replace(
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), planner=dataclasses.replace(
                   cfg.planner, kind="offline", settings=()))),
+    # the authors' own proactive POMDP (or any --robot-model) in the same world, with our planner
+    Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive"),
 )}
 DEFAULT_CONDITIONS = ("proactive", "reactive", "human_alone")
 PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its order
 COLOURS = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray",
-           "proactive_offline": "tab:green"}
+           "proactive_offline": "tab:green", "authors_proactive": "tab:purple"}
+FIGURE_CONDITIONS = ("proactive", "reactive", "human_alone", "authors_proactive")
 
 
 def conditions_from(names) -> tuple[str, ...]:
@@ -113,6 +132,8 @@ def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: in
     """Run every condition on scenarios 0..n-1 (resuming what ``out`` holds) and write Table 1,
     the figures and the report; returns Table 1 as a dict."""
     conditions = conditions_from(tuple(conditions) + (("proactive_offline",) if offline_robot else ()))
+    for c in conditions:  # a condition that cannot be configured fails here, before any run
+        CONDITIONS[c].config(base_cfg, 0)
     _run_all(conditions, base_cfg, scenarios, out, jobs, progress)
     return aggregate(out, scenarios, base_cfg, conditions)
 
@@ -208,8 +229,10 @@ def table_markdown(table: dict) -> str:
     conds = [c for c in PAPER_COLUMNS if c in table] + [c for c in table if c not in PAPER_COLUMNS and c != "_meta"]
     header, cols = ["metric"], []
     for c in conds:
-        if any(m.paper.get(c) is not None for m in METRICS.values()):
-            header.append(f"{CONDITIONS[c].label} (paper)")
+        paper = CONDITIONS[c].paper
+        if paper and any(m.paper.get(paper) is not None for m in METRICS.values()) and \
+                not any(CONDITIONS[o].paper == paper for o in conds[:conds.index(c)]):
+            header.append(f"{CONDITIONS[paper].label} (paper)")
             cols.append((c, True))
         header.append(f"{CONDITIONS[c].label} (ours)")
         cols.append((c, False))
@@ -217,8 +240,8 @@ def table_markdown(table: dict) -> str:
              f"HAR {meta['har']}; ours: mean ± 95 % t-interval over scenarios).", "",
              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for key, m in METRICS.items():
-        cells = [_cell(m.paper.get(c), pct=m.percent) if paper else _cell(table[c][key], table[c]["ci95"][key], m.percent)
-                 for c, paper in cols]
+        cells = [_cell(m.paper.get(CONDITIONS[c].paper), pct=m.percent) if paper else
+                 _cell(table[c][key], table[c]["ci95"][key], m.percent) for c, paper in cols]
         lines.append(f"| {m.label} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -282,6 +305,12 @@ CLAIMS = (
           "late"),
     Claim("proactive draws fewer warnings than reactive", "warnings_per_scenario", "proactive", "reactive", -1),
     Claim("proactive tasks are shorter than reactive ones", "mean_task_duration_s", "proactive", "reactive", -1),
+    Claim("the authors' proactive robot succeeds more than reactive (long run)", "success_rate", "authors_proactive",
+          "reactive", +1, "late"),
+    Claim("the authors' proactive robot draws fewer warnings than reactive", "warnings_per_scenario",
+          "authors_proactive", "reactive", -1),
+    Claim("the authors' proactive robot's tasks are shorter than reactive ones", "mean_task_duration_s",
+          "authors_proactive", "reactive", -1),
 )
 
 
@@ -394,7 +423,7 @@ def figures(runs, out: Path, n_tasks: int) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     idx = np.arange(1, n_tasks + 1)
-    shown = [c for c in DEFAULT_CONDITIONS if c in runs]
+    shown = [c for c in FIGURE_CONDITIONS if c in runs]
 
     def per_task(cond, fn):
         m = np.full((len(runs[cond]), n_tasks), np.nan)
@@ -408,7 +437,7 @@ def figures(runs, out: Path, n_tasks: int) -> None:
     states = ["Evaluating", "NoAttention", "FailedToGrasp", "Tired", "Recovery", "WarningTheRobot"]
     unexpected = ["NoAttention", "FailedToGrasp", "Tired", "Recovery"]
     fig, ax = plt.subplots(figsize=(9, 5))
-    all_runs = [r for c in shown for r in runs[c]]
+    all_runs = [r for c in DEFAULT_CONDITIONS if c in runs for r in runs[c]]
     for s in states + ["sum of unexpected behaviours"]:
         m = np.full((len(all_runs), n_tasks), np.nan)
         for i, (_, tasks) in enumerate(all_runs):

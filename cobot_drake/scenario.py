@@ -131,6 +131,10 @@ class Field:
             if not isinstance(value, (str, Path)) or not Path(value).is_dir():
                 raise bad("expected an existing folder")
             return str(value)
+        if self.kind == "file":
+            if not isinstance(value, (str, Path)) or not Path(value).is_file():
+                raise bad("no such file")
+            return str(value)
         if self.kind == "flag":
             if not isinstance(value, bool):
                 raise bad("expected true or false")
@@ -165,6 +169,10 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
     Field("har", "choice", "model: the recognizer on noisy joints; oracle: the true gestures", HAR_KINDS),
     Field("planner", "planner", "the proactive robot's planner: KIND or KIND:key=value,... "
           f"(kinds: {', '.join(PLANNERS)})"),
+    Field("robot_model", "file", "the proactive robot's POMDP from a POMDPX file (the authors' 12-observation "
+          "model, or one with our 180 observations); default: models/proactive_robot.yaml", optional=True),
+    Field("reactive_rules", "choice", "how the reactive robot reads its state: the authors' rules (REFERENCE §2) "
+          "or our earlier variant", ("authors", "ours")),
     Field("har_noise_m", "number", "HAR sensor noise σ in metres (default: the calibrated 0.022)", low=0.0, high=1.0,
           optional=True),
     Field("trust_probability", "number", "P(the human trusts the robot), per scenario", low=0.0, high=1.0,
@@ -191,6 +199,8 @@ class ScenarioConfig:
     seed: int = 0
     har: str = "model"
     planner: PlannerConfig = PlannerConfig()
+    robot_model: str | None = None  # None: models/proactive_robot.yaml
+    reactive_rules: str = "authors"
     har_noise_m: float | None = None  # None: the calibrated default
     trust_probability: float | None = None
     t_max_s: float | None = None
@@ -236,7 +246,7 @@ def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConf
         if spec is None or not spec.yaml:
             allowed = ", ".join(n for n, f in FIELDS.items() if f.yaml)
             raise ConfigError(path, key, value, f"unknown key; allowed: {allowed}")
-        if key == "models_dir" and isinstance(value, str):
+        if key in ("models_dir", "robot_model") and isinstance(value, str):
             value = str(path.parent / value)
         if key == "human_models" and isinstance(value, Mapping):
             value = {t: ({**p, "file": str(path.parent / str(p["file"]))} if isinstance(p, Mapping) and "file" in p

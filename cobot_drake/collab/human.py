@@ -147,20 +147,12 @@ def _colour(path, f: Fields) -> tuple[float, float, float]:
 STATE_ABBREVIATIONS = {"GS": "GlobalSuccess", "GF": "GlobalFail", "TR": "TaskRobot", "TH": "TaskHuman"}
 
 
-def file_terminal_states(mdp: POMDP) -> tuple[str, ...]:
-    """The states a model's own numbers make terminal: absorbing, with zero reward, under every action."""
-    idx = np.arange(mdp.n_states)
-    absorbing = np.all(mdp.T[:, idx, idx] == 1.0, axis=0)
-    rewardless = np.all(mdp.R[:, idx, idx] == 0.0, axis=0)
-    return tuple(mdp.states[i] for i in np.flatnonzero(absorbing & rewardless))
-
-
 def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", temperature: float = 1.0,
                            grasp_failure_scale: float = 1.0, base: HumanType | None = None,
                            terminal=None) -> HumanType:
     """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`,
     solved as its file defines it: a state is terminal only where the file makes it absorbing with
-    zero reward under every action (:func:`file_terminal_states`), or where ``terminal`` (names,
+    zero reward under every action (:meth:`POMDP.implicit_terminal_states`), or where ``terminal`` (names,
     or GS/GF/TR/TH) says so. A DESPOT-style file, whose GlobalSuccess is absorbing and pays a
     reward on every step there, thus keeps the value of finishing. (The simulator still takes
     success and failure from the trays, whatever the MDP would sample.) ``base``, the registered
@@ -171,7 +163,7 @@ def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", tempera
     if missing:
         raise ConfigError(path, "ValueEnum", missing, "the human model must name these states and actions")
     if terminal is None:
-        terminal = file_terminal_states(mdp)
+        terminal = mdp.implicit_terminal_states()
     terminal = tuple(STATE_ABBREVIATIONS.get(t, t) for t in terminal)
     unknown = [t for t in terminal if t not in HUMAN_STATES]
     if unknown:

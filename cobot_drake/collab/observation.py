@@ -56,18 +56,38 @@ def decode(index: int) -> Observation:
     return Observation(GESTURES[g], bool(d), TRAYS[t])
 
 
+# --- the authors' observable code (reference §1.1) ------------------------------------------
+# Seven booleans with weights: ov 1 (the object is visible: she is there and not looking around),
+# oir 2 (she is detected), a0 4 (grasp attempt), ipd 8 (a green container occupied), a4 16 (stop
+# gesture), a2 32 (idle: there and not walking away, warning or grasping; looking around counts),
+# upd 64 (the red container occupied).
+CODE_OBSERVATION = {  # observable code → the authors' 12 POMDP observations
+    **dict.fromkeys((0, 1), 0), 2: 1, 3: 2, 6: 3, 7: 4, **dict.fromkeys((8, 9, 10, 11, 14, 15), 5),
+    **dict.fromkeys((16, 17, 18, 19, 27), 6), **dict.fromkeys((32, 33), 7), 34: 8, 35: 9,
+    **dict.fromkeys((40, 42, 43), 10),
+    **dict.fromkeys((64, 65, 66, 67, 70, 71, 80, 81, 82, 83, 84, 85, 86, 87, 96, 98, 99, 103), 11)}
+LISTED_CODES = frozenset(CODE_OBSERVATION) | {46, 47, 102}  # combinations the authors' OBS names
+REFERENCE_OBSERVATIONS = 12
+
+
+def observable_code(obs: Observation, previous: int = 0) -> int:
+    """The authors' observable code of one of our observations. A combination they do not list
+    becomes 64 with the red container occupied, 8 with a green one, else the ``previous`` code."""
+    there = bool(obs.detected)
+    ov = there and obs.gesture not in ("lookAround", "walkAway")
+    a2 = obs.gesture in ("idle", "lookAround")
+    code = (ov * 1 + there * 2 + (obs.gesture == "graspAttempt") * 4 + (obs.tray == "success") * 8
+            + (obs.gesture == "warnRobot") * 16 + a2 * 32 + (obs.tray == "fail") * 64)
+    if code in LISTED_CODES:
+        return code
+    return 64 if obs.tray == "fail" else 8 if obs.tray == "success" else previous
+
+
 def reference_code(obs: Observation) -> int:
     """The authors' 12-symbol observation (REFERENCE §1.1) for one of ours, so their POMDPX runs
-    on our observations: 0 not detected; 4 grasp attempt looking at the object; 5 / 10 success
-    tray (not idle / idle); 6 warning; 8 idle looking around (a look-around counts as idle there);
-    9 idle looking at the object; 11 fail tray."""
-    if obs.tray == "fail":
-        return 11
-    if obs.tray == "success":
-        return 10 if obs.gesture in ("idle", "lookAround") else 5
-    if not obs.detected or obs.gesture == "walkAway":
-        return 0
-    return {"warnRobot": 6, "graspAttempt": 4, "lookAround": 8, "idle": 9}[obs.gesture]
+    on our observations: the observable code mapped by their table (:data:`CODE_OBSERVATION`). A
+    combination they leave unlisted reads as not detected (code 0)."""
+    return CODE_OBSERVATION.get(observable_code(obs), 0)
 
 
 @dataclass(frozen=True)

@@ -200,3 +200,29 @@ def load_reactive_model(path=None, rewards_path=None) -> POMDP:
 def reactive_help_timeout(path=None) -> float:
     path, data = load_yaml(path or model_path("reactive_robot.yaml"))
     return Fields(path, "", data).number("help_timeout_s", low=0.0)
+
+
+def load_pomdpx_robot(path):
+    """A proactive robot's POMDP from a POMDPX file, with the observation coding it needs: the
+    authors' 12 symbols (:func:`.observation.reference_code`) or our 180 context symbols (None).
+    Terminal states are what the file makes terminal (absorbing with zero reward under every
+    action). Returns ``(model, observation_code)``; a model the cell cannot serve is a
+    :class:`ConfigError` naming the file and the reason."""
+    from ..pomdp.pomdpx import read_pomdpx
+    from .observation import REFERENCE_OBSERVATIONS, reference_code
+    model = read_pomdpx(path)
+    terminal = model.implicit_terminal_states()
+    if terminal:
+        model = model.with_terminal_states(terminal)
+    if tuple(model.observations) == CONTEXT_OBSERVATIONS:
+        code = None
+    elif model.n_observations == REFERENCE_OBSERVATIONS:
+        code = reference_code
+    else:
+        raise ConfigError(path, "observations", model.n_observations,
+                          f"the cell codes observations as the authors' {REFERENCE_OBSERVATIONS} symbols or our "
+                          f"{len(CONTEXT_OBSERVATIONS)} context symbols (named as in cobot_drake.collab.observation)")
+    unknown = [a for a in model.actions if a not in PROACTIVE_ACTIONS]
+    if unknown:
+        raise ConfigError(path, "actions", unknown, f"the arm executes only {', '.join(PROACTIVE_ACTIONS)}")
+    return model, code

@@ -18,7 +18,7 @@ from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
 from .config import ConfigError, Fields, load_yaml, model_path
-from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code
+from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code, observable_code
 from .robot_models import situation
 
 
@@ -97,17 +97,43 @@ class ProactiveRobot:
         return float(self.model.R[self.model.action_index(action), 0, state])
 
 
+REACTIVE_RULES = ("authors", "ours")
+
+
 class ReactiveRobot:
-    """Observed state by the paper's rules (§3.2), in this order: a tray event gives
-    GlobalSuccess/GlobalFail; a stop gesture gives WarningReceived; an ongoing take-over gives
-    TaskRobot; then HumanNeedsHelp when (i) ``help_timeout_s`` passed without success (once per
-    episode of help: not again right after HumanNeedsHelp), (ii) the human is not detected, or
-    (iii) a grasp attempt was seen earlier in the task and no success followed; else TaskHuman."""
+    """The reactive robot: its MDP state is observed by fixed rules, and it acts by the MDP's
+    value-iteration policy.
+
+    ``rules="authors"`` (the default, the paper's baseline as its authors built it, REFERENCE §2),
+    on the authors' observable code of each observation (:func:`.observation.observable_code`),
+    in this order:
+
+    1. not HumanNeedsHelp before, ``help_timeout_s`` passed since the task began, no container
+       occupied → HumanNeedsHelp (timeout);
+    2. not HumanNeedsHelp before, a grasp attempt seen on an earlier step, no container occupied
+       → HumanNeedsHelp, and the attempt is forgotten (one failed attempt, one take-over);
+    3. the code: 0 (not detected) → HumanNeedsHelp after TaskHuman, TaskRobot after TaskRobot;
+       2, 3, 34, 35 (present, no gesture) keep the previous state; 6, 7 (an attempt) →
+       TaskHuman, remembering the attempt; 8–15, 40–47 → GlobalSuccess; 32, 33 (idle, not
+       detected) → HumanNeedsHelp; 16–19, 27 → WarningReceived; 64–71, 80–87, 96–103 →
+       GlobalFail.
+
+    *Fix* (REFERENCE §9.4): where the authors' code gives an empty state (code 0 after any other
+    state, an unlisted code), their DESPOT read the empty string as state 0; here the previous
+    state is kept, as for the other codes that carry no news.
+
+    ``rules="ours"``, this project's earlier reading of the paper (§3.2): a tray event gives
+    GlobalSuccess/GlobalFail; a stop gesture WarningReceived; an ongoing take-over TaskRobot; then
+    HumanNeedsHelp when (i) ``help_timeout_s`` passed (not again right after HumanNeedsHelp), (ii)
+    she is not detected, or (iii) an attempt was seen earlier in the task and no success followed;
+    else TaskHuman."""
 
     kind = "reactive"
 
-    def __init__(self, model: POMDP, help_timeout_s: float = 15.0):
-        self.model, self.help_timeout_s = model, help_timeout_s
+    def __init__(self, model: POMDP, help_timeout_s: float = 15.0, rules: str = "authors"):
+        if rules not in REACTIVE_RULES:
+            raise ValueError(f"reactive rules must be one of {REACTIVE_RULES}, got {rules!r}")
+        self.model, self.help_timeout_s, self.rules = model, help_timeout_s, rules
         self.policy = value_iteration(model).policy
         self.situations = tuple(model.states)
         self.reset()
@@ -121,30 +147,57 @@ class ReactiveRobot:
         self.state = "TaskHuman"
         self.attempt_seen = False
         self.taking_over = False
+        self.code = 0  # the last observable code
         self.planned: tuple[str, ...] = ()
 
     def observe(self, obs: Observation, task_time_s: float) -> str:
+        self.state = (self._authors if self.rules == "authors" else self._ours)(obs, task_time_s)
+        return self.state
+
+    def _authors(self, obs: Observation, task_time_s: float) -> str:
+        prev, code = self.state, observable_code(obs, self.code)
+        self.code = code
+        trays = obs.tray != "none"
+        if prev != "HumanNeedsHelp" and task_time_s >= self.help_timeout_s and not trays:
+            return "HumanNeedsHelp"
+        if prev != "HumanNeedsHelp" and self.attempt_seen and not trays:
+            self.attempt_seen = False
+            return "HumanNeedsHelp"
+        if code == 0:
+            return {"TaskHuman": "HumanNeedsHelp", "TaskRobot": "TaskRobot"}.get(prev, prev)
+        if code in (6, 7):
+            self.attempt_seen = True
+            return "TaskHuman"
+        if 8 <= code <= 15 or 40 <= code <= 47:
+            return "GlobalSuccess"
+        if code in (32, 33):
+            return "HumanNeedsHelp"
+        if 16 <= code <= 19 or code == 27:
+            return "WarningReceived"
+        if 64 <= code <= 71 or 80 <= code <= 87 or 96 <= code <= 103:
+            return "GlobalFail"
+        return prev  # 2, 3, 34, 35: nothing new; any other code: the fix above
+
+    def _ours(self, obs: Observation, task_time_s: float) -> str:
         prev = self.state
         if obs.tray == "success":
-            state = "GlobalSuccess"
-        elif obs.tray == "fail":
-            state = "GlobalFail"
-        elif obs.gesture == "warnRobot":
-            state = "WarningReceived"
-        elif self.taking_over:
-            state = "TaskRobot"
-        elif prev != "HumanNeedsHelp" and task_time_s >= self.help_timeout_s:
-            state = "HumanNeedsHelp"
-        elif not obs.detected:
-            state = "HumanNeedsHelp"
-        elif obs.gesture == "graspAttempt":
-            state, self.attempt_seen = "TaskHuman", True
-        elif self.attempt_seen and prev != "HumanNeedsHelp":
-            state = "HumanNeedsHelp"
-        else:
-            state = "TaskHuman"
-        self.state = state
-        return state
+            return "GlobalSuccess"
+        if obs.tray == "fail":
+            return "GlobalFail"
+        if obs.gesture == "warnRobot":
+            return "WarningReceived"
+        if self.taking_over:
+            return "TaskRobot"
+        if prev != "HumanNeedsHelp" and task_time_s >= self.help_timeout_s:
+            return "HumanNeedsHelp"
+        if not obs.detected:
+            return "HumanNeedsHelp"
+        if obs.gesture == "graspAttempt":
+            self.attempt_seen = True
+            return "TaskHuman"
+        if self.attempt_seen and prev != "HumanNeedsHelp":
+            return "HumanNeedsHelp"
+        return "TaskHuman"
 
     @property
     def situation_belief(self) -> np.ndarray:

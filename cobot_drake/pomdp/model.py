@@ -181,6 +181,14 @@ class POMDP:
         r = self.R[:, live, :]
         return float(r.min()), float(r.max())
 
+    def implicit_terminal_states(self) -> tuple[str, ...]:
+        """The states this model's own numbers make terminal: absorbing, with zero reward, under
+        every action (how DESPOT recognises a terminal state)."""
+        idx = np.arange(self.n_states)
+        absorbing = np.all(self.T[:, idx, idx] == 1.0, axis=0)
+        rewardless = np.all(self.R[:, idx, idx] == 0.0, axis=0)
+        return tuple(self.states[i] for i in np.flatnonzero(absorbing & rewardless))
+
     def with_terminal_states(self, names: Sequence[str]) -> "POMDP":
         """A copy of this model in which ``names`` are absorbing, zero-reward states."""
         return POMDP.create(

@@ -11,7 +11,7 @@ import pytest
 from cobot_drake.cell import HumanModelWarning, make_cell
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.human import (HUMAN_ACTIONS, HUMAN_STATES, WORKING_STATES, default_human_types, despot_style,
-                                      file_terminal_states, load_human_type_pomdpx)
+                                      load_human_type_pomdpx)
 from cobot_drake.pomdp import read_pomdpx, value_iteration, write_pomdpx
 from cobot_drake.scenario import ScenarioConfig
 
@@ -33,7 +33,7 @@ def test_each_shipped_type_round_trips_in_the_despot_style(tmp_path, name):
     gs = written.state_index("GlobalSuccess")
     assert np.all(written.T[:, gs, gs] == 1.0) and np.all(written.R[:, gs, gs] > 0)  # absorbing, paying per step
     loaded = load_human_type_pomdpx(path, name)
-    assert not loaded.mdp.terminal[gs] and file_terminal_states(written) == ("GlobalFail",)
+    assert not loaded.mdp.terminal[gs] and written.implicit_terminal_states() == ("GlobalFail",)
     assert _greedy(loaded.mdp) == _greedy(ours.mdp)
     others = [i for i in range(len(HUMAN_STATES)) if i != gs]  # in GlobalSuccess ours is worth 0, theirs r
     assert np.allclose(value_iteration(loaded.mdp).values[others], value_iteration(ours.mdp).values[others])
