@@ -6,6 +6,10 @@ One run:
         [--out DIR] [--meshcat] [--record FILE.html] [--har {model,oracle}] [--human-model TYPE=FILE.pomdpx]...
     writes DIR/tasks.csv (row by row as tasks end), DIR/steps.csv and DIR/summary.json.
 
+The simulated human against the authors' logs:
+    python run_scenario.py calibrate --scenarios 30 --reactions {paper,logged} --out DIR
+    writes DIR/calibration.md and calibration.json (rows: name, ours, authors, tolerance, pass).
+
 The paper's evaluation:
     python run_scenario.py experiment --scenarios 5 --tasks 40 --out DIR [--jobs N] [--har {model,oracle}]
     writes DIR/table1.json, table1.md, fig6.png, fig7.png and report.md; reruns resume.
@@ -36,7 +40,7 @@ from cobot_drake.pomdp.model import ModelError  # noqa: E402
 from cobot_drake import scenario as schema  # noqa: E402
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
-RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "har_noise_m",
+RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "reactions", "har_noise_m",
               "trust_probability", "t_max_s", "models_dir", "human_models", "strict")
 EXPERIMENT_FIELDS = RUN_FIELDS[3:]  # all but robot, tasks and seed, which the experiment sets
 
@@ -140,6 +144,8 @@ def _experiment_parser():
                    help=f"comma-separated conditions, of: {', '.join(CONDITIONS)}")
     p.add_argument("--offline-robot", action="store_true",
                    help="add the proactive robot acting on its offline policy (the proactive_offline condition)")
+    p.add_argument("--engine", choices=["diagram", "runner"], default="diagram",
+                   help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
     schema.add_arguments(p, EXPERIMENT_FIELDS)
     return p
 
@@ -167,12 +173,13 @@ def ablation(argv) -> int:
     p.add_argument("--out", type=Path, default=Path("out/ablation"))
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
+    schema.add_arguments(p, ("reactions",))
     for axis in ABLATION_AXES.values():
         p.add_argument(axis.cli, dest=axis.name, default=",".join(f"{v:g}" for v in axis.values),
                        help=f"values of {axis.name}, comma-separated (conditions: {', '.join(axis.conditions)})")
     args = p.parse_args(argv)
     _check_counts(args, prog)
-    base = dataclasses.replace(_config(args, prog, ()), tasks=args.tasks)
+    base = dataclasses.replace(_config(args, prog, ("reactions",)), tasks=args.tasks)
     axes = {}
     for name, axis in ABLATION_AXES.items():
         values = _floats(getattr(args, name), name)
@@ -203,12 +210,13 @@ def experiment(argv) -> int:
     meta = args.out / "experiment.json"
     settings = {k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}
     settings["conditions"] = list(conditions)
+    settings["engine"] = args.engine
     if meta.is_file() and json.loads(meta.read_text()) != settings:
         raise UsageError(f"{prog}: {args.out} holds runs with other settings ({meta}); choose another --out")
     args.out.mkdir(parents=True, exist_ok=True)
     meta.write_text(json.dumps(settings, indent=2) + "\n")
     start = time.perf_counter()
-    run_experiment(base, args.scenarios, args.out, args.jobs, print_progress, conditions=conditions)
+    run_experiment(base, args.scenarios, args.out, args.jobs, print_progress, conditions=conditions, engine=args.engine)
     print((args.out / "table1.md").read_text())
     print(f"{args.scenarios} scenarios x {len(conditions)} conditions in {time.perf_counter() - start:.0f} s; "
           f"report, figures and tables in {args.out}/")
@@ -217,6 +225,29 @@ def experiment(argv) -> int:
 
 def _show_warning(message, category, *args, **kwargs):
     print(f"warning: {message}", file=sys.stderr)
+
+
+def calibrate(argv) -> int:
+    from cobot_drake.calibration import calibrate as run_calibration
+    prog = "run_scenario.py calibrate"
+    p = _Parser(prog=prog, description="the simulated human against the authors' logs: calibration.md/.json")
+    p.add_argument("--scenarios", type=int, default=30)
+    p.add_argument("--out", type=Path, default=Path("out/calibration"))
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
+    schema.add_arguments(p, EXPERIMENT_FIELDS)
+    args = p.parse_args(argv)
+    for name in ("scenarios", "jobs"):
+        if getattr(args, name) < 1:
+            raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
+    base = _config(args, prog, EXPERIMENT_FIELDS)
+    start = time.perf_counter()
+    report = run_calibration(base, args.scenarios, args.out, args.jobs,
+                             progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+    print((args.out / "calibration.md").read_text())
+    print(f"{report['passed']} of {report['total']} rows pass ({time.perf_counter() - start:.0f} s); "
+          f"{args.out}/calibration.md, calibration.json")
+    return 0
 
 
 def main(argv=None) -> int:
@@ -229,6 +260,8 @@ def main(argv=None) -> int:
             return experiment(argv[1:])
         if argv[0] == "ablation":
             return ablation(argv[1:])
+        if argv[0] == "calibrate":
+            return calibrate(argv[1:])
         args = _parser().parse_args(argv)
         if args.robot is None and not args.scenario:
             raise UsageError("run_scenario.py: give --robot (or --scenario), or use 'experiment'")

@@ -18,7 +18,7 @@ import numpy as np
 from .collab.config import ConfigError
 from .collab.har import ActivityRecognizer, HARConfig, Person
 from .collab.human import HUMAN_ACTIONS, WORKING_STATES, Human, HumanType, Schedule, load_human_type_pomdpx, \
-    load_human_types, load_reactions, load_schedule, model_file
+    load_human_types, load_reactions, load_schedule, model_file, reactions_file
 from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
     load_reactive_model, reactive_help_timeout
@@ -63,7 +63,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
             raise ConfigError(file, f"human_models.{name}", file, "; ".join(problems))
         for problem in problems:
             warnings.warn(f"human type '{name}' from {file}: {problem}", HumanModelWarning, stacklevel=2)
-    reactions = load_reactions(model_file("reactions_paper.yaml", models))
+    reactions = load_reactions(reactions_file(cfg.reactions, models))
     if cfg.trust_probability is not None:
         reactions = replace(reactions, trust_probability=cfg.trust_probability)
     human = Human.create(rng_human, types, reactions, schedule)

@@ -34,7 +34,7 @@ from typing import Callable
 
 import numpy as np
 
-from .collab.metrics import METRICS, TaskLog, scenario_metrics, write_summary
+from .collab.metrics import METRICS, REFERENCES, TaskLog, scenario_metrics, write_summary
 from .pomdp.evaluate import mean_ci95
 from .scenario import FIELDS, ScenarioConfig
 
@@ -42,7 +42,8 @@ from .scenario import FIELDS, ScenarioConfig
 @dataclass(frozen=True)
 class Condition:
     """One column of Table 1: a name, a label, how it changes the shared scenario config, and
-    which of the paper's columns it reproduces (``paper``: a key of each metric's ``paper``)."""
+    which of the authors' robots it reproduces (``paper``: the condition key of each metric's
+    ``references``)."""
 
     name: str
     label: str
@@ -105,10 +106,12 @@ def run_dir(out: Path, condition: str, k: int) -> Path:
     return out / "runs" / condition / f"scenario_{k:03d}"
 
 
-def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path) -> str:
-    """Run condition ``condition`` on scenario ``k``; write its folder atomically."""
+ENGINES = ("diagram", "runner")  # the Drake diagram, or the plant-free runner (the same task logs)
+
+
+def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path, engine: str = "diagram") -> str:
+    """Run condition ``condition`` on scenario ``k`` on ``engine``; write its folder atomically."""
     os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
-    from .station import build_station
     final = run_dir(out, condition, k)
     if (final / "summary.json").is_file():
         return str(final)
@@ -116,11 +119,17 @@ def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path) -> str:
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
     cfg = CONDITIONS[condition].config(base_cfg, k)
-    station = build_station(cfg)
-    logs = station.run()
+    if engine == "runner":
+        from .collab.episode import ScenarioRunner
+        logs, simulated = ScenarioRunner.from_config(cfg).run(), None
+    else:
+        from .station import build_station
+        station = build_station(cfg)
+        logs = station.run()
+        simulated = station.simulated_s
     (tmp / "tasks.json").write_text(json.dumps([t.to_dict() for t in logs]))
     write_summary(tmp / "summary.json", {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
-                                         "simulated_s": station.simulated_s}, logs, cfg.robot != "none")
+                                         "engine": engine, "simulated_s": simulated}, logs, cfg.robot != "none")
     shutil.rmtree(final, ignore_errors=True)
     tmp.rename(final)
     return str(final)
@@ -128,17 +137,21 @@ def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path) -> str:
 
 # --- the experiment ---------------------------------------------------------------------------
 def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: int, progress=None,
-                   offline_robot: bool = False, conditions=DEFAULT_CONDITIONS) -> dict:
+                   offline_robot: bool = False, conditions=DEFAULT_CONDITIONS, engine: str = "diagram") -> dict:
     """Run every condition on scenarios 0..n-1 (resuming what ``out`` holds) and write Table 1,
-    the figures and the report; returns Table 1 as a dict."""
+    the figures and the report; returns Table 1 as a dict. ``engine="runner"`` runs the
+    plant-free runner instead of the Drake diagram: the same task logs (``tests/test_parity.py``),
+    several times faster."""
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
     conditions = conditions_from(tuple(conditions) + (("proactive_offline",) if offline_robot else ()))
     for c in conditions:  # a condition that cannot be configured fails here, before any run
         CONDITIONS[c].config(base_cfg, 0)
-    _run_all(conditions, base_cfg, scenarios, out, jobs, progress)
+    _run_all(conditions, base_cfg, scenarios, out, jobs, progress, engine)
     return aggregate(out, scenarios, base_cfg, conditions)
 
 
-def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progress=None) -> None:
+def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progress=None, engine="diagram") -> None:
     out.mkdir(parents=True, exist_ok=True)
     todo = [(c, k) for c, k in product(conditions, range(scenarios))
             if not (run_dir(out, c, k) / "summary.json").is_file()]
@@ -150,7 +163,7 @@ def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progres
         # spawn, not fork: the parent may already run pydrake's threads, and forking them can deadlock
         pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=multiprocessing.get_context("spawn"))
         try:
-            pending = {pool.submit(run_one, c, k, base_cfg, out) for c, k in todo}
+            pending = {pool.submit(run_one, c, k, base_cfg, out, engine) for c, k in todo}
             while pending:
                 finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in finished:
@@ -199,14 +212,75 @@ def aggregate(out: Path, scenarios: int, base_cfg: ScenarioConfig, conditions=DE
         row["scenarios"] = scenarios
         table[c] = row
     table["_meta"] = {"scenarios": scenarios, "tasks": base_cfg.tasks, "har": base_cfg.har,
+                      "reactions": base_cfg.reactions, "references": list(REFERENCES),
                       "ci": "Student-t 95 % interval over scenarios (half-width)",
                       "seeds": f"scenario k uses seed k in every condition (0..{scenarios - 1})"}
     (out / "table1.json").write_text(json.dumps(table, indent=2) + "\n")
     (out / "table1.md").write_text(table_markdown(table))
-    claims = check_claims(runs, base_cfg.tasks)
-    figures(runs, out, base_cfg.tasks)
-    (out / "report.md").write_text(report_markdown(table, claims, breakdown_markdown(runs, _type_order(base_cfg))))
+    write_per_task(out / "per_task.csv", runs)
+    rows = read_per_task(out / "per_task.csv")
+    claims = check_claims(rows, base_cfg.tasks)
+    figures(rows, runs, out, base_cfg.tasks)
+    (out / "report.md").write_text(report_markdown(table, claims, breakdown_markdown(runs, _type_order(base_cfg))
+                                                   + per_bin_markdown(rows, base_cfg.tasks)))
     return table
+
+
+PER_TASK_ID = ("condition", "scenario", "seed", "task", "human_type", "trust", "outcome", "who_succeeded")
+
+
+def write_per_task(path: Path, runs) -> None:
+    """``per_task.csv``: one row per (condition, scenario, task), the columns of ``tasks.csv`` (the
+    metric registry's per-task columns and the take-overs) after the run's identity."""
+    import csv
+    from .collab.metrics import task_columns, task_row
+    columns = list(PER_TASK_ID) + [c for c in task_columns() if c not in ("index", "human_type", "outcome",
+                                                                          "who_succeeded")]
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, columns)
+        w.writeheader()
+        for cond, scenario_runs in runs.items():
+            for summary, tasks in scenario_runs:
+                for t in tasks:
+                    row = task_row(t)
+                    row.update(condition=cond, scenario=summary["scenario"], seed=summary.get("seed", summary["scenario"]),
+                               task=t.index, trust=int(t.trust))
+                    del row["index"]
+                    w.writerow(row)
+
+
+def read_per_task(path: Path) -> list[dict]:
+    """``per_task.csv`` back, numbers as numbers (empty cells as None)."""
+    import csv
+    text = ("condition", "human_type", "outcome", "who_succeeded")
+    rows = []
+    for r in csv.DictReader(path.open()):
+        rows.append({k: (v if k in text else (None if v == "" else float(v))) for k, v in r.items()})
+    return rows
+
+
+def _task_column(rows, cond, column):
+    """{scenario: {task: value}} of one per-task column of one condition."""
+    out: dict = {}
+    for r in rows:
+        if r["condition"] == cond:
+            out.setdefault(int(r["scenario"]), {})[int(r["task"])] = r[column]
+    return out
+
+
+def per_bin_markdown(rows, n_tasks: int) -> str:
+    """Success per block of ten tasks, per condition (pooled over scenarios)."""
+    bins = [(a, min(a + 9, n_tasks)) for a in range(1, n_tasks + 1, 10)]
+    conds = list(dict.fromkeys(r["condition"] for r in rows))
+    lines = ["", "Success rate per block of tasks (pooled over scenarios).", "",
+             "| condition | " + " | ".join(f"tasks {a}–{b}" for a, b in bins) + " |", "|---|" + "---|" * len(bins)]
+    for c in conds:
+        cells = []
+        for a, b in bins:
+            sel = [r["success"] for r in rows if r["condition"] == c and a <= r["task"] <= b]
+            cells.append(f"{100 * np.mean(sel):.1f} %" if sel else "–")
+        lines.append(f"| {CONDITIONS[c].label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def _type_order(cfg: ScenarioConfig) -> tuple[str, ...]:
@@ -224,24 +298,26 @@ def _cell(v, ci=None, pct=False):
 
 
 def table_markdown(table: dict) -> str:
-    """Table 1: a row per metric of the registry; a column per condition, the paper's value beside ours."""
+    """Table 1: a row per metric of the registry; a column per condition, with the reference
+    columns (the paper, the authors' logs, their first attempts) of the robot it reproduces before it."""
     meta = table["_meta"]
     conds = [c for c in PAPER_COLUMNS if c in table] + [c for c in table if c not in PAPER_COLUMNS and c != "_meta"]
     header, cols = ["metric"], []
     for c in conds:
-        paper = CONDITIONS[c].paper
-        if paper and any(m.paper.get(paper) is not None for m in METRICS.values()) and \
-                not any(CONDITIONS[o].paper == paper for o in conds[:conds.index(c)]):
-            header.append(f"{CONDITIONS[paper].label} (paper)")
-            cols.append((c, True))
+        ref = CONDITIONS[c].paper or c
+        shown_before = any((CONDITIONS[o].paper or o) == ref for o in conds[:conds.index(c)])
+        for column in REFERENCES:
+            if not shown_before and any(m.references.get(column, {}).get(ref) is not None for m in METRICS.values()):
+                header.append(f"{CONDITIONS[ref].label} ({column})")
+                cols.append((ref, column))
         header.append(f"{CONDITIONS[c].label} (ours)")
-        cols.append((c, False))
-    lines = [f"Table 1, the paper's numbers beside ours ({meta['scenarios']} scenarios × {meta['tasks']} tasks, "
-             f"HAR {meta['har']}; ours: mean ± 95 % t-interval over scenarios).", "",
-             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        cols.append((c, None))
+    lines = [f"Table 1, the paper's and the authors' logs' numbers beside ours ({meta['scenarios']} scenarios × "
+             f"{meta['tasks']} tasks, HAR {meta['har']}, reactions {meta.get('reactions', 'paper')}; ours: mean ± 95 % "
+             f"t-interval over scenarios).", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for key, m in METRICS.items():
-        cells = [_cell(m.paper.get(CONDITIONS[c].paper), pct=m.percent) if paper else
-                 _cell(table[c][key], table[c]["ci95"][key], m.percent) for c, paper in cols]
+        cells = [_cell(m.references.get(column, {}).get(c), pct=m.percent) if column else
+                 _cell(table[c][key], table[c]["ci95"][key], m.percent) for c, column in cols]
         lines.append(f"| {m.label} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -314,25 +390,27 @@ CLAIMS = (
 )
 
 
-def _per_scenario(runs, key, first, last):
-    """Per scenario, a per-task quantity averaged over tasks first..last."""
+def _per_scenario(rows, cond, column, first, last):
+    """Per scenario (in order), a per-task column of ``per_task.csv`` averaged over tasks first..last."""
     out = []
-    for _, tasks in runs:
-        sel = [t for t in tasks if first <= t.index <= last]
-        out.append(float(np.mean([key(t) for t in sel])) if sel else None)
+    for _, tasks in sorted(_task_column(rows, cond, column).items()):
+        sel = [v for k, v in tasks.items() if first <= k <= last and v is not None]
+        out.append(float(np.mean(sel)) if sel else None)
     return out
 
 
-def check_claims(runs, n_tasks: int) -> list[dict]:
+def check_claims(rows, n_tasks: int) -> list[dict]:
     """Each claim of :data:`CLAIMS` whose conditions were run, then parity in the first 10 tasks
-    and a growing proactive advantage, as paired permutation tests over scenarios."""
+    and a growing proactive advantage, as paired permutation tests over scenarios, on the rows of
+    ``per_task.csv``."""
     claims = []
+    runs = {r["condition"] for r in rows}
     for c in CLAIMS:
         if c.a not in runs or c.b not in runs:
             continue
         first, last = (n_tasks // 2 + 1, n_tasks) if c.tasks == "late" else (1, n_tasks)
-        key = METRICS[c.metric].per_task
-        xa, xb = _per_scenario(runs[c.a], key, first, last), _per_scenario(runs[c.b], key, first, last)
+        col = METRICS[c.metric].task_column
+        xa, xb = _per_scenario(rows, c.a, col, first, last), _per_scenario(rows, c.b, col, first, last)
         diff = [x - y for x, y in zip(xa, xb)]
         p = permutation_test(diff)
         mean = float(np.mean(diff))
@@ -340,10 +418,10 @@ def check_claims(runs, n_tasks: int) -> list[dict]:
                        "scenarios": len(diff), "verdict": _verdict(mean, c.expect, p, len(diff))})
     if "proactive" not in runs or "reactive" not in runs:
         return claims
-    success = METRICS["success_rate"].per_task
+    success = METRICS["success_rate"].task_column
     first = min(10, n_tasks)
-    xa = _per_scenario(runs["proactive"], success, 1, first)
-    xb = _per_scenario(runs["reactive"], success, 1, first)
+    xa = _per_scenario(rows, "proactive", success, 1, first)
+    xb = _per_scenario(rows, "reactive", success, 1, first)
     diff = [x - y for x, y in zip(xa, xb)]
     p = permutation_test(diff)
     claims.append({"claim": "no real difference in the first 10 tasks", "tasks": f"1–{first}",
@@ -351,8 +429,8 @@ def check_claims(runs, n_tasks: int) -> list[dict]:
                    "verdict": "supported (no significant difference)" if p >= 0.05 else "not supported"})
     if n_tasks > first:
         early = np.array(diff)
-        later = np.array([x - y for x, y in zip(_per_scenario(runs["proactive"], success, first + 1, n_tasks),
-                                                 _per_scenario(runs["reactive"], success, first + 1, n_tasks))])
+        later = np.array([x - y for x, y in zip(_per_scenario(rows, "proactive", success, first + 1, n_tasks),
+                                                 _per_scenario(rows, "reactive", success, first + 1, n_tasks))])
         p = permutation_test(later - early)
         claims.append({"claim": "the proactive advantage grows after the first 10 tasks",
                        "tasks": f"{first + 1}–{n_tasks} vs 1–{first}", "mean_difference": float(np.mean(later - early)),
@@ -416,21 +494,22 @@ FIG7_PANELS = (("mean_reward", "cumulative", "(a) cumulative reward", True),
                ("mean_task_duration_s", "moving", "(d) task duration, s (moving avg, 5)", False))
 
 
-def figures(runs, out: Path, n_tasks: int) -> None:
-    """Figure 6 (time per human state over the task index) and Figure 7 (its panels from the
-    metric registry, :data:`FIG7_PANELS`, plus the proactive belief's accuracy)."""
+def figures(rows, runs, out: Path, n_tasks: int) -> None:
+    """Figure 6 (time per human state over the task index, from the task logs) and Figure 7 (its
+    panels from the metric registry, :data:`FIG7_PANELS`, plus the proactive robot's estimation
+    accuracy, from the rows of ``per_task.csv``)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     idx = np.arange(1, n_tasks + 1)
     shown = [c for c in FIGURE_CONDITIONS if c in runs]
 
-    def per_task(cond, fn):
-        m = np.full((len(runs[cond]), n_tasks), np.nan)
-        for i, (_, tasks) in enumerate(runs[cond]):
-            for t in tasks:
-                v = fn(t)
-                m[i, t.index - 1] = np.nan if v is None else v
+    def per_task(cond, column):
+        by_scenario = _task_column(rows, cond, column)
+        m = np.full((len(by_scenario), n_tasks), np.nan)
+        for i, (_, tasks) in enumerate(sorted(by_scenario.items())):
+            for k, v in tasks.items():
+                m[i, k - 1] = np.nan if v is None else v
         return m
 
     # Figure 6: average time in each human state per task index, with quadratic trend fits
@@ -465,19 +544,17 @@ def figures(runs, out: Path, n_tasks: int) -> None:
         for cond in shown:
             if robots_only and cond not in with_robot:
                 continue
-            values = per_task(cond, METRICS[key].per_task)
+            values = per_task(cond, METRICS[key].task_column)
             y = np.nanmean(np.nancumsum(values, axis=1), axis=0) if how == "cumulative" else \
                 _moving(np.nanmean(values, axis=0))
             ax.plot(idx, y, color=COLOURS.get(cond), label=CONDITIONS[cond].label)
         ax.set_title(title, fontsize=10)
 
-    def acc(t):
-        flags = [d.estimate == d.truth for d in t.decisions]
-        return float(np.mean(flags)) if flags else np.nan
-    if "proactive" in runs:
-        a = np.nanmean(per_task("proactive", acc), axis=0)
-        axes[-1].plot(idx, _moving(a), color=COLOURS["proactive"], label="proactive")
-    axes[-1].set_title("(e) proactive belief accuracy (moving avg, 5)", fontsize=10)
+    for cond in shown:
+        if cond in with_robot:
+            a = np.nanmean(per_task(cond, METRICS["estimation_accuracy"].task_column), axis=0)
+            axes[-1].plot(idx, _moving(a), color=COLOURS.get(cond), label=CONDITIONS[cond].label)
+    axes[-1].set_title("(e) estimation accuracy (moving avg, 5)", fontsize=10)
     for ax in axes:
         ax.set_xlabel("task index")
         if ax.get_legend_handles_labels()[0]:

@@ -135,6 +135,10 @@ class Field:
             if not isinstance(value, (str, Path)) or not Path(value).is_file():
                 raise bad("no such file")
             return str(value)
+        if self.kind == "name":
+            if not isinstance(value, str) or not value.isidentifier():
+                raise bad("expected a name")
+            return value
         if self.kind == "flag":
             if not isinstance(value, bool):
                 raise bad("expected true or false")
@@ -173,6 +177,8 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
           "model, or one with our 180 observations); default: models/proactive_robot.yaml", optional=True),
     Field("reactive_rules", "choice", "how the reactive robot reads its state: the authors' rules (REFERENCE §2) "
           "or our earlier variant", ("authors", "ours")),
+    Field("reactions", "name", "how the simulated human answers the robot: a reaction model, the file "
+          "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the authors' logs)"),
     Field("har_noise_m", "number", "HAR sensor noise σ in metres (default: the calibrated 0.022)", low=0.0, high=1.0,
           optional=True),
     Field("trust_probability", "number", "P(the human trusts the robot), per scenario", low=0.0, high=1.0,
@@ -201,6 +207,7 @@ class ScenarioConfig:
     planner: PlannerConfig = PlannerConfig()
     robot_model: str | None = None  # None: models/proactive_robot.yaml
     reactive_rules: str = "authors"
+    reactions: str = "paper"  # models/reactions_<name>.yaml
     har_noise_m: float | None = None  # None: the calibrated default
     trust_probability: float | None = None
     t_max_s: float | None = None
@@ -213,6 +220,11 @@ class ScenarioConfig:
     def __post_init__(self):
         for name, spec in FIELDS.items():
             object.__setattr__(self, name, spec.check(getattr(self, name)))
+        from .collab.human import reaction_models
+        known_reactions = reaction_models(self.models_dir)
+        if self.reactions not in known_reactions:
+            raise ConfigError(SOURCE, "reactions", self.reactions, "no such reaction model; available: "
+                              f"{', '.join(known_reactions)} (files reactions_NAME.yaml)")
         if self.human_models:
             from .collab.human import load_schedule, model_file
             known = load_schedule(model_file("schedule.yaml", self.models_dir)).type_names

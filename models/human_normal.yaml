@@ -18,20 +18,20 @@ action_costs:
   lookAround: [-0.5, "a normal worker keeps looking at the product"]
   walkAway: [-3.0, "leaving the line is not what a fresh worker does"]
   warnRobot: [-5.0, "nobody gestures stop unprompted; warnings come from the reaction rules"]
-  idle: [-0.3, "waiting costs time against t_max"]
+  idle: [0.45, "she thinks a step over before lifting about as often as not: the logged default worker spent 10.2 s per task evaluating (AUTHORS-LOGS §3), P(idle | Evaluating) = 0.45"]
 transitions:
   TaskHuman:
     "*": {Evaluating: [1.0, "a new product is looked at first"]}
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.5, "looking away loses the product"], Evaluating: [0.5, "a glance only"]}
-    idle: {Evaluating: [0.8, "still thinking"], NoAttention: [0.1, "mind wanders"], Tired: [0.1, "rarely tired"]}
+    idle: {Evaluating: [1.0, "still thinking: idling leaves her evaluating (AUTHORS-LOGS §4: her own action decides her next state; no Tired or NoAttention time in tasks 1-20, §3)"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
     warnRobot: {RobotIsWarned: [1.0, "a warning is always noticed"]}
   FailedToGrasp:
     graspAttempt: {GlobalSuccess: [0.7, "a second try usually works"], FailedToGrasp: [0.3, "or fails again"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
-    "*": {Evaluating: [0.7, "rethinks the grasp"], Tired: [0.2, "effort tires"], NoAttention: [0.1, "gives up looking"]}
+    "*": {Evaluating: [1.0, "after a failed lift she looks at the product again (AUTHORS-LOGS §4: FailedToGrasp / idle → Evaluating)"]}
   NoAttention:
     lookAround: {NoAttention: [0.5, "keeps looking around"], Evaluating: [0.5, "back to the product"]}
     graspAttempt: {GlobalSuccess: [0.6, "grasping without looking is risky"], FailedToGrasp: [0.4, "misses it"]}

@@ -11,7 +11,7 @@ discount: [0.95, "a task lasts a handful of steps; the human plans over about 20
 policy:
   kind: softmax
   temperature: [0.4, "mostly the best action, sometimes another: people are not optimal"]
-grasp_failure_scale: [1.6, "the product is too heavy for this person: fails to lift more often"]
+grasp_failure_scale: [1.0, "her lifts fail as anyone's do: the authors' grasp outcome depends on the task index only (AUTHORS-LOGS §3: success per attempt 17/27, 14/28, 10/26, 5/17 over all types)"]
 rewards:
   GlobalSuccess: [10.0, "the task done is what every type works for"]
   TaskRobot: [-2.0, "a stubborn worker does not want the robot to take over"]
@@ -19,7 +19,7 @@ action_costs:
   lookAround: [-0.5, "a normal worker keeps looking at the product"]
   walkAway: [-3.0, "leaving the line is not what a fresh worker does"]
   warnRobot: [-5.0, "nobody gestures stop unprompted; warnings come from the reaction rules"]
-  idle: [-0.3, "waiting costs time against t_max"]
+  idle: [0.55, "she thinks it over and over: the authors' thinker idled 72 % of her Evaluating steps and spent 18.7 s per task evaluating (AUTHORS-LOGS §3, REFERENCE §4); P(idle | Evaluating) = 0.71"]
   graspAttempt: [0.5, "trying again is what a stubborn worker likes"]
 transitions:
   TaskHuman:
@@ -27,13 +27,13 @@ transitions:
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.5, "looking away loses the product"], Evaluating: [0.5, "a glance only"]}
-    idle: {Evaluating: [0.8, "still thinking"], NoAttention: [0.1, "mind wanders"], Tired: [0.1, "rarely tired"]}
+    idle: {Evaluating: [1.0, "still thinking: idling leaves her evaluating (AUTHORS-LOGS §4: her own action decides her next state; no Tired or NoAttention time in tasks 1-20, §3)"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
     warnRobot: {RobotIsWarned: [1.0, "a warning is always noticed"]}
   FailedToGrasp:
     graspAttempt: {GlobalSuccess: [0.6, "she believes the next try works"], FailedToGrasp: [0.4, "often it does not"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
-    "*": {Evaluating: [0.85, "re-evaluates and tries again"], Tired: [0.1, "effort tires"], NoAttention: [0.05, "rarely looks away"]}
+    "*": {Evaluating: [1.0, "after a failed lift she looks at the product again (AUTHORS-LOGS §4: FailedToGrasp / idle → Evaluating)"]}
   NoAttention:
     lookAround: {NoAttention: [0.5, "keeps looking around"], Evaluating: [0.5, "back to the product"]}
     graspAttempt: {GlobalSuccess: [0.6, "grasping without looking is risky"], FailedToGrasp: [0.4, "misses it"]}

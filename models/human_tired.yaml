@@ -15,7 +15,7 @@ discount: [0.95, "a task lasts a handful of steps; the human plans over about 20
 policy:
   kind: softmax
   temperature: [0.4, "mostly the best action, sometimes another: people are not optimal"]
-grasp_failure_scale: [1.3, "tired arms fail to lift more often"]
+grasp_failure_scale: [1.0, "her lifts fail as anyone's do: the authors' grasp outcome depends on the task index only (AUTHORS-LOGS §3)"]
 rewards:
   Tired: [0.5, "a tired person is rewarded for idling when tired (reference §4)"]
   Recovery: [6.2, "and for recovering: leaving to rest beats a doubtful lift once exhausted"]

@@ -22,6 +22,6 @@ types:
     - {tasks: [22, 31], values: [0.32, 0.50], why: "becomes the most common type"}
     - {tasks: [32, 200], values: [0.50, 0.50], why: "half of the late tasks"}
 grasp_failure:
-  - {tasks: [1, 20], values: [0.025, 0.5], why: "k/40: lifting gets harder as the shift goes on (reference §4)"}
+  - {tasks: [1, 20], values: [0.3, 0.55], why: "lifting gets harder as the shift goes on; the authors' code says k/40 (reference §4), but their logged human's own attempts succeeded 17/27 in tasks 1-10 and 14/28 in 11-20 (AUTHORS-LOGS §3), which this band gives"}
   - {tasks: [21, 30], values: [0.6, 0.6], why: "12/20 in the third quarter"}
   - {tasks: [31, 200], values: [0.7, 0.7], why: "7/10 at the end (the code's value; its comment says 80 %)"}

@@ -1,12 +1,22 @@
 # Durations of actions and task rules in seconds, each [value, "reason"] (reference §4, §6).
 description: Timing of cobot_drake.collab.episode.
+# The human's steps last what the authors' logged steps lasted from one step to the next
+# (AUTHORS-LOGS §3, medians over all conditions): their human waited for the robot's answer
+# between steps, so each step is longer than its MORSE animation.
 human:
-  grasp_success: [4.5, "a successful grasp and place takes about 4.5 s in the authors' simulation"]
-  grasp_failed: [5.3, "a failed attempt to lift lasts about 5.3 s"]
-  warnRobot: [3.0, "the stop gesture lasts about 3 s"]
-  lookAround: [1.0, "a look around takes 1 s"]
-  idle: [3.0, "a look at the product; with the 1 s HAR window the gap between steps is about 4-7 s, as logged"]
-  walkAway: [6.9, "walking away takes about 6.9 s; she stays away for the rest of the task"]
+  grasp_success: [4.8, "a successful grasp reached the container 4.8 s [4.6-5.1] after it started (n = 265)"]
+  grasp_failed: [7.6, "a failed attempt: 7.6 s [6.4-8.4] to her next step"]
+  warnRobot: [9.2, "the stop gesture (WarningTheRobot / warnRobot): 9.2 s [6.9-10.8]"]
+  lookAround: [6.8, "a look around (NoAttention / lookAround): 6.8 s [4.7-9.1]"]
+  idle: [6.4, "a look at the product while evaluating (Evaluating / idle): 6.4 s [4.5-8.5]"]
+  walkAway: [11.9, "walking away (Tired / walkAway): 11.9 s [7.5-15.9]; she stays away for the rest of the task"]
+human_by_state:  # where her state changes how long a step lasts
+  TaskHuman:
+    idle: [4.1, "the first look at a new product (TaskHuman / idle): 4.1 s [3.1-5.6]"]
+  Evaluating:
+    lookAround: [7.1, "a look around while evaluating (Evaluating / lookAround): 7.1 s"]
+  FailedToGrasp:
+    idle: [7.1, "a pause after a failed lift (FailedToGrasp / idle): 7.1 s [5.6-10.1]"]
 robot:
   planning: [3.0, "planning a grasp takes 3 s and is skipped when already planned"]
   grasp_motion: [11.8, "the grasp-and-place animation lasts about 11.8 s"]

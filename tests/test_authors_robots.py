@@ -59,7 +59,10 @@ def test_the_experiment_takes_the_authors_proactive_condition(tmp_path):
     table = run_experiment(ScenarioConfig(tasks=2), 1, tmp_path, jobs=2, conditions=("reactive", "authors_proactive"))
     assert 0.0 <= table["authors_proactive"]["success_rate"] <= 1.0
     md = (tmp_path / "table1.md").read_text()
-    assert "| metric | reactive (paper) | reactive (ours) | proactive (paper) | authors' proactive (ours) |" in md
+    header = md.splitlines()[2]
+    assert header.startswith("| metric | reactive (paper) | reactive (authors' logs) |")
+    assert header.endswith("| reactive (ours) | proactive (paper) | proactive (authors' logs) | proactive (authors' logs, "
+                           "first attempts) | authors' proactive (ours) |")
     report = (tmp_path / "report.md").read_text()
     assert "the authors' proactive robot draws fewer warnings than reactive" in report
     summary = json.loads((tmp_path / "runs" / "authors_proactive" / "scenario_000" / "summary.json").read_text())

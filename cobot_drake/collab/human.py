@@ -232,10 +232,12 @@ def default_human_types() -> dict[str, HumanType]:
     return load_human_types()
 
 
-# --- reaction rules --------------------------------------------------------------------
+# --- reaction models ------------------------------------------------------------------------
+# A reaction model is a file models/reactions_<name>.yaml; its `kind` names the rules it fills in.
 @dataclass(frozen=True)
 class Reactions:
-    """How the human answers a robot that intervenes (grasps) or points (paper §4.1).
+    """How the human answers a robot that intervenes (grasps) or points: this project's reading
+    of the paper's §4.1 (``kind: paper``).
 
     Approve means she lets the robot take over (her state becomes TaskRobot); otherwise she warns
     (WarningTheRobot, then the stop gesture). Trust scales every approval probability.
@@ -247,8 +249,13 @@ class Reactions:
     approve_after_failure: float = 0.8  # failed to lift and not trying again now
     trust_probability: float = 2.0 / 3.0  # P(trust = yes) per scenario
     distrust_approval_scale: float = 0.5  # approvals are this much less likely without trust
+    gives_up_after_warning: bool = False  # after her stop gesture she makes no further attempt
+    warning_delay_s: float = 0.0  # her stop gesture starts at least this long after the take-over began
+    answers_while_warning: bool = False  # she answers a take-over while warning or warned too
+    name: str = "paper"
 
-    def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool) -> float:
+    def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool,
+                             takeover_s: float = 0.0) -> float:
         if action == "graspAttempt":  # still trying: never wants the robot in the way
             p = 0.0
         elif state in ("Tired", "Recovery") or action == "walkAway":  # tired, or leaving it to the robot
@@ -264,9 +271,62 @@ class Reactions:
         return p if trust else p * self.distrust_approval_scale
 
 
-def load_reactions(path=None) -> Reactions:
+@dataclass(frozen=True)
+class LoggedReactions:
+    """The human of the authors' logged runs (``kind: logged``, AUTHORS-LOGS §4): she answers a
+    take-over she can see with a stop gesture with a probability that falls with the time into
+    the task (``warn_by_time``: from each bin's start, in seconds) and is scaled by her state at
+    the take-over (``state_factor``); otherwise she stops working and lets the robot finish. After
+    her stop gesture she makes no further attempt in that task, and the gesture starts at least
+    ``warning_delay_s`` after the take-over began."""
+
+    warn_by_time: tuple[tuple[float, float], ...]
+    state_factor: tuple[tuple[str, float], ...]
+    trust_probability: float
+    distrust_factor: float = 1.0  # P(warn) is multiplied by this without trust
+    gives_up_after_warning: bool = True
+    warning_delay_s: float = 5.0
+    answers_while_warning: bool = True
+    name: str = "logged"
+
+    def warn_probability(self, state: str, trust: bool, takeover_s: float) -> float:
+        p = 0.0
+        for start, value in self.warn_by_time:
+            if takeover_s >= start:
+                p = value
+        p *= dict(self.state_factor).get(state, 1.0)
+        return min(1.0, p if trust else p * self.distrust_factor)
+
+    def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool,
+                             takeover_s: float = 0.0) -> float:
+        if state == "TaskRobot":
+            return 1.0
+        return 1.0 - self.warn_probability(state, trust, takeover_s)
+
+
+def reaction_models(models_dir=None) -> tuple[str, ...]:
+    """The names of the reaction models: each file ``reactions_<name>.yaml`` in the models folder."""
+    folder = model_file("schedule.yaml", models_dir).parent
+    return tuple(sorted(p.stem[len("reactions_"):] for p in folder.glob("reactions_*.yaml")))
+
+
+def reactions_file(name: str, models_dir=None) -> Path:
+    """The file of reaction model ``name``; an unknown name is a :class:`ConfigError` listing the known ones."""
+    path = model_file(f"reactions_{name}.yaml", models_dir)
+    if not path.is_file():
+        raise ConfigError(path.parent, "reactions", name, f"no such reaction model; available: "
+                          f"{', '.join(reaction_models(models_dir))} (files reactions_NAME.yaml)")
+    return path
+
+
+def load_reactions(path=None):
+    """A reaction model from its YAML file (default: ``reactions_paper.yaml``); ``kind`` picks the rules."""
     path, data = load_yaml(path or model_path("reactions_paper.yaml"))
-    f = Fields(path, "", data, ["description", "warn_when_not_needed", "approve_when_tired",
+    name = Path(path).stem.removeprefix("reactions_")
+    kind = Fields(path, "", data).string("kind", "paper", choices=("paper", "logged"))
+    if kind == "logged":
+        return _load_logged(path, data, name)
+    f = Fields(path, "", data, ["kind", "description", "warn_when_not_needed", "approve_when_tired",
                                 "distraction_steps_for_full_approval", "approve_after_failure",
                                 "trust_probability", "distrust_approval_scale"])
     return Reactions(
@@ -276,7 +336,41 @@ def load_reactions(path=None) -> Reactions:
         approve_after_failure=f.number("approve_after_failure", low=0, high=1),
         trust_probability=f.number("trust_probability", low=0, high=1),
         distrust_approval_scale=f.number("distrust_approval_scale", low=0, high=1),
+        name=name,
     )
+
+
+def _load_logged(path, data, name) -> LoggedReactions:
+    f = Fields(path, "", data, ["kind", "description", "warn_by_time", "state_factor", "trust_probability",
+                                "distrust_factor", "gives_up_after_warning", "answers_while_warning",
+                                "warning_delay_s"])
+    bins = f.sub("warn_by_time")
+    times = []
+    for key in bins.data:
+        try:
+            start = float(str(key).rstrip("s"))
+        except ValueError:
+            raise ConfigError(path, bins.name(str(key)), key, "a bin is named by its start in seconds, e.g. 15s") from None
+        times.append((start, bins.number(key, low=0.0, high=1.0)))
+    times.sort()
+    if not times or times[0][0] != 0.0:
+        raise ConfigError(path, "warn_by_time", list(bins.data), "the first bin must start at 0s")
+    factors = f.sub("state_factor", HUMAN_STATES)
+    return LoggedReactions(tuple(times), tuple((s, factors.number(s, low=0.0, high=10.0)) for s in factors.data),
+                           f.number("trust_probability", low=0, high=1), f.number("distrust_factor", low=0, high=10),
+                           _reasoned_flag(path, f, "gives_up_after_warning"), f.number("warning_delay_s", low=0.0,
+                                                                                       high=30.0),
+                           _reasoned_flag(path, f, "answers_while_warning"), name)
+
+
+def _reasoned_flag(path, f: Fields, key: str) -> bool:
+    """``key: {value: true|false, why: "reason"}``."""
+    g = f.sub(key, ["value", "why"])
+    flag = g.raw("value")
+    if not isinstance(flag, bool):
+        raise ConfigError(path, f"{key}.value", flag, "expected true or false")
+    g.string("why")
+    return flag
 
 
 # --- grasp physics and the type schedule ----------------------------------------------------
@@ -395,47 +489,69 @@ class StepOutcome:
     grasp_succeeded: bool  # a successful lift: the product is being placed in a green container
     warned: bool  # this step is the stop gesture
     approved_robot: bool
+    reaction: str | None = None  # "accepted" | "refused": her answer to a take-over during this step
 
 
 @dataclass
 class Human:
-    """One simulated person over a scenario: type per task, trust per scenario, counters per task."""
+    """One simulated person over a scenario: type per task, trust per scenario, counters per task.
+
+    Her random numbers come from separate streams (:meth:`create`): the type of every task and
+    her trust from their own, each task's grasp outcomes from a stream of that task, and her
+    choices and reactions from the rest. So every condition of an experiment meets the same type
+    sequence, trust and (attempt by attempt) grasp outcomes, whatever the robot does."""
 
     types: dict[str, HumanType]
     reactions: Reactions
     schedule: Schedule
-    rng: np.random.Generator
+    rng: np.random.Generator  # her choices, transitions and reactions
     trust: bool = True
     type_name: str = "normal"
     state: str = "TaskHuman"
     counters: Counters = field(default_factory=Counters)
     task: int = 0
     away: bool = False
+    rng_type: np.random.Generator | None = None  # the type of each task (None: ``rng``)
+    grasp_seed: np.random.SeedSequence | None = None  # each task's grasp outcomes (None: ``rng``)
+    rng_grasp: np.random.Generator | None = None
+    gave_up: bool = False  # she warned the robot off and leaves the task to it
+    warn_from_s: float | None = None  # her stop gesture may start from this time
 
     @classmethod
-    def create(cls, rng: np.random.Generator, types=None, reactions=None, schedule=None) -> "Human":
+    def create(cls, seed, types=None, reactions=None, schedule=None) -> "Human":
+        """A person from ``seed`` (a SeedSequence, or a Generator to draw one from)."""
+        if isinstance(seed, np.random.Generator):
+            seed = np.random.SeedSequence(int(seed.integers(2 ** 63)))
+        choices, kind, trust_seed, grasp = seed.spawn(4)
         reactions = reactions or load_reactions()
-        trust = bool(rng.random() < reactions.trust_probability)
-        return cls(types or default_human_types(), reactions, schedule or load_schedule(), rng, trust)
+        trust = bool(np.random.default_rng(trust_seed).random() < reactions.trust_probability)
+        return cls(types or default_human_types(), reactions, schedule or load_schedule(),
+                   np.random.default_rng(choices), trust, rng_type=np.random.default_rng(kind), grasp_seed=grasp)
 
     def start_task(self, task: int, type_name: str | None = None) -> None:
         """New product: the type is drawn from the schedule (first task: its default type), state TaskHuman."""
         self.task = task
         first = self.schedule.default_type
-        self.type_name = type_name or (first if task == 1 else self.schedule.draw_type(task, self.rng))
+        self.type_name = type_name or (first if task == 1 else
+                                       self.schedule.draw_type(task, self.rng_type or self.rng))
         if self.type_name not in self.types:
             raise KeyError(f"human type {self.type_name!r} is not registered; known: {sorted(self.types)}")
+        if self.grasp_seed is not None:
+            g = self.grasp_seed
+            self.rng_grasp = np.random.default_rng(np.random.SeedSequence(g.entropy, spawn_key=g.spawn_key + (task,)))
         self.state = "TaskHuman"
         self.counters = Counters()
-        self.away = False
+        self.away = self.gave_up = False
+        self.warn_from_s = None
 
     def __deepcopy__(self, memo):
         """Copy what changes (state, counters); share the immutable types, reactions and schedule,
-        and the random generator, so Drake's per-update copies of abstract state stay cheap. (The
+        and the random generators, so Drake's per-update copies of abstract state stay cheap. (The
         diagram commits every update in order, so a shared generator draws the same sequence.)"""
         import copy
-        return Human(self.types, self.reactions, self.schedule, self.rng, self.trust,
-                     self.type_name, self.state, copy.copy(self.counters), self.task, self.away)
+        twin = copy.copy(self)
+        twin.counters = copy.copy(self.counters)
+        return twin
 
     @property
     def type(self) -> HumanType:
@@ -453,31 +569,42 @@ class Human:
             return "walkAway"  # gone for the rest of the task
         if s == "TaskHuman":
             return "idle"  # every task starts with a look at the new product
-        if s in ("TaskRobot",) + OUTCOME_STATES:
-            return "idle"
+        if s in ("TaskRobot",) + OUTCOME_STATES or self.gave_up:
+            return "idle"  # the robot has the task, or she left it to the robot after warning it off
         p = self.type.action_probabilities(s)
         return HUMAN_ACTIONS[int(self.rng.choice(len(HUMAN_ACTIONS), p=p))]
 
     def draw_grasp_success(self) -> bool:
         """The physical outcome of a grasp attempt now (fails more often late in the scenario)."""
         p_fail = min(0.95, self.schedule.grasp_failure_probability(self.task) * self.type.grasp_failure_scale)
-        return bool(self.rng.random() >= p_fail)
+        return bool((self.rng_grasp or self.rng).random() >= p_fail)
 
-    def step(self, action: str, robot_action: str | None, grasp_success: bool | None = None) -> StepOutcome:
+    def step(self, action: str, robot_action: str | None, grasp_success: bool | None = None,
+             takeover_s: float = 0.0, takeover_at: float | None = None) -> StepOutcome:
         """Resolve one step: ``action`` is hers, ``robot_action`` what the robot did during it,
-        ``grasp_success`` the physical outcome of her grasp (drawn here when not given)."""
+        ``grasp_success`` the physical outcome of her grasp (drawn here when not given). For a
+        take-over, ``takeover_s`` is when it began into the task and ``takeover_at`` on the clock."""
         s, rng = self.state, self.rng
         warned = action == "warnRobot"
         approved = False
+        reaction = None
         grasp_ok = False
         if action == "walkAway":
             self.away = True  # she has left, whatever the robot does meanwhile
+        if warned and self.reactions.gives_up_after_warning:
+            self.gave_up = True
         if s in OUTCOME_STATES or s == "TaskRobot":
             nxt = s
-        elif robot_action in ROBOT_INTERVENTIONS and s not in ("WarningTheRobot", "RobotIsWarned"):
-            p = self.reactions.approval_probability(s, action, self.counters, self.trust)
+        elif s == "WarningTheRobot" and action != "warnRobot":
+            nxt = s  # she watched the robot before her stop gesture
+        elif robot_action in ROBOT_INTERVENTIONS and (self.reactions.answers_while_warning or
+                                                      s not in ("WarningTheRobot", "RobotIsWarned")):
+            p = self.reactions.approval_probability(s, action, self.counters, self.trust, takeover_s)
             approved = bool(rng.random() < p)
+            reaction = "accepted" if approved else "refused"
             nxt = "TaskRobot" if approved else "WarningTheRobot"
+            if not approved and takeover_at is not None:
+                self.warn_from_s = takeover_at + self.reactions.warning_delay_s
         elif robot_action == "point" and s == "NoAttention":
             nxt = "Evaluating"  # reminded: back to the product
         elif action == "graspAttempt":
@@ -491,7 +618,7 @@ class Human:
             nxt = "Recovery"
         self.state = nxt
         self.counters.observe(nxt)
-        return StepOutcome(action, nxt, grasp_ok, warned, approved)
+        return StepOutcome(action, nxt, grasp_ok, warned, approved, reaction)
 
     def set_outcome(self, success: bool) -> None:
         """The trays decided the task: the human's state follows the physical world."""

@@ -38,6 +38,8 @@ class HumanStep:
     placed_s: float | None = None  # she put the product in her green container at this time
     next_truth: str | None = None  # truth after the step resolved (for the robot's reward)
     next_reactive_truth: str | None = None
+    robot_action: str | None = None  # what she saw the robot do during the step (resolved steps)
+    reaction: str | None = None  # "accepted" | "refused": her answer to a take-over in this step
 
 
 @dataclass(frozen=True)
@@ -84,6 +86,7 @@ class ArmStatus:
     holds: bool = False
     released_s: float | None = None  # the product went into the robot's green container
     busy_until_s: float = 0.0  # when the executed action is (or was) done
+    action_start_s: float = 0.0  # when the executed action (for a grasp: the take-over) began
 
     def done(self, now: float) -> bool:
         return now >= self.busy_until_s

@@ -8,7 +8,7 @@ the action durations and the rules of execution, shared by the pure runner and t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
@@ -237,17 +237,23 @@ class Timing:
     t_max: float = 30.0
     drop_after: float = 2.4
     har_window: float = 1.0
+    by_state: tuple[tuple[tuple[str, str], float], ...] = ()  # ((state, action), s): where the state matters
 
-    def human_duration(self, action: str, grasp_success: bool = False) -> float:
+    def human_duration(self, action: str, grasp_success: bool = False, state: str | None = None) -> float:
+        """How long her ``action`` lasts (from this step to her next), in ``state`` if given."""
         if action == "graspAttempt":
             return self.grasp_success if grasp_success else self.grasp_failed
+        if state is not None and self.by_state:
+            for key, seconds in self.by_state:
+                if key == (state, action):
+                    return seconds
         return {"warnRobot": self.warn, "lookAround": self.look_around, "idle": self.idle,
                 "walkAway": self.walk_away}[action]
 
 
 def load_timing(path=None) -> Timing:
     path, data = load_yaml(path or model_path("timing.yaml"))
-    f = Fields(path, "", data, ["description", "human", "robot", "task"])
+    f = Fields(path, "", data, ["description", "human", "human_by_state", "robot", "task"])
     h = f.sub("human", ["grasp_success", "grasp_failed", "warnRobot", "lookAround", "idle", "walkAway"])
     r = f.sub("robot", ["planning", "grasp_motion", "release_after", "lift_after", "point", "cancel"])
     k = f.sub("task", ["t_max", "drop_after", "har_window"])
@@ -256,6 +262,14 @@ def load_timing(path=None) -> Timing:
                r.number("planning", low=0), r.number("grasp_motion", low=0.1), r.number("release_after", low=0.1),
                r.number("lift_after", low=0), r.number("point", low=0), r.number("cancel", low=0),
                k.number("t_max", low=1.0), k.number("drop_after", low=0), k.number("har_window", low=0.05))
+    if f.has("human_by_state"):
+        from .human import HUMAN_ACTIONS, HUMAN_STATES
+        table = f.sub("human_by_state", HUMAN_STATES)
+        pairs = []
+        for state in table.data:
+            row = table.sub(state, [a for a in HUMAN_ACTIONS if a != "graspAttempt"])
+            pairs += [((state, a), row.number(a, low=0.1)) for a in row.data]
+        t = replace(t, by_state=tuple(pairs))
     if not t.lift_after <= t.release_after <= t.grasp_motion:
         raise ConfigError(path, "robot.release_after", t.release_after,
                           "need lift_after <= release_after <= grasp_motion")

@@ -134,6 +134,7 @@ class HumanState(CheapCopy):
     task: int = 0
     finished: int = 0  # last task whose outcome she has seen
     resolved: tuple[HumanStep, ...] = ()
+    answered: float | None = None  # the start of the last take-over she answered
 
     def _copy_mutable(self) -> None:
         self.human = copy.deepcopy(self.human)  # shares types; copies state, counters, rng
@@ -154,24 +155,27 @@ class HumanProcess:
         truth, reactive = self._truths(h)
         action = h.choose_action()
         s.grasp_ok = h.draw_grasp_success() if action == "graspAttempt" else None
-        s.step = HumanStep(task=h.task, step=number, action=action, start_s=t,
-                           duration_s=self.timing.human_duration(action, bool(s.grasp_ok)), state=h.state,
+        duration = self.timing.human_duration(action, bool(s.grasp_ok), h.state)
+        if action == "warnRobot" and h.warn_from_s is not None and t < h.warn_from_s - 1e-9:
+            action, duration = "idle", h.warn_from_s - t  # she watches the arm before her stop gesture
+        s.step = HumanStep(task=h.task, step=number, action=action, start_s=t, duration_s=duration, state=h.state,
                            truth=truth, reactive_truth=reactive, type_name=h.type_name,
                            trust=h.trust, present=h.present and action != "walkAway",
                            repetition=Repetition.sample(h.rng))
 
-    def _close(self, s: HumanState, placed_s=None) -> None:
+    def _close(self, s: HumanState, placed_s=None, robot_action=None, reaction=None) -> None:
         if placed_s is not None:  # her product is in the green container: the task succeeded
             nxt = reactive_nxt = "GlobalSuccess"
         else:
             nxt, reactive_nxt = self._truths(s.human)
-        s.step = replace(s.step, placed_s=placed_s, next_truth=nxt, next_reactive_truth=reactive_nxt)
+        s.step = replace(s.step, placed_s=placed_s, next_truth=nxt, next_reactive_truth=reactive_nxt,
+                         robot_action=robot_action, reaction=reaction)
         s.resolved = s.resolved + (s.step,)
 
     def update(self, s: HumanState, info: TaskInfo, arm: ArmStatus, t: float) -> None:
         if info.running and info.index != s.task:
             s.human.start_task(info.index)
-            s.task, s.resolved = info.index, ()
+            s.task, s.resolved, s.answered = info.index, (), None
             self._begin(s, t, 1)
         elif s.task == info.index and info.outcome is not None and s.finished != info.index:
             s.human.set_outcome(info.outcome == "success")
@@ -181,10 +185,16 @@ class HumanProcess:
         elif info.running and s.task == info.index and s.step.next_truth is None \
                 and t >= s.step.start_s + s.step.duration_s - 1e-9:
             executed = arm.executed if (arm.task, arm.step) == (s.task, s.step.step) else None
-            s.human.step(s.step.action, executed, s.grasp_ok)
+            takeover = arm.task == s.task and arm.grasping and arm.action_start_s != s.answered
+            if takeover:  # the arm is taking the product and she has not answered that yet
+                executed = "grasp"
+            out = s.human.step(s.step.action, executed, s.grasp_ok, arm.action_start_s - info.start_s,
+                               arm.action_start_s if takeover else None)
+            if out.reaction is not None:
+                s.answered = arm.action_start_s
             # her successful lift places the product, unless the arm has it
             placed = t if s.step.action == "graspAttempt" and s.grasp_ok and not arm.grasping else None
-            self._close(s, placed)
+            self._close(s, placed, executed, out.reaction)
             if placed is None:
                 self._begin(s, t, s.step.step + 1)
 
@@ -322,14 +332,14 @@ class ExecutorProcess:
                 else:
                     s.planning_s = 0.0
             s.executed = s.executed + ((d.step, executed),)
+            start = s.arm.grasp_start if executed == "grasp" else t
             s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s,
-                                 s.arm.busy_until)
+                                 s.arm.busy_until, start)
         if s.arm.grasping and info.running:
             released = s.status.released_s
             if released is None and t >= s.arm.release_time:
                 released = t
-            s.status = ArmStatus(s.status.task, s.status.step, s.status.executed, True, s.arm.holds_product(t), released,
-                                 s.arm.busy_until)
+            s.status = replace(s.status, grasping=True, holds=s.arm.holds_product(t), released_s=released)
 
 
 # --- the log of a finished task ---------------------------------------------------------------
@@ -347,7 +357,8 @@ def task_log(finished: int, info: TaskInfo, product: ProductStatus, steps, decis
     end = product.event_s if product.task == finished and product.event_s is not None else t
     log = TaskLog(index=finished, human_type=steps[0].type_name,
                   outcome=info.outcome if info.index == finished else product.tray.replace("none", "fail"),
-                  who=info.who if info.index == finished else "none", duration_s=end - info.start_s)
+                  who=info.who if info.index == finished else "none", duration_s=end - info.start_s,
+                  trust=steps[0].trust)
     for s in steps:
         log.state_time_s[s.state] = log.state_time_s.get(s.state, 0.0) + \
             max(0.0, min(s.start_s + s.duration_s, end) - s.start_s)
@@ -357,9 +368,30 @@ def task_log(finished: int, info: TaskInfo, product: ProductStatus, steps, decis
             continue
         action = executed.get(s.step, d.action)
         nxt = s.next_truth if robot_kind == "proactive" else s.next_reactive_truth
+        own = s.truth if robot_kind == "proactive" else s.reactive_truth
         log.decisions.append(LoggedDecision(d.time_s - info.start_s, s.state, s.truth, d.estimate, robot_kind,
-                                            d.observation, action, reward_fn(action, nxt), s.action))
+                                            d.observation, action, reward_fn(action, nxt), s.action, own))
+    log.takeovers = _takeovers(steps, decisions, executed, info.start_s)
+    log.human_steps = [(s.state, s.action, s.start_s - info.start_s, min(s.start_s + s.duration_s, end) - s.start_s)
+                       for s in steps]
     return log
+
+
+def _takeovers(steps, decisions, executed, start_s: float) -> list[tuple[float, bool, str]]:
+    """Each take-over of the task (a grasp begun, not one continued) as (its decision's time into
+    the task, whether she refused it: the first answer she gave from its step on, her state then)."""
+    out, previous = [], None
+    answers = [(s.step, s.reaction) for s in steps if s.reaction is not None]
+    for s in steps:
+        d = decisions.get(s.step)
+        if d is None:
+            continue
+        action = executed.get(s.step, d.action)
+        if action == "grasp" and previous != "grasp":
+            answer = next((r for n, r in answers if n >= s.step), None)
+            out.append((d.time_s - start_s, answer == "refused", s.state))
+        previous = action
+    return out
 
 
 def logged_through(logs: list[TaskLog], finished: int) -> bool:

@@ -123,11 +123,16 @@ def _statistics(types, type_name, tasks=300, steps=8, seed=0):
     return actions, states
 
 
-def test_stubborn_fails_and_retries_more(types):
-    normal_a, normal_s = _statistics(types, "normal")
-    stub_a, stub_s = _statistics(types, "stubborn")
-    assert stub_s["FailedToGrasp"] > 1.2 * normal_s["FailedToGrasp"]
-    assert stub_a["graspAttempt"] > normal_a["graspAttempt"]
+def test_stubborn_stalls_in_evaluating_and_wins_less(types):
+    """Our stubborn type is the authors' thinker, calibrated to their logs (AUTHORS-LOGS §3): she
+    idles in 72 % of her Evaluating steps and makes few attempts, where the normal worker idles in
+    about 45 % (both idle far more than they look around)."""
+    normal_a, _ = _statistics(types, "normal")
+    stub_a, _ = _statistics(types, "stubborn")
+    assert stub_a["idle"] > 1.3 * normal_a["idle"] and stub_a["graspAttempt"] < normal_a["graspAttempt"]
+    E = HUMAN_STATES.index("Evaluating")
+    assert abs(types["stubborn"].policy[E, HUMAN_ACTIONS.index("idle")] - 0.71) < 0.02
+    assert abs(types["normal"].policy[E, HUMAN_ACTIONS.index("idle")] - 0.45) < 0.02
 
 
 def test_distracted_looks_around_more(types):
@@ -159,8 +164,8 @@ def test_schedule_probabilities():
 
 def test_grasp_failure_rises_with_the_task_index():
     s = load_schedule()
-    assert [s.grasp_failure_probability(k) for k in (1, 10, 20, 21, 30, 31, 40)] == \
-        pytest.approx([1 / 40, 10 / 40, 20 / 40, 0.6, 0.6, 0.7, 0.7])
+    assert [s.grasp_failure_probability(k) for k in (1, 20, 21, 30, 31, 40)] == \
+        pytest.approx([0.3, 0.55, 0.6, 0.6, 0.7, 0.7])  # calibrated to the logged attempts (schedule.yaml)
 
 
 def test_first_task_is_always_normal(types):

@@ -85,11 +85,32 @@ def test_metric_formulas_on_a_hand_made_log():
     s = scenario_metrics([t1, t2])
     assert (s["success_rate"], s["warnings_per_scenario"], s["mean_reward"]) == (0.5, 2, 0.0)
     assert s["mean_task_duration_s"] == pytest.approx(21.2)
-    assert s["stage1_accuracy"] == 0.5 and s["stage2_accuracy"] == pytest.approx(2 / 3)
+    assert s["stage1_group_accuracy"] == 0.5 and s["stage2_help_judgement"] == pytest.approx(2 / 3)
     assert set(s) == set(METRICS)
     row = task_row(t2)
-    assert list(row) == task_columns() and row["reward"] == "-6.00" and row["stage1_accuracy"] == ""
-    assert row["stage2_accuracy"] == "0.6667" and row["warnings"] == "2"
+    assert list(row) == task_columns() and row["reward"] == "-6.00" and row["stage1_group_accuracy"] == ""
+    assert row["stage2_help_judgement"] == "0.6667" and row["warnings"] == "2" and row["success"] == "0"
+    assert (row["takeovers"], row["first_takeover_s"], row["takeover_refused"]) == (0, "", "")
+
+
+def test_the_papers_rows_on_a_hand_made_log():
+    """estimation_accuracy: per task, estimate == truth in the robot's own terms over all states,
+    mean over tasks; help_accepted: take-overs not answered by a stop gesture."""
+    def d(estimate, own):
+        return Decision(0.0, "x", "unused", estimate, "proactive", "o", "idle", 0.0, "idle", own)
+    t1 = TaskLog(1, "normal", "success", "human", 9.0, decisions=[d("TaskHuman", "TaskHuman"), d("NoFocus", "MayBeTired")],
+                 takeovers=[(12.0, True, "Evaluating"), (20.0, False, "Evaluating")])
+    t2 = TaskLog(2, "tired", "success", "robot", 20.0, decisions=[d("NeedsHelp", "NeedsHelp")] * 3,
+                 takeovers=[(16.0, False, "Tired")])
+    t3 = TaskLog(3, "normal", "success", "human", 7.0)  # no decision: not in the mean
+    s = scenario_metrics([t1, t2, t3])
+    assert s["estimation_accuracy"] == pytest.approx((0.5 + 1.0) / 2)
+    assert s["help_accepted"] == pytest.approx(2 / 3)
+    assert scenario_metrics([t3])["help_accepted"] is None
+    row = task_row(t1)
+    assert (row["takeovers"], row["first_takeover_s"], row["takeover_refused"]) == (2, "12.00", 1)
+    assert row["estimation_accuracy"] == "0.5000"
+    assert METRICS["help_accepted"].references["paper"] == {"proactive": 0.7137, "reactive": 0.4469}
 
 
 def test_a_task_log_survives_its_json_form():
@@ -103,9 +124,9 @@ def test_reactive_robot_gets_a_stage2_figure():
                 [_d("NeedsHelp", "HumanNeedsHelp", robot="reactive"), _d("NoNeedHelp", "HumanNeedsHelp", robot="reactive"),
                  _d("MayBeTired", "TaskHuman", robot="reactive")])
     s = scenario_metrics([t])
-    assert s["stage2_accuracy"] == 0.5 and s["stage1_accuracy"] is None
+    assert s["stage2_help_judgement"] == 0.5 and s["stage1_group_accuracy"] is None
 
 
 def test_human_alone_has_no_reward():
     s = scenario_metrics([TaskLog(1, "normal", "success", "human", 9.0)], with_robot=False)
-    assert s["mean_reward"] is None and s["stage1_accuracy"] is None
+    assert s["mean_reward"] is None and s["stage1_group_accuracy"] is None and s["estimation_accuracy"] is None

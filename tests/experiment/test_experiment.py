@@ -56,11 +56,25 @@ def test_outputs_and_table(small_experiment):
     assert set(t) >= {"proactive", "reactive", "human_alone"}
     for c in ("proactive", "reactive", "human_alone"):
         assert set(METRICS) <= set(t[c]) and set(t[c]["ci95"]) == set(METRICS)
-    assert t["human_alone"]["mean_reward"] is None and t["human_alone"]["stage2_accuracy"] is None
-    assert t["reactive"]["stage1_accuracy"] is None  # stage 1 is the proactive robot's own
+    assert t["human_alone"]["mean_reward"] is None and t["human_alone"]["stage2_help_judgement"] is None
+    assert t["reactive"]["stage1_group_accuracy"] is None  # stage 1 is the proactive robot's own
+    for c in ("proactive", "reactive"):
+        assert t[c]["estimation_accuracy"] is not None and t["human_alone"]["estimation_accuracy"] is None
     assert 0.0 <= t["proactive"]["success_rate"] <= 1.0
     md = (out / "table1.md").read_text()
     assert "87.0 %" in md and "13.80" in md and "71.4 %" in md  # the paper's numbers beside ours
+    header = md.splitlines()[2]
+    assert header.startswith("| metric | reactive (paper) | reactive (authors' logs) | reactive (authors' logs, first "
+                             "attempts) | reactive (ours) | proactive (paper) |")
+    assert "| Estimation accuracy (the paper's stage-1 row) | " in md and "| Take-overs accepted" in md
+    assert "84.3 %" in md and "57.5 %" in md  # first attempts, proactive; the human alone in the logs
+    import csv
+    rows = list(csv.DictReader((out / "per_task.csv").open()))
+    assert len(rows) == 3 * 2 * 3
+    assert list(rows[0])[:14] == ["condition", "scenario", "seed", "task", "human_type", "trust", "outcome",
+                                  "who_succeeded", "success", "warnings", "reward", "duration_s",
+                                  "estimation_accuracy", "stage1_group_accuracy"][:14]
+    assert {"takeovers", "first_takeover_s", "takeover_refused"} <= set(rows[0])
     report = (out / "report.md").read_text()
     assert "fig7.png" in report and "permutation" in report and "## Where the conditions differ" in report
     assert (out / "fig7.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -131,7 +145,7 @@ def test_a_metric_added_to_the_registry_appears_in_table_1(small_experiment, tmp
     shutil.copytree(small_experiment[0], out)
     extra = Metric("robot_share", "Tasks the robot won", "%", "share of tasks the robot put in a green container",
                    lambda ts: sum(t.who == "robot" for t in ts) / len(ts), per_task=lambda t: float(t.who == "robot"),
-                   paper={"proactive": 0.21})
+                   references={"paper": {"proactive": 0.21}})
     monkeypatch.setitem(METRICS, "robot_share", extra)
     table = aggregate(out, 2, ScenarioConfig(tasks=3))
     assert 0.0 <= table["proactive"]["robot_share"] <= 1.0 and table["human_alone"]["robot_share"] == 0.0
@@ -157,3 +171,22 @@ def test_a_fifth_human_type_is_one_file_and_a_schedule_entry(tmp_path):
     assert header == "| condition | normal | careful | stubborn | distracted | tired |"
     tasks = json.loads((out / "runs" / "human_alone" / "scenario_000" / "tasks.json").read_text())
     assert "careful" in {t["human_type"] for t in tasks}
+
+
+def test_every_condition_meets_the_same_human_types(small_experiment):
+    """Common random numbers: the type sequence (and trust) of scenario k is the same in every condition."""
+    import csv
+    out, _ = small_experiment
+    rows = list(csv.DictReader((out / "per_task.csv").open()))
+    by = {}
+    for r in rows:
+        by.setdefault((r["scenario"], r["task"]), set()).add((r["human_type"], r["trust"]))
+    assert all(len(v) == 1 for v in by.values())
+
+
+def test_the_type_sequence_does_not_depend_on_the_robot():
+    from cobot_drake.collab.episode import ScenarioRunner
+    types = {robot: [t.human_type for t in ScenarioRunner.from_config(ScenarioConfig(robot=robot, tasks=30,
+                                                                                      seed=7)).run()]
+             for robot in ("none", "reactive")}
+    assert types["none"] == types["reactive"] and len(set(types["none"])) > 1
