@@ -176,6 +176,22 @@ def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, pr
     return report
 
 
+# why a row may not pass with the human side alone (shown under the table for each failing row)
+EXPLANATIONS = (
+    ("proactive: take-overs refused", "These depend on when, and in which of her states, the robot takes over: a "
+     "property of the robot. Our proactive robot takes over mostly when she has walked away or is tired (whom the "
+     "logged human never refused); the logs' proactive robot took over while she was evaluating in 32 of 56 grasps "
+     "(AUTHORS-LOGS §4). Matching these rows would mean fitting the robot to the logs, which the rule forbids."),
+    ("reactive: take-overs refused, begun at", "Late take-overs: most of our reactive robot's take-overs after 20 s "
+     "are re-grasps after she warned it off (its timeout rule fires again once the warning has been read). By then "
+     "her steps last 6-9 s, as logged, so the product falls or the robot finishes before her next step, and she "
+     "never answers. In the logs the late grasps were first take-overs of slower tasks."),
+    ("alone: seconds per task in", "The time a type spends in a state late in the shift follows from its MDP and "
+     "the type mix (schedule.yaml); the logs give the mean over 20 tasks of unknown types, so a miss here is within "
+     "what the type mix of 20 tasks can shift."),
+)
+
+
 def _fmt(v, share: bool):
     if v is None:
         return "–"
@@ -192,4 +208,9 @@ def calibration_markdown(report: dict) -> str:
         lines.append(f"| {r['name']} | {_fmt(r['ours'], share)} | {_fmt(r['authors'], share)} | "
                      f"{_fmt(r['low'], share)} – {_fmt(r['high'], share)} | {r['tolerance']} | "
                      f"{r['n_ours'] if r['n_ours'] is not None else ''} | {'yes' if r['pass'] else '**no**'} |")
+    failing = [r["name"] for r in report["rows"] if not r["pass"]]
+    notes = [(prefix, text) for prefix, text in EXPLANATIONS if any(n.startswith(prefix) for n in failing)]
+    if notes:
+        lines += ["", "## Rows that do not pass, and why", ""]
+        lines += [f"- **{prefix} …**: {text}" for prefix, text in notes]
     return "\n".join(lines) + "\n"

@@ -190,3 +190,14 @@ def test_the_type_sequence_does_not_depend_on_the_robot():
                                                                                       seed=7)).run()]
              for robot in ("none", "reactive")}
     assert types["none"] == types["reactive"] and len(set(types["none"])) > 1
+
+
+def test_the_runner_engine_gives_the_diagrams_results(tmp_path):
+    cfg = ScenarioConfig(tasks=3)
+    run_experiment(cfg, 1, tmp_path / "d", jobs=2, conditions=("reactive", "human_alone"))
+    run_experiment(cfg, 1, tmp_path / "r", jobs=2, conditions=("reactive", "human_alone"), engine="runner")
+    for c in ("reactive", "human_alone"):
+        a = json.loads((tmp_path / "d" / "runs" / c / "scenario_000" / "tasks.json").read_text())
+        b = json.loads((tmp_path / "r" / "runs" / c / "scenario_000" / "tasks.json").read_text())
+        assert a == b
+    assert (tmp_path / "d" / "table1.md").read_text() == (tmp_path / "r" / "table1.md").read_text()

@@ -1,0 +1,116 @@
+"""The human of the authors' logs (models/reactions_logged.yaml), rule by rule on hand-made
+situations, and the --reactions plumbing."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cobot_drake.collab.config import ConfigError
+from cobot_drake.collab.human import Counters, Human, default_human_types, load_reactions, load_schedule, \
+    reaction_models, reactions_file
+from cobot_drake.collab.messages import ArmStatus, TaskInfo
+from cobot_drake.collab.robots import load_timing
+from cobot_drake.collab.task import HumanProcess, HumanState
+from cobot_drake.collab.har import Person
+from cobot_drake.scenario import ScenarioConfig, load_scenario
+
+REPO = Path(__file__).resolve().parents[2]
+LOGGED = load_reactions(reactions_file("logged"))
+
+
+def _human(seed=0, state="Evaluating"):
+    h = Human(default_human_types(), LOGGED, load_schedule(), np.random.default_rng(seed))
+    h.start_task(5)
+    h.state = state
+    return h
+
+
+def test_the_registry_lists_the_files_and_names_the_unknown():
+    assert reaction_models() == ("logged", "paper")
+    with pytest.raises(ConfigError, match="available: logged, paper"):
+        reactions_file("grumpy")
+
+
+@pytest.mark.parametrize("t, expected", [(12.0, 0.92), (15.0, 0.57), (22.0, 0.35), (27.5, 0.13), (31.0, 0.27)])
+def test_a_take_over_is_refused_less_the_later_it_comes(t, expected):
+    assert LOGGED.warn_probability("Evaluating", True, t) == pytest.approx(0.9 * expected)
+    assert LOGGED.warn_probability("FailedToGrasp", True, t) == pytest.approx(expected)
+
+
+def test_her_state_scales_the_refusal():
+    assert LOGGED.warn_probability("Tired", True, 12.0) == 0.0  # tired: she lets the robot help
+    assert LOGGED.warn_probability("NoAttention", True, 12.0) == pytest.approx(0.4 * 0.92)
+    assert LOGGED.approval_probability("TaskRobot", "idle", Counters(), True, 12.0) == 1.0
+
+
+def test_trust_has_no_effect_in_the_logs():
+    assert LOGGED.warn_probability("Evaluating", False, 16.0) == LOGGED.warn_probability("Evaluating", True, 16.0)
+    assert LOGGED.trust_probability == 1.0
+
+
+def test_refused_then_a_stop_gesture_then_no_further_attempt():
+    h = next(h for seed in range(50) if (h := _human(seed)).step("idle", "grasp", takeover_s=12.0,
+                                                                    takeover_at=112.0).reaction == "refused")
+    assert h.state == "WarningTheRobot" and h.warn_from_s == pytest.approx(112.0 + 5.0)
+    assert h.choose_action() == "warnRobot"
+    h.step("warnRobot", None)
+    assert h.gave_up and all(h.choose_action() == "idle" for _ in range(20))  # she waits; the task is the robot's
+
+
+def test_accepted_she_stops_working():
+    h = next(h for seed in range(50) if (h := _human(seed)).step("idle", "grasp", takeover_s=27.0).reaction == "accepted")
+    assert h.state == "TaskRobot" and h.choose_action() == "idle"
+
+
+def test_she_answers_a_re_grasp_while_warned():
+    h = _human(state="RobotIsWarned")
+    assert h.step("idle", "grasp", takeover_s=16.0).reaction in ("accepted", "refused")
+    paper = Human(default_human_types(), load_reactions(), load_schedule(), np.random.default_rng(0))
+    paper.start_task(5)
+    paper.state = "RobotIsWarned"
+    assert paper.step("idle", "grasp").reaction is None  # the paper's rules: no answer while warned
+
+
+def test_pointing_brings_her_back_from_no_attention():
+    h = _human(state="NoAttention")
+    assert h.step("lookAround", "point").next_state == "Evaluating"
+
+
+def test_the_stop_gesture_starts_five_seconds_after_the_take_over():
+    """The process makes her watch the arm until warning_delay_s after the take-over began."""
+    timing = load_timing()
+    proc = HumanProcess(timing, Person())
+    s = HumanState(_human(state="Evaluating"))
+    s.task = 5
+    h = s.human
+    h.state, h.warn_from_s = "WarningTheRobot", 20.0
+    proc._begin(s, 17.0, 3)
+    assert (s.step.action, s.step.duration_s) == ("idle", pytest.approx(3.0))  # watching until 20 s
+    h.step("idle", None)
+    assert h.state == "WarningTheRobot"
+    proc._begin(s, 20.0, 4)
+    assert s.step.action == "warnRobot" and s.step.duration_s == timing.warn
+
+
+def test_the_reactions_plumbing(tmp_path):
+    f = tmp_path / "s.yaml"
+    f.write_text("robot: reactive\nreactions: logged\n")
+    assert load_scenario(f).reactions == "logged"
+    f.write_text("robot: reactive\nreactions: grumpy\n")
+    with pytest.raises(ConfigError, match="available: logged, paper") as exc:
+        load_scenario(f)
+    assert exc.value.file == str(f) and exc.value.field == "reactions"
+    for argv in (["--robot", "none", "--tasks", "1"], ["experiment", "--scenarios", "1", "--tasks", "1"],
+                 ["ablation", "--scenarios", "1"], ["calibrate", "--scenarios", "1"]):
+        proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), *argv, "--reactions", "grumpy",
+                               "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2 and "'grumpy'" in proc.stderr and "available: logged, paper" in proc.stderr, argv
+        assert "Traceback" not in proc.stderr
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "reactive", "--tasks", "2",
+                           "--reactions", "logged", "--out", str(tmp_path / "ok")], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert ScenarioConfig(reactions="logged").reactions == "logged"

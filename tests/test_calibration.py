@@ -1,0 +1,49 @@
+"""The calibration report: its rows, its tolerances, and the command, on a tiny run."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cobot_drake.calibration import calibrate, wilson
+from cobot_drake.scenario import ScenarioConfig
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_wilson_interval_by_hand():
+    low, high = wilson(17, 20)
+    assert low == pytest.approx(0.640, abs=1e-3) and high == pytest.approx(0.948, abs=1e-3)
+    assert wilson(0, 10)[0] == 0.0 and wilson(10, 10)[1] == 1.0
+
+
+def test_a_tiny_calibration_report(tmp_path):
+    report = calibrate(ScenarioConfig(reactions="logged"), scenarios=1, out=tmp_path, jobs=1)
+    rows = report["rows"]
+    names = [r["name"] for r in rows]
+    assert "alone: success, tasks 1-10" in names and "alone: grasp attempts per task" in names
+    assert any(n.startswith("reactive: take-overs refused, begun at") for n in names)
+    assert any(n.startswith("proactive: take-overs refused, her state") for n in names)
+    assert any(n.startswith("step duration: TaskHuman / idle") for n in names)
+    for r in rows:
+        assert set(r) >= {"name", "ours", "authors", "tolerance", "pass"}
+        assert r["pass"] == (r["ours"] is not None and r["low"] - 1e-12 <= r["ours"] <= r["high"] + 1e-12)
+    step = next(r for r in rows if r["name"] == "step duration: TaskHuman / idle")
+    assert step["ours"] == pytest.approx(4.1) and step["pass"]  # the calibrated first look
+    saved = json.loads((tmp_path / "calibration.json").read_text())
+    assert saved["passed"] == sum(r["pass"] for r in rows) and saved["reactions"] == "logged"
+    md = (tmp_path / "calibration.md").read_text()
+    assert "| row | ours | authors | accepted range | tolerance | n (ours) | pass |" in md
+
+
+def test_the_calibrate_command(tmp_path):
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "1",
+                           "--reactions", "paper", "--jobs", "1", "--out", str(tmp_path)], capture_output=True,
+                          text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert "rows pass" in proc.stdout and (tmp_path / "calibration.md").is_file()
+    bad = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "0"],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--scenarios" in bad.stderr
