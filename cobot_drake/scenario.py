@@ -248,6 +248,13 @@ def _with_source(source, exc: ConfigError) -> ConfigError:
     return ConfigError(source, exc.field, exc.value, exc.reason)
 
 
+def _relative_to(folder: Path, spec):
+    """A human model's file (``FILE`` or ``{file: FILE, ...}``) read from ``folder`` when relative."""
+    if isinstance(spec, Mapping):
+        return {**spec, "file": str(folder / str(spec["file"]))} if "file" in spec else spec
+    return str(folder / str(spec))
+
+
 def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConfig:
     """A scenario YAML file over ``base``; relative paths are read from the file's folder.
     Errors name the file, the key and the value."""
@@ -261,8 +268,7 @@ def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConf
         if key in ("models_dir", "robot_model") and isinstance(value, str):
             value = str(path.parent / value)
         if key == "human_models" and isinstance(value, Mapping):
-            value = {t: ({**p, "file": str(path.parent / str(p["file"]))} if isinstance(p, Mapping) and "file" in p
-                         else p if isinstance(p, Mapping) else str(path.parent / str(p))) for t, p in value.items()}
+            value = {t: _relative_to(path.parent, spec) for t, spec in value.items()}
         values[key] = value
     try:
         return dataclasses.replace(base, **values)
