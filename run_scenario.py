@@ -59,7 +59,13 @@ def _parser():
     schema.add_arguments(p, RUN_FIELDS)
     p.add_argument("--scenario", type=Path, help="scenario YAML (see cobot_drake.scenario)")
     p.add_argument("--out", type=Path, default=Path("out"))
-    p.add_argument("--meshcat", action="store_true", help="serve a live Meshcat view on localhost")
+    p.add_argument("--meshcat", action="store_true", help="serve a live Meshcat view on localhost: the clock starts "
+                   "once a browser connects (or Enter, or --wait-s); the replay stays on the page until Ctrl-C")
+    p.add_argument("--no-wait", action="store_true", help="with --meshcat: start at once and exit at the end (scripts)")
+    p.add_argument("--wait-s", type=float, help="with --meshcat: wait at most this long for a browser")
+    p.add_argument("--realtime-rate", type=float, metavar="R",
+                   help="simulated seconds per wall second (default 1 with --meshcat, else as fast as possible; 0: "
+                        "as fast as possible)")
     p.add_argument("--record", type=Path, metavar="FILE.html", help="write a self-contained replay")
     return p
 
@@ -89,16 +95,24 @@ class Progress:
             print(line, file=sys.stderr, flush=True)
 
 
-def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None) -> dict:
+def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, realtime_rate: float | None = None,
+            wait: bool = True, wait_s: float | None = None) -> dict:
+    """One run. With ``meshcat_live`` the clock starts once a viewer is there (unless not ``wait``),
+    runs at ``realtime_rate`` (default 1; with only ``record``, as fast as possible), and the
+    replay is published to the live page, served until Ctrl-C."""
+    from cobot_drake.live import serve_until_interrupted, wait_for_viewer
     from cobot_drake.station import build_station
     out.mkdir(parents=True, exist_ok=True)
     meshcat = None
+    if realtime_rate is None:
+        realtime_rate = 1.0 if meshcat_live else 0.0
     if meshcat_live or record:
         from pydrake.geometry import Meshcat, MeshcatParams
         meshcat = Meshcat(MeshcatParams(host="localhost"))
         meshcat.SetCameraPose(np.array([2.2, -2.4, 2.0]), np.array([0.0, 0.1, 0.8]))
         if meshcat_live:
-            print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
+            print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
+                  f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)
     progress = Progress(cfg.tasks, f"{cfg.robot:>9}")
     tasks_file = (out / "tasks.csv").open("w", newline="")
     writer = csv.DictWriter(tasks_file, task_columns())
@@ -111,16 +125,19 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None) -> d
 
     try:
         station = build_station(cfg, meshcat=meshcat, on_task=on_task)
-        if meshcat is not None and record:
+        if meshcat is not None:
+            if meshcat_live and wait:
+                wait_for_viewer(meshcat.GetNumActiveConnections, wait_s=wait_s, stdin=sys.stdin)
             meshcat.StartRecording()
-        logs = station.run(realtime=meshcat_live and not record)
+        logs = station.run(realtime_rate=realtime_rate)
     finally:
         tasks_file.close()
-    if meshcat is not None and record:
+    if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
-        record.parent.mkdir(parents=True, exist_ok=True)
-        record.write_text(meshcat.StaticHtml())
+        if record:
+            record.parent.mkdir(parents=True, exist_ok=True)
+            record.write_text(meshcat.StaticHtml())
     with (out / "steps.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, STEP_FIELDS)
         w.writeheader()
@@ -129,7 +146,11 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None) -> d
                 w.writerow({"task": t.index, "time_s": f"{d.time_s:.2f}", "human_state": d.human_state,
                             "robot_view_state": d.truth, "observation": d.observation, "belief_argmax": d.estimate,
                             "action": d.action, "reward": f"{d.reward:.2f}"})
-    return write_summary(out / "summary.json", {"robot": cfg.robot, "seed": cfg.seed}, logs, cfg.robot != "none")
+    summary = write_summary(out / "summary.json", {"robot": cfg.robot, "seed": cfg.seed}, logs, cfg.robot != "none")
+    print(json.dumps(summary), flush=True)
+    if meshcat_live and wait:
+        serve_until_interrupted()
+    return summary
 
 
 def _experiment_parser():
@@ -266,8 +287,11 @@ def main(argv=None) -> int:
         if args.robot is None and not args.scenario:
             raise UsageError("run_scenario.py: give --robot (or --scenario), or use 'experiment'")
         cfg = _config(args, "run_scenario.py", RUN_FIELDS)
-        summary = run_one(cfg, args.out, args.meshcat, args.record)
-        print(json.dumps(summary))
+        for name in ("wait_s", "realtime_rate"):
+            value = getattr(args, name)
+            if value is not None and not value >= 0:
+                raise UsageError(f"run_scenario.py: argument --{name.replace('_', '-')}: must be >= 0, got {value}")
+        run_one(cfg, args.out, args.meshcat, args.record, args.realtime_rate, not args.no_wait, args.wait_s)
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
         return 2

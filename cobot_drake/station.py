@@ -52,15 +52,16 @@ class Station:
     systems: dict = field(default_factory=dict)
     simulated_s: float = 0.0  # simulator time at the end of the last run
 
-    def run(self, realtime: bool = False):
+    def run(self, realtime_rate: float = 0.0):
         """Simulate until the scheduler's monitor ends the scenario; returns the task logs.
+        ``realtime_rate``: simulated seconds per wall-clock second (0: as fast as possible).
 
         Every task ends by t_max + drop time, so a run that stops any other way (the horizon, a
         system's failure) is an error, reported with the simulator's own message."""
         sim = Simulator(self.diagram)
         sim.set_monitor(self.scheduler.monitor)
-        if realtime:
-            sim.set_target_realtime_rate(1.0)
+        if realtime_rate > 0:
+            sim.set_target_realtime_rate(realtime_rate)
         sim.Initialize()
         horizon = self.config.tasks * (self.scheduler.rules.timing.t_max + 10.0) + 10.0
         status = sim.AdvanceTo(horizon)

@@ -1,0 +1,93 @@
+"""The live Meshcat view: the clock waits for a viewer, the replay stays served until Ctrl-C,
+and --no-wait runs unattended."""
+
+import io
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from cobot_drake.live import CONNECTED, ENTER, TIMEOUT, serve_until_interrupted, wait_for_viewer
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+class FakeClock:
+    def __init__(self):
+        self.t = 0.0
+
+    def __call__(self):
+        return self.t
+
+    def sleep(self, dt):
+        self.t += dt
+
+
+def test_it_waits_until_a_browser_connects():
+    clock, counts = FakeClock(), iter([0, 0, 0, 1])
+    out = io.StringIO()
+    assert wait_for_viewer(lambda: next(counts), stdin=None, out=out, clock=clock, sleep=clock.sleep) == CONNECTED
+    assert abs(clock.t - 0.3) < 1e-9  # three polls of 0.1 s
+    assert "waiting for a browser to connect" in out.getvalue() and "a browser connected: starting" in out.getvalue()
+
+
+def test_it_waits_at_most_wait_s():
+    clock = FakeClock()
+    assert wait_for_viewer(lambda: 0, wait_s=2.0, out=io.StringIO(), clock=clock, sleep=clock.sleep) == TIMEOUT
+    assert 2.0 <= clock.t < 2.2
+
+
+def test_enter_starts_the_clock():
+    r, w = os.pipe()
+    with os.fdopen(r) as stdin, os.fdopen(w, "w") as writer:
+        writer.write("\n")
+        writer.flush()
+        assert wait_for_viewer(lambda: 0, wait_s=5.0, stdin=stdin, out=io.StringIO(), sleep=lambda _: None) == ENTER
+
+
+def test_a_closed_stdin_is_no_enter():
+    r, w = os.pipe()
+    os.close(w)
+    clock = FakeClock()
+    with os.fdopen(r) as stdin:
+        assert wait_for_viewer(lambda: 0, wait_s=1.0, stdin=stdin, out=io.StringIO(), clock=clock,
+                               sleep=clock.sleep) == TIMEOUT
+
+
+def test_serving_stops_on_ctrl_c():
+    out = io.StringIO()
+
+    def interrupt(_):
+        raise KeyboardInterrupt
+    serve_until_interrupted(out, sleep=interrupt)
+    assert "serving until Ctrl-C" in out.getvalue() and "stopped" in out.getvalue()
+
+
+def _cli(tmp_path, *extra):
+    return [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--seed", "2",
+            "--out", str(tmp_path), "--meshcat", "--realtime-rate", "0", *extra]
+
+
+def test_no_wait_runs_unattended(tmp_path):
+    proc = subprocess.run(_cli(tmp_path, "--no-wait"), capture_output=True, text=True, timeout=300,
+                          stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stderr
+    assert "Meshcat: http://localhost" in proc.stderr and "waiting for a browser" not in proc.stderr
+    assert (tmp_path / "summary.json").is_file()
+
+
+def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
+    proc = subprocess.Popen(_cli(tmp_path, "--wait-s", "0.5"), stderr=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stdin=subprocess.DEVNULL, text=True)
+    lines, deadline = [], time.monotonic() + 240
+    while time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        lines.append(line)
+        if "serving until Ctrl-C" in line or not line:
+            break
+    assert any("waiting for a browser" in x for x in lines) and any("the wait ran out" in x for x in lines), lines
+    assert (tmp_path / "summary.json").is_file() and proc.poll() is None  # the run is over, the page still served
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=30) == 0
