@@ -41,8 +41,8 @@ from cobot_drake import scenario as schema  # noqa: E402
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
 RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "reactions", "har_noise_m",
-              "trust_probability", "t_max_s", "models_dir", "human_models", "strict")
-EXPERIMENT_FIELDS = RUN_FIELDS[3:]  # all but robot, tasks and seed, which the experiment sets
+              "trust_probability", "t_max_s", "models_dir", "human_models", "strict", "human", "operator_fallback")
+EXPERIMENT_FIELDS = RUN_FIELDS[3:-2]  # all but robot, tasks and seed, which the experiment sets, and the operator
 
 
 class UsageError(Exception):
@@ -104,6 +104,8 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
     from cobot_drake.station import build_station
     out.mkdir(parents=True, exist_ok=True)
     meshcat = None
+    if cfg.human == "operator" and not meshcat_live:
+        raise UsageError("run_scenario.py: --human operator needs --meshcat (the person plays at its control panel)")
     if realtime_rate is None:
         realtime_rate = 1.0 if meshcat_live else 0.0
     if meshcat_live or record:
@@ -146,11 +148,25 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
                 w.writerow({"task": t.index, "time_s": f"{d.time_s:.2f}", "human_state": d.human_state,
                             "robot_view_state": d.truth, "observation": d.observation, "belief_argmax": d.estimate,
                             "action": d.action, "reward": f"{d.reward:.2f}"})
-    summary = write_summary(out / "summary.json", {"robot": cfg.robot, "seed": cfg.seed}, logs, cfg.robot != "none")
+    header = {"robot": cfg.robot, "seed": cfg.seed, "human": cfg.human}
+    if station.cell.human.chooser is not None:
+        write_choices(out / "choices.csv", station.cell.human.chooser)
+        header["choices"] = len(station.cell.human.chooser.log)
+    summary = write_summary(out / "summary.json", header, logs, cfg.robot != "none")
     print(json.dumps(summary), flush=True)
     if meshcat_live and wait:
         serve_until_interrupted()
     return summary
+
+
+def write_choices(path: Path, picks) -> None:
+    """An operator session's picks: when each was made, and the task and step it was performed in
+    (empty: superseded by a later pick, or made after her last step)."""
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, ["time_s", "action", "task", "step"])
+        w.writeheader()
+        for p in picks.log:
+            w.writerow({**p, "time_s": f"{p['time_s']:.2f}", "task": p["task"] or "", "step": p["step"] or ""})
 
 
 def _experiment_parser():

@@ -67,6 +67,9 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     if cfg.trust_probability is not None:
         reactions = replace(reactions, trust_probability=cfg.trust_probability)
     human = Human.create(rng_human, types, reactions, schedule)
+    if cfg.human == "operator":
+        from .collab.operator import OperatorChoices
+        human.chooser = OperatorChoices(cfg.operator_fallback)
     person = Person.sample(rng_person)
     recognizer, robot = None, None
     if cfg.robot != "none":

@@ -179,6 +179,10 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
           "or our earlier variant", ("authors", "ours")),
     Field("reactions", "name", "how the simulated human answers the robot: a reaction model, the file "
           "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the authors' logs)"),
+    Field("human", "choice", "who plays the worker: the simulated types, or a person at the Meshcat panel "
+          "(needs --meshcat)", ("simulated", "operator")),
+    Field("operator_fallback", "choice", "what an operator human does in a step nobody picked for: idle, or her "
+          "type's policy", ("idle", "policy")),
     Field("har_noise_m", "number", "HAR sensor noise σ in metres (default: the calibrated 0.022)", low=0.0, high=1.0,
           optional=True),
     Field("trust_probability", "number", "P(the human trusts the robot), per scenario", low=0.0, high=1.0,
@@ -208,6 +212,8 @@ class ScenarioConfig:
     robot_model: str | None = None  # None: models/proactive_robot.yaml
     reactive_rules: str = "authors"
     reactions: str = "paper"  # models/reactions_<name>.yaml
+    human: str = "simulated"  # simulated | operator (a person picks her gestures)
+    operator_fallback: str = "idle"
     har_noise_m: float | None = None  # None: the calibrated default
     trust_probability: float | None = None
     t_max_s: float | None = None

@@ -51,6 +51,7 @@ class Station:
     config: ScenarioConfig
     systems: dict = field(default_factory=dict)
     simulated_s: float = 0.0  # simulator time at the end of the last run
+    cell: object = None  # the plain-Python parts (cobot_drake.cell.Cell)
 
     def run(self, realtime_rate: float = 0.0):
         """Simulate until the scheduler's monitor ends the scenario; returns the task logs.
@@ -158,6 +159,10 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None) -> Station:
         from pydrake.geometry import MeshcatVisualizer
         from .systems.meshcat_display import MeshcatDisplay
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+        if cell.human.chooser is not None:  # a person plays the worker at the Meshcat panel
+            from .systems.operator_panel import OperatorPanel
+            systems["operator_panel"] = builder.AddNamedSystem("operator_panel", OperatorPanel(meshcat,
+                                                                                            cell.human.chooser))
         if cell.robot is not None:
             planner = systems["robot_planner"]
             colours = {name: t.colour for name, t in cell.types.items()}
@@ -166,4 +171,4 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None) -> Station:
             connect(human_sim, "ground_truth", display, "ground_truth")
     diagram = builder.Build()
     diagram.set_name("cobot_cell")
-    return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems)
+    return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems, cell=cell)

@@ -516,6 +516,7 @@ class Human:
     rng_grasp: np.random.Generator | None = None
     gave_up: bool = False  # she warned the robot off and leaves the task to it
     warn_from_s: float | None = None  # her stop gesture may start from this time
+    chooser: object | None = None  # a person's picks (collab.operator.OperatorChoices) instead of her type's
 
     @classmethod
     def create(cls, seed, types=None, reactions=None, schedule=None) -> "Human":
@@ -561,7 +562,14 @@ class Human:
     def present(self) -> bool:
         return not self.away
 
-    def choose_action(self) -> str:
+    def choose_action(self, now: float | None = None, step: int = 0) -> str:
+        """Her next action: an operator's pick if a person plays her (``chooser``), else her type's."""
+        if self.chooser is not None:
+            picked = self.chooser.take(now, self.task, step)
+            if picked is not None:
+                return picked
+            if self.chooser.fallback == "idle":
+                return "idle"
         s = self.state
         if s == "WarningTheRobot":
             return "warnRobot"  # the warning state is followed by the stop gesture (paper §3.3)
@@ -597,8 +605,9 @@ class Human:
             nxt = s
         elif s == "WarningTheRobot" and action != "warnRobot":
             nxt = s  # she watched the robot before her stop gesture
-        elif robot_action in ROBOT_INTERVENTIONS and (self.reactions.answers_while_warning or
-                                                      s not in ("WarningTheRobot", "RobotIsWarned")):
+        elif robot_action in ROBOT_INTERVENTIONS and self.chooser is None and \
+                (self.reactions.answers_while_warning or s not in ("WarningTheRobot", "RobotIsWarned")):
+            # (a person playing her answers with her own gestures: a stop gesture cancels the take-over)
             p = self.reactions.approval_probability(s, action, self.counters, self.trust, takeover_s)
             approved = bool(rng.random() < p)
             reaction = "accepted" if approved else "refused"

@@ -153,7 +153,7 @@ class HumanProcess:
     def _begin(self, s: HumanState, t: float, number: int) -> None:
         h = s.human
         truth, reactive = self._truths(h)
-        action = h.choose_action()
+        action = h.choose_action(t, number)
         s.grasp_ok = h.draw_grasp_success() if action == "graspAttempt" else None
         duration = self.timing.human_duration(action, bool(s.grasp_ok), h.state)
         if action == "warnRobot" and h.warn_from_s is not None and t < h.warn_from_s - 1e-9:
