@@ -5,6 +5,10 @@ minimal stdlib websocket, so nothing else is installed):
 
     python run_scenario.py --robot proactive --human operator --meshcat --tasks 1 &   # prints its URL
     python docs/screenshot_page.py http://localhost:7000 docs/operator_panel.png
+
+The named folders of the control panel are opened too (e.g. ``Animations``). docs/live_replay.png
+shows the replay controls of a run's recording (``--record``), opened by a script in the page:
+the same Animations controls a live run publishes to its page when it ends.
 """
 
 from __future__ import annotations
@@ -63,7 +67,8 @@ class _WebSocket:
         return payload.decode() if first & 0x0F == 1 else self.recv()
 
 
-def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333) -> None:
+def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_folders=()) -> None:
+    """Open ``url``, open the control panel (and the folders named), save a PNG to ``path``."""
     browser = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--use-angle=swiftshader",
                                 "--enable-unsafe-swiftshader", "--disable-background-networking", "--no-first-run",
                                 f"--user-data-dir={tempfile.mkdtemp()}", f"--remote-debugging-port={port}",
@@ -89,6 +94,9 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333) -> None:
                     return reply.get("result", {})
         time.sleep(4)  # let the page connect and draw
         call("Runtime.evaluate", expression="document.querySelector('.dg.main .close-button').click()")
+        for name in open_folders:  # dat.gui folder titles
+            call("Runtime.evaluate", expression=f"[...document.querySelectorAll('.dg li.title')].filter(e => "
+                                                f"e.textContent.trim() == {json.dumps(name)}).forEach(e => e.click())")
         time.sleep(2)
         shot = call("Page.captureScreenshot", format="png")
         with open(path, "wb") as f:
@@ -98,4 +106,4 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333) -> None:
 
 
 if __name__ == "__main__":
-    screenshot(sys.argv[1], sys.argv[2])
+    screenshot(sys.argv[1], sys.argv[2], open_folders=sys.argv[3:])
