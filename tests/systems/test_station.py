@@ -73,7 +73,7 @@ def test_three_task_run_ends_by_its_monitor():
 def test_a_task_nobody_completes_fails_at_t_max(monkeypatch):
     # a human who only looks around and a robot that never acts: the belt drops the product
     import cobot_drake.collab.human as human_mod
-    monkeypatch.setattr(human_mod.Human, "choose_action", lambda self: "lookAround")
+    monkeypatch.setattr(human_mod.Human, "choose_action", lambda self, now=None, step=0: "lookAround")
     st = build_station(ScenarioConfig(robot="none", tasks=1, t_max_s=12.0, period_s=0.05))
     log, = st.run()
     timing_drop = 12.0 + 2.4
