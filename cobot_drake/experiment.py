@@ -233,9 +233,8 @@ def write_per_task(path: Path, runs) -> None:
     """``per_task.csv``: one row per (condition, scenario, task), the columns of ``tasks.csv`` (the
     metric registry's per-task columns and the take-overs) after the run's identity."""
     import csv
-    from .collab.metrics import task_columns, task_row
-    columns = list(PER_TASK_ID) + [c for c in task_columns() if c not in ("index", "human_type", "outcome",
-                                                                          "who_succeeded")]
+    from .collab.metrics import TASK_ID_COLUMNS, task_columns, task_row
+    columns = list(PER_TASK_ID) + [c for c in task_columns() if c not in TASK_ID_COLUMNS]
     with path.open("w", newline="") as f:
         w = csv.DictWriter(f, columns)
         w.writeheader()
@@ -350,15 +349,6 @@ def _verdict(mean: float, expect: int, p: float, n: int) -> str:
     if p <= smallest_p(n) + 1e-12:
         return f"supported as strongly as {n} scenarios allow (p ≥ {smallest_p(n):.3f}; run more scenarios)"
     return "same direction, not significant"
-
-
-def _per_scenario(runs, key, first, last):
-    """Per scenario, a per-task quantity averaged over tasks first..last."""
-    out = []
-    for _, tasks in runs:
-        sel = [t for t in tasks if first <= t["index"] <= last]
-        out.append(float(np.mean([key(t) for t in sel])) if sel else None)
-    return out
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,6 @@ scenarios fast:
 from __future__ import annotations
 
 from .arm_motion import ArmPoses
-from .har import pose
 from .messages import Decision, ProductStatus, Recognized
 from .metrics import TaskLog
 from .task import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, Product,
@@ -79,8 +78,9 @@ class ScenarioRunner:
                 break
             body = HumanProcess.body(human_s)
             if sensing:
-                har.update(har_s, body, lambda: pose(step.action, max(0.0, t - step.start_s), cell.person,
-                                                     step.repetition), t, step.action if har.recognizer.oracle else None)
+                # the joints now, from her state before this tick (her update comes after HAR's)
+                har.update(har_s, body, lambda: human.joints(human_s, t), t,
+                           step.action if har.recognizer.oracle else None)
             if logic:
                 scheduler.update(sched_s, prod, t)
                 human.update(human_s, info, arm, t)

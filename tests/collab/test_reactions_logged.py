@@ -11,7 +11,6 @@ import pytest
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.human import Counters, Human, default_human_types, load_reactions, load_schedule, \
     reaction_models, reactions_file
-from cobot_drake.collab.messages import ArmStatus, TaskInfo
 from cobot_drake.collab.robots import load_timing
 from cobot_drake.collab.task import HumanProcess, HumanState
 from cobot_drake.collab.har import Person
