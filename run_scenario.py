@@ -35,6 +35,7 @@ import numpy as np
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")  # every model is ours: never download
 
 from cobot_drake.collab.config import ConfigError  # noqa: E402
+from cobot_drake.executor import ExecutorError  # noqa: E402
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_summary  # noqa: E402
 from cobot_drake.pomdp.model import ModelError  # noqa: E402
 from cobot_drake import scenario as schema  # noqa: E402
@@ -80,21 +81,6 @@ def _config(args, prog: str, names, base=None):
         raise UsageError(f"{prog}: argument {exc.field}: {exc.reason} (value: {exc.value!r})") from None
 
 
-class Progress:
-    def __init__(self, total: int, label: str):
-        self.total, self.label, self.start, self.done = total, label, time.perf_counter(), 0
-
-    def __call__(self, *_):
-        self.done += 1
-        el = time.perf_counter() - self.start
-        bar = "#" * int(30 * self.done / self.total)
-        line = f"{self.label} [{bar:<30}] {self.done}/{self.total} tasks, {el:.0f} s"
-        if sys.stderr.isatty():
-            print("\r" + line, end="\n" if self.done == self.total else "", file=sys.stderr, flush=True)
-        elif self.done == self.total or self.done % 10 == 0:
-            print(line, file=sys.stderr, flush=True)
-
-
 def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, realtime_rate: float | None = None,
             wait: bool = True, wait_s: float | None = None) -> dict:
     """One run. With ``meshcat_live`` the clock starts once a viewer is there (unless not ``wait``),
@@ -115,7 +101,8 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         if meshcat_live:
             print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
                   f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)
-    progress = Progress(cfg.tasks, f"{cfg.robot:>9}")
+    from cobot_drake.executor import progress_bar
+    progress = progress_bar(cfg.tasks, desc=cfg.robot, unit="task")
     tasks_file = (out / "tasks.csv").open("w", newline="")
     writer = csv.DictWriter(tasks_file, task_columns())
     writer.writeheader()
@@ -123,7 +110,7 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
     def on_task(t: TaskLog):
         writer.writerow(task_row(t))
         tasks_file.flush()
-        progress()
+        progress.update(1)
 
     try:
         station = build_station(cfg, meshcat=meshcat, on_task=on_task)
@@ -134,6 +121,7 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         logs = station.run(realtime_rate=realtime_rate)
     finally:
         tasks_file.close()
+        progress.close()
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
@@ -175,7 +163,7 @@ def _experiment_parser():
     p.add_argument("--scenarios", type=int, default=5)
     p.add_argument("--tasks", type=int, default=40)
     p.add_argument("--out", type=Path, default=Path("out/experiment"))
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
     p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS),
                    help=f"comma-separated conditions, of: {', '.join(CONDITIONS)}")
@@ -185,6 +173,12 @@ def _experiment_parser():
                    help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
     schema.add_arguments(p, EXPERIMENT_FIELDS)
     return p
+
+
+def _add_executor_arguments(p) -> None:
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local worker processes (default: one a core)")
+    p.add_argument("--cluster", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (tcp://host:8786), "
+                   "or on a Dask LocalCluster with 'local' or 'local:N'; the files are the same as with --jobs")
 
 
 def _floats(text: str, name: str):
@@ -202,13 +196,13 @@ def _check_counts(args, prog: str) -> None:
 
 
 def ablation(argv) -> int:
-    from cobot_drake.experiment import ABLATION_AXES, print_progress, run_ablation
+    from cobot_drake.experiment import ABLATION_AXES, run_ablation
     prog = "run_scenario.py ablation"
     p = _Parser(prog=prog, description="one-factor-at-a-time ablations, one tidy CSV")
     p.add_argument("--scenarios", type=int, default=3)
     p.add_argument("--tasks", type=int, default=20)
     p.add_argument("--out", type=Path, default=Path("out/ablation"))
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
     schema.add_arguments(p, ("reactions",))
     for axis in ABLATION_AXES.values():
@@ -226,13 +220,13 @@ def ablation(argv) -> int:
             raise UsageError(f"{prog}: {exc}") from None
         if values:
             axes[name] = values
-    csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, print_progress)
+    csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
     return 0
 
 
 def experiment(argv) -> int:
-    from cobot_drake.experiment import CONDITIONS, conditions_from, print_progress, run_experiment
+    from cobot_drake.experiment import CONDITIONS, conditions_from, output_folder, run_experiment
     prog = "run_scenario.py experiment"
     args = _experiment_parser().parse_args(argv)
     _check_counts(args, prog)
@@ -248,12 +242,13 @@ def experiment(argv) -> int:
     settings = {k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}
     settings["conditions"] = list(conditions)
     settings["engine"] = args.engine
-    if meta.is_file() and json.loads(meta.read_text()) != settings:
-        raise UsageError(f"{prog}: {args.out} holds runs with other settings ({meta}); choose another --out")
-    args.out.mkdir(parents=True, exist_ok=True)
-    meta.write_text(json.dumps(settings, indent=2) + "\n")
     start = time.perf_counter()
-    run_experiment(base, args.scenarios, args.out, args.jobs, print_progress, conditions=conditions, engine=args.engine)
+    with output_folder(args.out):  # the lock first: the settings file is part of what it guards
+        if meta.is_file() and json.loads(meta.read_text()) != settings:
+            raise UsageError(f"{prog}: {args.out} holds runs with other settings ({meta}); choose another --out")
+        meta.write_text(json.dumps(settings, indent=2) + "\n")
+        run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
+                       cluster=args.cluster)
     print((args.out / "table1.md").read_text())
     print(f"{args.scenarios} scenarios x {len(conditions)} conditions in {time.perf_counter() - start:.0f} s; "
           f"report, figures and tables in {args.out}/")
@@ -270,7 +265,7 @@ def calibrate(argv) -> int:
     p = _Parser(prog=prog, description="the simulated human against the authors' logs: calibration.md/.json")
     p.add_argument("--scenarios", type=int, default=30)
     p.add_argument("--out", type=Path, default=Path("out/calibration"))
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
     schema.add_arguments(p, EXPERIMENT_FIELDS)
     args = p.parse_args(argv)
@@ -279,8 +274,7 @@ def calibrate(argv) -> int:
             raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
     base = _config(args, prog, EXPERIMENT_FIELDS)
     start = time.perf_counter()
-    report = run_calibration(base, args.scenarios, args.out, args.jobs,
-                             progress=lambda msg: print(msg, file=sys.stderr, flush=True))
+    report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster)
     print((args.out / "calibration.md").read_text())
     print(f"{report['passed']} of {report['total']} rows pass ({time.perf_counter() - start:.0f} s); "
           f"{args.out}/calibration.md, calibration.json")
@@ -313,6 +307,13 @@ def main(argv=None) -> int:
         return 2
     except (ConfigError, ModelError) as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except ExecutorError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an unwritable, full or busy --out, a lost cluster: one line, no traceback
+        where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("\ninterrupted: finished tasks and runs are kept; rerun to resume", file=sys.stderr)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
-from cobot_drake.experiment import print_progress, run_experiment  # noqa: E402
+from cobot_drake.experiment import run_experiment  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 
 
@@ -30,7 +30,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     shutil.rmtree(args.out, ignore_errors=True)  # time it from scratch
     t0 = time.perf_counter()
-    run_experiment(ScenarioConfig(tasks=args.tasks), args.scenarios, args.out, args.jobs, print_progress)
+    run_experiment(ScenarioConfig(tasks=args.tasks), args.scenarios, args.out, args.jobs)
     wall = time.perf_counter() - t0
     runs = 3 * args.scenarios
     print(f"{args.scenarios} scenarios x {args.tasks} tasks x 3 conditions = {runs} diagram runs, {args.jobs} jobs: "

@@ -24,8 +24,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -82,18 +80,21 @@ def _share_row(name, ours_k, ours_n, k, n):
                 f"95 % Wilson interval of {k}/{n}", ours_n)
 
 
-def _run(args):
-    cfg, robot = args
+def _run(cfg, robot):
     from .collab.episode import ScenarioRunner
     return ScenarioRunner.from_config(dataclasses.replace(cfg, robot=robot)).run()
 
 
-def _runs(base: ScenarioConfig, robot: str, scenarios: int, jobs: int):
+def _runs(base: ScenarioConfig, robot: str, scenarios: int, jobs: int, cluster=None, progress=True):
+    """The task logs of scenarios 0..n-1 with ``robot``, in scenario order, whatever the executor."""
+    from .executor import make_executor
     todo = [(dataclasses.replace(base, seed=k, tasks=40), robot) for k in range(scenarios)]
-    if jobs <= 1:
-        return [_run(a) for a in todo]
-    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        return list(pool.map(_run, todo))
+    if jobs <= 1 and cluster is None:
+        return [_run(*a) for a in todo]
+    with make_executor(jobs, cluster) as executor:
+        done = {item[0].seed: logs for item, logs in executor.imap_unordered(
+            _run, todo, desc=f"calibration ({robot})", progress=progress)}
+    return [done[k] for k in range(scenarios)]
 
 
 def human_rows(tasks) -> list[dict]:
@@ -155,17 +156,17 @@ def refusal_rows(tasks, robot: str) -> list[dict]:
     return rows
 
 
-def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, progress=None) -> dict:
+def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, progress=True,
+              cluster: str | None = None) -> dict:
     """Every calibration row for the human of ``base`` (its reactions, types, timing); writes
-    ``calibration.json`` and ``calibration.md`` to ``out``."""
+    ``calibration.json`` and ``calibration.md`` to ``out``. ``jobs`` local processes or the Dask
+    ``cluster`` (:func:`cobot_drake.executor.make_executor`)."""
     out.mkdir(parents=True, exist_ok=True)
-    alone = [t for run in _runs(base, "none", scenarios, jobs) for t in run]
+    alone = [t for run in _runs(base, "none", scenarios, jobs, cluster, progress) for t in run]
     rows = human_rows(alone)
     everyone = list(alone)
     for robot in ("reactive", "proactive"):
-        if progress:
-            progress(f"calibration: {scenarios} scenarios with the {robot} robot")
-        tasks = [t for run in _runs(base, robot, scenarios, jobs) for t in run]
+        tasks = [t for run in _runs(base, robot, scenarios, jobs, cluster, progress) for t in run]
         everyone += tasks
         rows += refusal_rows(tasks, robot)
     rows += step_rows(everyone)

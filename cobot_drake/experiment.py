@@ -21,12 +21,9 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import multiprocessing
 import os
 import shutil
-import sys
-import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from contextlib import contextmanager
 from dataclasses import dataclass
 from itertools import product
 from pathlib import Path
@@ -127,54 +124,122 @@ def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path, engine:
         station = build_station(cfg)
         logs = station.run()
         simulated = station.simulated_s
-    (tmp / "tasks.json").write_text(json.dumps([t.to_dict() for t in logs]))
-    write_summary(tmp / "summary.json", {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
-                                         "engine": engine, "simulated_s": simulated}, logs, cfg.robot != "none")
+    try:
+        (tmp / "tasks.json").write_text(json.dumps([t.to_dict() for t in logs]))
+        write_summary(tmp / "summary.json", {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
+                                             "engine": engine, "simulated_s": simulated}, logs, cfg.robot != "none")
+    except OSError as exc:  # a full disk: say where, and leave only the .partial folder (never taken as done)
+        raise OutputError(exc.errno, f"cannot write the run {condition}/scenario {k} to {tmp}: {exc.strerror}") from None
     shutil.rmtree(final, ignore_errors=True)
     tmp.rename(final)
     return str(final)
 
 
 # --- the experiment ---------------------------------------------------------------------------
-def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: int, progress=None,
-                   offline_robot: bool = False, conditions=DEFAULT_CONDITIONS, engine: str = "diagram") -> dict:
+def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: int, progress=True,
+                   offline_robot: bool = False, conditions=DEFAULT_CONDITIONS, engine: str = "diagram",
+                   cluster: str | None = None) -> dict:
     """Run every condition on scenarios 0..n-1 (resuming what ``out`` holds) and write Table 1,
     the figures and the report; returns Table 1 as a dict. ``engine="runner"`` runs the
     plant-free runner instead of the Drake diagram: the same task logs (``tests/test_parity.py``),
-    several times faster."""
+    several times faster. ``jobs`` local worker processes, or the Dask ``cluster``
+    (:func:`cobot_drake.executor.make_executor`); the files do not depend on either. ``progress``:
+    show a progress bar on stderr. Holds ``out``'s lock (:func:`output_folder`) throughout."""
     if engine not in ENGINES:
         raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
     conditions = conditions_from(tuple(conditions) + (("proactive_offline",) if offline_robot else ()))
     for c in conditions:  # a condition that cannot be configured fails here, before any run
         CONDITIONS[c].config(base_cfg, 0)
-    _run_all(conditions, base_cfg, scenarios, out, jobs, progress, engine)
-    return aggregate(out, scenarios, base_cfg, conditions)
+    with output_folder(out):
+        run_all([(c, k, base_cfg, out) for c, k in product(conditions, range(scenarios))], jobs, progress, engine,
+                cluster, desc="experiment")
+        return aggregate(out, scenarios, base_cfg, conditions)
 
 
-def _run_all(conditions, base_cfg, scenarios: int, out: Path, jobs: int, progress=None, engine="diagram") -> None:
-    out.mkdir(parents=True, exist_ok=True)
-    todo = [(c, k) for c, k in product(conditions, range(scenarios))
-            if not (run_dir(out, c, k) / "summary.json").is_file()]
-    total, done = scenarios * len(conditions), scenarios * len(conditions) - len(todo)
-    start = time.perf_counter()
-    if progress:
-        progress(done, total, 0.0)
-    if todo:
-        # spawn, not fork: the parent may already run pydrake's threads, and forking them can deadlock
-        pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=multiprocessing.get_context("spawn"))
-        try:
-            pending = {pool.submit(run_one, c, k, base_cfg, out, engine) for c, k in todo}
-            while pending:
-                finished, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for f in finished:
-                    f.result()  # re-raise a worker's error here
-                    done += 1
-                    if progress:
-                        progress(done, total, time.perf_counter() - start)
-        except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
-        pool.shutdown()
+class OutputError(OSError):
+    """``--out`` cannot be used: not writable, full, or held by another experiment."""
+
+
+_HELD: dict[Path, object] = {}  # the output folders this process holds the lock of, and their lock files
+
+
+@contextmanager
+def output_folder(out: Path):
+    """Make ``out`` (and check that it takes a file), then hold its lock, ``out/.lock``, while the
+    block runs: a second experiment on the same folder is refused (:class:`OutputError`) instead
+    of interleaving its files. The lock is the kernel's (``flock``), so a killed experiment leaves
+    none behind and a rerun resumes. Re-entrant within one process."""
+    import errno
+    import fcntl
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(exc.errno, f"cannot create the output folder {out}: {exc.strerror}") from None
+    key = out.resolve()
+    if key in _HELD:
+        yield out
+        return
+    try:
+        lock = open(out / ".lock", "a+")
+    except OSError as exc:
+        raise OutputError(exc.errno, f"cannot write to the output folder {out}: {exc.strerror}") from None
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        lock.seek(0)
+        holder = lock.read().strip() or "another process"
+        lock.close()
+        raise OutputError(errno.EBUSY, f"another experiment ({holder}) is writing to {out}; wait for it to end "
+                                       f"or choose another --out") from None
+    try:
+        lock.truncate(0)
+        lock.write(f"pid {os.getpid()}\n")
+        lock.flush()
+        probe = out / f".probe-{os.getpid()}"
+        probe.write_bytes(b"\0" * 4096)  # a full disk or a read-only folder fails here, before any run
+        probe.unlink()
+    except OSError as exc:
+        lock.close()
+        raise OutputError(exc.errno, f"cannot write to the output folder {out}: {exc.strerror}") from None
+    _HELD[key] = lock
+    try:
+        yield out
+    finally:
+        del _HELD[key]
+        lock.close()
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``path`` through a temporary file and a rename: a kill leaves the old file or the new one."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def save_figure(fig, path: Path, dpi: int) -> None:
+    """``fig.savefig`` through a temporary file and a rename (see :func:`write_atomic`)."""
+    tmp = path.with_name(path.name + ".tmp")
+    fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip("."))
+    tmp.replace(path)
+
+
+def _run_item(condition, k, cfg, out, engine):
+    return run_one(condition, k, cfg, out, engine)
+
+
+def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs") -> None:
+    """Run each ``(condition, scenario, config, out)`` of ``runs`` whose folder is not complete yet."""
+    from .executor import make_executor
+    todo = [(c, k, cfg, out) for c, k, cfg, out in runs if not (run_dir(out, c, k) / "summary.json").is_file()]
+    for out in {r[3] for r in runs}:
+        out.mkdir(parents=True, exist_ok=True)
+    if not todo:
+        return
+    with make_executor(jobs, cluster) as executor:
+        for _ in executor.imap_unordered(_run_item, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
+                                         initial=len(runs) - len(todo), total=len(runs)):
+            pass
 
 
 def load_runs(out: Path, condition: str, scenarios: int) -> list[tuple[dict, list[TaskLog]]]:
@@ -215,13 +280,13 @@ def aggregate(out: Path, scenarios: int, base_cfg: ScenarioConfig, conditions=DE
                       "reactions": base_cfg.reactions, "references": list(REFERENCES),
                       "ci": "Student-t 95 % interval over scenarios (half-width)",
                       "seeds": f"scenario k uses seed k in every condition (0..{scenarios - 1})"}
-    (out / "table1.json").write_text(json.dumps(table, indent=2) + "\n")
-    (out / "table1.md").write_text(table_markdown(table))
+    write_atomic(out / "table1.json", json.dumps(table, indent=2) + "\n")
+    write_atomic(out / "table1.md", table_markdown(table))
     write_per_task(out / "per_task.csv", runs)
     rows = read_per_task(out / "per_task.csv")
     claims = check_claims(rows, base_cfg.tasks)
     figures(rows, runs, out, base_cfg.tasks)
-    (out / "report.md").write_text(report_markdown(table, claims, breakdown_markdown(runs, _type_order(base_cfg))
+    write_atomic(out / "report.md", report_markdown(table, claims, breakdown_markdown(runs, _type_order(base_cfg))
                                                    + per_bin_markdown(rows, base_cfg.tasks)))
     return table
 
@@ -235,7 +300,8 @@ def write_per_task(path: Path, runs) -> None:
     import csv
     from .collab.metrics import TASK_ID_COLUMNS, task_columns, task_row
     columns = list(PER_TASK_ID) + [c for c in task_columns() if c not in TASK_ID_COLUMNS]
-    with path.open("w", newline="") as f:
+    tmp = path.with_name(path.name + ".tmp")
+    with tmp.open("w", newline="") as f:
         w = csv.DictWriter(f, columns)
         w.writeheader()
         for cond, scenario_runs in runs.items():
@@ -246,6 +312,7 @@ def write_per_task(path: Path, runs) -> None:
                                task=t.index, trust=int(t.trust))
                     del row["index"]
                     w.writerow(row)
+    tmp.replace(path)
 
 
 def read_per_task(path: Path) -> list[dict]:
@@ -524,7 +591,7 @@ def figures(rows, runs, out: Path, n_tasks: int) -> None:
     ax.set_title("Figure 6: time the humans spend in each state (all conditions; dots: means, lines: quadratic fits)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "fig6.png", dpi=110)
+    save_figure(fig, out / "fig6.png", dpi=110)
     plt.close(fig)
 
     # Figure 7
@@ -551,17 +618,8 @@ def figures(rows, runs, out: Path, n_tasks: int) -> None:
             ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "fig7.png", dpi=100)
+    save_figure(fig, out / "fig7.png", dpi=100)
     plt.close(fig)
-
-
-def print_progress(done: int, total: int, elapsed: float) -> None:
-    bar = "#" * int(30 * done / max(total, 1))
-    line = f"experiment [{bar:<30}] {done}/{total} runs, {elapsed:.0f} s"
-    if sys.stderr.isatty():
-        print("\r" + line, end="\n" if done == total else "", file=sys.stderr, flush=True)
-    else:
-        print(line, file=sys.stderr, flush=True)
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
@@ -616,29 +674,32 @@ ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
 )}
 
 
-def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=None) -> Path:
+def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=True,
+                 cluster: str | None = None) -> Path:
     """Vary one setting at a time (the others at their defaults) for the conditions each axis
-    touches (:data:`ABLATION_AXES`). Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
+    touches (:data:`ABLATION_AXES`). Every point's runs go to one executor at once (``jobs``
+    local processes or the Dask ``cluster``), each point in its folder ``out/AXIS=VALUE``.
+    Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
     import csv
-    rows = []
-    points = [(axis, v) for axis, values in axes.items() for v in values]
-    for i, (axis, value) in enumerate(points):
-        conditions = ABLATION_AXES[axis].conditions
-        folder = out / f"{axis}={value:g}"
-        cfg = ABLATION_AXES[axis].apply(base_cfg, value)
-        if progress:
-            print(f"ablation point {i + 1}/{len(points)}: {axis} = {value:g}", file=sys.stderr, flush=True)
-        _run_all(conditions, cfg, scenarios, folder, jobs, progress)
-        for c in conditions:
-            with_robot = CONDITIONS[c].robot(cfg) != "none"
-            for summary, tasks in load_runs(folder, c, scenarios):
-                rows.append({"axis": axis, "value": value, "condition": c, "scenario": summary["scenario"],
-                             **scenario_metrics(tasks, with_robot)})
-    with (out / "ablation.csv").open("w", newline="") as f:
-        w = csv.DictWriter(f, ["axis", "value", "condition", "scenario", *METRICS])
-        w.writeheader()
-        w.writerows(rows)
-    _ablation_plots(rows, axes, out)
+    points = [(axis, v, out / f"{axis}={v:g}", ABLATION_AXES[axis].apply(base_cfg, v))
+              for axis, values in axes.items() for v in values]
+    with output_folder(out):
+        run_all([(c, k, cfg, folder) for axis, _, folder, cfg in points for c in ABLATION_AXES[axis].conditions
+                 for k in range(scenarios)], jobs, progress, cluster=cluster, desc="ablation")
+        rows = []
+        for axis, value, folder, cfg in points:
+            for c in ABLATION_AXES[axis].conditions:
+                with_robot = CONDITIONS[c].robot(cfg) != "none"
+                for summary, tasks in load_runs(folder, c, scenarios):
+                    rows.append({"axis": axis, "value": value, "condition": c, "scenario": summary["scenario"],
+                                 **scenario_metrics(tasks, with_robot)})
+        tmp = out / "ablation.csv.tmp"
+        with tmp.open("w", newline="") as f:
+            w = csv.DictWriter(f, ["axis", "value", "condition", "scenario", *METRICS])
+            w.writeheader()
+            w.writerows(rows)
+        tmp.replace(out / "ablation.csv")
+        _ablation_plots(rows, axes, out)
     return out / "ablation.csv"
 
 
@@ -670,5 +731,5 @@ def _ablation_plots(rows, axes, out: Path) -> None:
                 ax.legend(fontsize=8)
         fig.suptitle(f"ablation over {axis} (mean ± 95 % t-interval over scenarios)", fontsize=11)
         fig.tight_layout()
-        fig.savefig(out / f"ablation_{axis}.png", dpi=100)
+        save_figure(fig, out / f"ablation_{axis}.png", dpi=100)
         plt.close(fig)

@@ -1,0 +1,99 @@
+"""Soak: 1,000 tasks in one Drake diagram, resident memory and wall time per 100 tasks.
+
+Targets (issue 13): after the first 100 tasks, resident memory grows by less than 10 % and the
+wall time per task stays flat (each later block of 100 within 15 % of the second block's, judged
+per simulated task second so that a block of shorter tasks is not mistaken for a faster engine).
+
+The shipped schedule ends its bands at task 200 (a shift is 40 tasks); past it every human would
+be the default type with no failed grasps, a different world. So the soak runs on a copy of the
+models whose last band of each type (and of the grasp failures) is stretched to the last task:
+tasks 201..N see the late-shift world of tasks 32..200.
+
+    python benchmarks/bench_soak.py [--tasks 1000] [--robot proactive] [--seed 0] [--block 100]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
+
+from cobot_drake.resources import models_dir  # noqa: E402
+from cobot_drake.scenario import ScenarioConfig  # noqa: E402
+from cobot_drake.station import build_station  # noqa: E402
+
+
+def rss_mib() -> float:
+    """This process's resident set size now (not its peak), from /proc."""
+    with open("/proc/self/statm") as f:
+        pages = int(f.read().split()[1])
+    return pages * os.sysconf("SC_PAGE_SIZE") / 2 ** 20
+
+
+def stretched_models(tasks: int, into: Path) -> Path:
+    """A copy of the shipped models whose bands ending at the schedule's last task reach ``tasks``."""
+    dst = into / "models"
+    shutil.copytree(models_dir(), dst)
+    text = (dst / "schedule.yaml").read_text()
+    last = max(int(m) for m in re.findall(r"tasks: \[\d+, (\d+)\]", text))
+    (dst / "schedule.yaml").write_text(text.replace(f", {last}]", f", {max(tasks, last)}]"))
+    return dst
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--tasks", type=int, default=1000)
+    p.add_argument("--robot", default="proactive", choices=["proactive", "reactive", "none"])
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--block", type=int, default=100)
+    args = p.parse_args(argv)
+    if args.tasks < 2 * args.block:
+        p.error("--tasks must be at least two blocks")
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed,
+                             models_dir=str(stretched_models(args.tasks, Path(tmp))))
+        marks = []  # (tasks done, wall s, simulated task seconds so far, RSS MiB)
+        simulated = [0.0]
+        start = time.perf_counter()
+
+        def on_task(t):
+            simulated[0] += t.duration_s
+            if t.index % args.block == 0:
+                marks.append((t.index, time.perf_counter() - start, simulated[0], rss_mib()))
+                print(f"  {t.index:5d} tasks  {marks[-1][1]:7.1f} s wall  RSS {marks[-1][3]:6.0f} MiB",
+                      file=sys.stderr, flush=True)
+
+        station = build_station(cfg, on_task=on_task)
+        print(f"built in {time.perf_counter() - start:.1f} s, RSS {rss_mib():.0f} MiB", file=sys.stderr)
+        logs = station.run()
+    assert len(logs) == args.tasks
+    print(f"soak: robot {args.robot}, {args.tasks} tasks, seed {args.seed}, one diagram")
+    print("| tasks | wall s | wall s per task | task s per wall s | RSS MiB |")
+    print("|---|---|---|---|---|")
+    prev = (0, 0.0, 0.0)
+    rows = []
+    for n, wall, sim, rss in marks:
+        dt, ds = wall - prev[1], sim - prev[2]
+        rows.append((dt / (n - prev[0]), ds / dt, rss))
+        print(f"| {prev[0] + 1}–{n} | {dt:.1f} | {dt / (n - prev[0]):.3f} | {ds / dt:.1f} | {rss:.0f} |")
+        prev = (n, wall, sim)
+    growth = marks[-1][3] / marks[0][3] - 1
+    base_rate = rows[1][1]
+    worst = max(abs(r[1] / base_rate - 1) for r in rows[1:])
+    print(f"memory growth after the first {args.block} tasks: {100 * growth:+.1f} % (target < 10 %: "
+          f"{'met' if growth < 0.10 else 'MISSED'})")
+    print(f"speed (simulated task s per wall s) of blocks 2..{len(rows)}: worst {100 * worst:.1f} % from block 2's "
+          f"(target flat, within 15 %: {'met' if worst <= 0.15 else 'MISSED'})")
+    print(f"total {marks[-1][1]:.0f} s wall for {marks[-1][2]:.0f} simulated s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,183 @@
+"""Where the runs of an experiment, an ablation or a calibration execute, behind one interface.
+
+    with make_executor(jobs=2) as ex:                      # a local pool of 2 spawned processes
+        for item, result in ex.imap_unordered(fn, items, desc="experiment"):
+            ...
+    with make_executor(cluster="tcp://host:8786") as ex:   # a running Dask scheduler
+    with make_executor(cluster="local:2") as ex:           # a Dask LocalCluster of 2 processes
+
+``fn`` must be a module-level function and every item a picklable tuple of its arguments; results
+come back as they complete, each paired with its item, under one progress bar (tqdm, on stderr).
+
+The local pool is the default: it starts in well under a second, where a Dask ``LocalCluster``
+(scheduler, nanny and worker processes) needs a few seconds and more memory for the same work
+(``benchmarks/bench_executors.py`` measures both). Both retry the runs of a lost worker: the
+pool by restarting itself (``BrokenProcessPool``) up to ``retries`` times, Dask through its
+scheduler (``distributed.scheduler.allowed-failures``). An exception raised by ``fn`` itself is
+not retried: it is re-raised here, as from a plain call.
+
+Workers are spawned, never forked: a parent that already runs pydrake's threads can deadlock a fork.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import sys
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Callable, Iterable, Iterator
+
+
+class ExecutorError(RuntimeError):
+    """The executor cannot run (a cluster that cannot be reached, workers that keep dying)."""
+
+
+class _Lines:
+    """A stream for tqdm when stderr is not a terminal (a CI log, a file): each refresh becomes a
+    line of its own instead of a carriage-return overwrite."""
+
+    def __init__(self, stream):
+        self.stream = stream
+
+    def write(self, text: str) -> None:
+        text = text.replace("\r", "").strip("\n")
+        if text.strip():
+            self.stream.write(text + "\n")
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+
+def progress_bar(total: int, initial: int = 0, desc: str = "", unit: str = "run", enabled: bool = True):
+    """A tqdm bar on stderr; when stderr is not a terminal, one line a step (at most one every 10 s
+    after the first), so logs stay readable."""
+    from tqdm import tqdm
+    tty = sys.stderr.isatty()
+    return tqdm(total=total, initial=initial, desc=desc, unit=unit, file=sys.stderr if tty else _Lines(sys.stderr),
+                disable=not enabled, dynamic_ncols=tty, mininterval=0.5 if tty else 10.0, ascii=not tty, leave=True)
+
+
+class LocalPool:
+    """``jobs`` spawned worker processes on this machine (``concurrent.futures``)."""
+
+    name = "local process pool"
+
+    def __init__(self, jobs: int, retries: int = 2):
+        self.jobs, self.retries = max(1, int(jobs)), retries
+        self._pool = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close(wait=exc[0] is None)
+
+    def close(self, wait: bool = True) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=wait, cancel_futures=True)
+            self._pool = None
+
+    def _new_pool(self):
+        self.close(wait=False)
+        self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"))
+        return self._pool
+
+    def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,
+                       initial: int = 0, total: int | None = None) -> Iterator:
+        items = list(items)
+        with progress_bar(initial + len(items) if total is None else total, initial, desc, enabled=progress) as bar:
+            todo, attempts = list(items), 0
+            while todo:
+                pool = self._new_pool()
+                pending = {pool.submit(fn, *item): item for item in todo}
+                try:
+                    while pending:
+                        finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                        for f in finished:
+                            result = f.result()  # a worker's own error is re-raised here
+                            item = pending.pop(f)
+                            bar.update(1)
+                            yield item, result
+                    todo = []
+                except BrokenProcessPool:  # a worker died (killed, out of memory): run what is left again
+                    attempts += 1
+                    todo = list(pending.values())
+                    if attempts > self.retries:
+                        raise ExecutorError(f"worker processes died {attempts} times; {len(todo)} runs not done "
+                                            f"(out of memory? try fewer --jobs)") from None
+                    bar.write(f"a worker process died; running its {len(todo)} unfinished runs again "
+                              f"({attempts}/{self.retries})", file=sys.stderr)
+                except BaseException:
+                    self.close(wait=False)
+                    raise
+
+
+class DaskExecutor:
+    """A Dask cluster: a running scheduler at ``address`` (``tcp://host:8786``), or, with
+    ``address=None``, a ``LocalCluster`` of ``jobs`` single-threaded worker processes."""
+
+    name = "dask"
+
+    def __init__(self, address: str | None = None, jobs: int = 1):
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError as exc:  # pragma: no cover - a dependency of the package
+            raise ExecutorError(f"--cluster needs dask.distributed: {exc}") from None
+        self._cluster = None
+        try:
+            if address is None:
+                self._cluster = LocalCluster(n_workers=max(1, int(jobs)), threads_per_worker=1, processes=True,
+                                             dashboard_address=None, host="127.0.0.1")
+                self.client = Client(self._cluster)
+            else:
+                self.client = Client(address, timeout="10s")
+        except OSError as exc:
+            self.close()
+            raise ExecutorError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        self.name = f"dask ({address or f'LocalCluster of {jobs}'})"
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self, wait: bool = True) -> None:
+        client = getattr(self, "client", None)
+        if client is not None:
+            client.close()
+            self.client = None
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+    def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,
+                       initial: int = 0, total: int | None = None) -> Iterator:
+        from distributed import as_completed
+        items = list(items)
+        with progress_bar(initial + len(items) if total is None else total, initial, desc, enabled=progress) as bar:
+            futures = {}
+            for item in items:
+                futures[self.client.submit(fn, *item, pure=False)] = item
+            try:
+                for f in as_completed(list(futures)):
+                    result = f.result()  # re-raises the run's error (or KilledWorker after repeated losses)
+                    bar.update(1)
+                    yield futures[f], result
+            except BaseException:
+                self.client.cancel(list(futures))
+                raise
+
+
+def make_executor(jobs: int = 1, cluster: str | None = None):
+    """The executor for ``--jobs``/``--cluster``: ``cluster=None`` a local process pool of
+    ``jobs``; ``"local"`` or ``"local:N"`` a Dask LocalCluster (of N, default ``jobs``);
+    anything else the address of a running Dask scheduler."""
+    if cluster is None:
+        return LocalPool(jobs)
+    if cluster == "local" or cluster.startswith("local:"):
+        n = cluster.partition(":")[2]
+        if n and not (n.isdigit() and int(n) >= 1):
+            raise ExecutorError(f"--cluster local:N needs a positive worker count, got {cluster!r}")
+        return DaskExecutor(None, int(n) if n else jobs)
+    return DaskExecutor(cluster)

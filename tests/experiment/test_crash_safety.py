@@ -1,0 +1,149 @@
+"""Crash-safe experiments: a SIGKILL and a resume give the files of an uninterrupted run; a half
+written run folder is redone; a second experiment on a busy --out is refused; an unwritable or
+full --out is one line and exit 2."""
+
+import errno
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from cobot_drake.experiment import OutputError, output_folder, run_dir
+
+REPO = Path(__file__).resolve().parents[2]
+# a small experiment on the plant-free runner (the same task logs as the diagram)
+ARGS = ["experiment", "--scenarios", "2", "--tasks", "4", "--engine", "runner", "--jobs", "1"]
+
+
+def _cli(out: Path, *extra) -> list[str]:
+    return [sys.executable, str(REPO / "run_scenario.py"), *ARGS, "--out", str(out), *extra]
+
+
+def _env():
+    return {**os.environ, "DRAKE_ALLOW_NETWORK": "meshcat"}
+
+
+def _files(root: Path) -> dict[str, bytes]:
+    """Every file under ``root`` but the lock, by relative path."""
+    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
+            if p.is_file() and p.name != ".lock"}
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole") / "exp"
+    subprocess.run(_cli(out), check=True, env=_env(), capture_output=True, timeout=600)
+    return _files(out)
+
+
+def test_sigkill_after_the_first_run_then_resume_gives_identical_files(tmp_path, uninterrupted):
+    out = tmp_path / "exp"
+    proc = subprocess.Popen(_cli(out), env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)  # its own process group: the kill reaches the workers too
+    deadline = time.monotonic() + 300
+    try:
+        while not list(out.glob("runs/*/scenario_*/summary.json")):
+            assert proc.poll() is None, "the experiment ended before it could be killed"
+            assert time.monotonic() < deadline, "no run completed in 300 s"
+            time.sleep(0.05)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    complete = list(out.glob("runs/*/scenario_*/summary.json"))
+    assert 1 <= len(complete) < 6, "killed after the first run, before the last"
+    assert not (out / "table1.json").exists()
+    # every folder under its final name is whole: its task logs beside its summary
+    for folder in out.glob("runs/*/scenario_???"):
+        assert {p.name for p in folder.iterdir()} == {"tasks.json", "summary.json"}, folder
+    resumed = subprocess.run(_cli(out), env=_env(), capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert _files(out) == uninterrupted
+
+
+def test_a_half_written_run_folder_is_never_taken_as_complete(tmp_path, uninterrupted):
+    out = tmp_path / "exp"
+    # a run killed while writing (its .partial folder), and a final folder without its summary
+    partial = run_dir(out, "reactive", 0).with_name("scenario_000.partial")
+    partial.mkdir(parents=True)
+    (partial / "tasks.json").write_text("[{")
+    torn = run_dir(out, "proactive", 1)
+    torn.mkdir(parents=True)
+    (torn / "tasks.json").write_text("[]")
+    done = subprocess.run(_cli(out), env=_env(), capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert _files(out) == uninterrupted  # both redone, and the .partial folder is gone
+
+
+def test_a_second_experiment_on_a_busy_out_is_refused(tmp_path):
+    out = tmp_path / "exp"
+    with output_folder(out):  # this process holds the lock, as a running experiment does
+        busy = subprocess.run(_cli(out), env=_env(), capture_output=True, text=True, timeout=120)
+        assert busy.returncode == 2
+        assert busy.stderr.strip().count("\n") == 0, busy.stderr
+        assert f"another experiment (pid {os.getpid()}) is writing to {out}" in busy.stderr
+        assert not (out / "experiment.json").exists() and not (out / "runs").exists()
+    with output_folder(out):  # released at the end of the block, and re-entrant within a process
+        with output_folder(out):
+            pass
+
+
+def test_an_out_below_a_file_is_one_line_and_exit_2(tmp_path, capsys):
+    import run_scenario
+    (tmp_path / "file").write_text("")
+    assert run_scenario.main([*ARGS, "--out", str(tmp_path / "file" / "exp")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"error: cannot create the output folder {tmp_path / 'file' / 'exp'}: Not a directory"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_a_read_only_out_is_one_line_and_exit_2(tmp_path, capsys):
+    import run_scenario
+    (tmp_path / "ro").mkdir()
+    (tmp_path / "ro").chmod(0o500)
+    try:
+        assert run_scenario.main([*ARGS, "--out", str(tmp_path / "ro")]) == 2
+    finally:
+        (tmp_path / "ro").chmod(0o700)
+    assert "Permission denied" in capsys.readouterr().err
+
+
+def test_a_full_out_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
+    import run_scenario
+
+    def full(self, data):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self))
+    monkeypatch.setattr(Path, "write_bytes", full)  # the probe write before any run
+    assert run_scenario.main([*ARGS, "--out", str(tmp_path / "exp")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"error: cannot write to the output folder {tmp_path / 'exp'}: No space left on device"
+    with pytest.raises(OutputError):
+        with output_folder(tmp_path / "exp2"):
+            pass
+
+
+def _mount_tiny_tmpfs(where: Path) -> bool:
+    where.mkdir()
+    if shutil.which("mount") is None or os.geteuid() != 0:
+        return False
+    return subprocess.run(["mount", "-t", "tmpfs", "-o", "size=48k", "tmpfs", str(where)],
+                          capture_output=True).returncode == 0
+
+
+def test_a_disk_that_fills_during_the_runs_is_one_line_and_exit_2(tmp_path):
+    disk = tmp_path / "disk"
+    if not _mount_tiny_tmpfs(disk):
+        pytest.skip("cannot mount a small tmpfs here (needs root)")
+    try:
+        # 48 KiB take the probe and the settings but not the runs' task logs: a worker's write fails
+        full = subprocess.run(_cli(disk / "exp"), env=_env(), capture_output=True, text=True, timeout=600)
+    finally:
+        subprocess.run(["umount", str(disk)], check=True)
+    assert full.returncode == 2, full.stderr
+    last = full.stderr.strip().splitlines()[-1]
+    assert last.startswith("error: cannot write the run ") and last.endswith(": No space left on device"), last
+    assert "Traceback" not in full.stderr

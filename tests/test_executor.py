@@ -1,0 +1,82 @@
+"""The executors: a local pool and Dask give the same files; a lost worker's runs are retried;
+a run's own error is re-raised, not retried."""
+
+import os
+from pathlib import Path
+
+import pytest
+
+from cobot_drake.executor import DaskExecutor, ExecutorError, LocalPool, make_executor
+from cobot_drake.experiment import run_experiment
+from cobot_drake.scenario import ScenarioConfig
+
+os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
+
+
+def square(x):
+    return x * x
+
+
+def die_once(x, marker_dir):
+    """Kill this worker process the first time it sees ``x == 1`` (as the OOM killer would)."""
+    marker = Path(marker_dir) / f"died-{x}"
+    if x == 1 and not marker.exists():
+        marker.write_text("")
+        os._exit(9)
+    return x + 100
+
+
+def fail(x):
+    raise ValueError(f"bad item {x}")
+
+
+def _files(root: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
+            if p.is_file() and p.name != ".lock"}
+
+
+def test_local_pool_returns_every_item_with_its_result():
+    with LocalPool(2) as ex:
+        got = dict(ex.imap_unordered(square, [(i,) for i in range(6)], progress=False))
+    assert got == {(i,): i * i for i in range(6)}
+
+
+def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
+    with LocalPool(2, retries=2) as ex:
+        got = dict(ex.imap_unordered(die_once, [(i, str(tmp_path)) for i in range(4)], progress=False))
+    assert {k[0]: v for k, v in got.items()} == {0: 100, 1: 101, 2: 102, 3: 103}
+    assert (tmp_path / "died-1").exists()
+
+
+def test_a_runs_own_error_is_raised_not_retried():
+    with LocalPool(1) as ex:
+        with pytest.raises(ValueError, match="bad item 3"):
+            list(ex.imap_unordered(fail, [(3,)], progress=False))
+
+
+def test_unreachable_cluster_is_a_clear_error():
+    with pytest.raises(ExecutorError, match="cannot reach the Dask scheduler at tcp://127.0.0.1:9"):
+        DaskExecutor("tcp://127.0.0.1:9")
+    with pytest.raises(ExecutorError, match="positive worker count"):
+        make_executor(1, "local:x")
+
+
+@pytest.fixture(scope="module")
+def local_cluster():
+    with make_executor(2, "local:2") as ex:
+        yield ex
+
+
+def test_dask_cluster_retries_a_lost_worker(local_cluster, tmp_path):
+    got = dict(local_cluster.imap_unordered(die_once, [(i, str(tmp_path)) for i in range(4)], progress=False))
+    assert sorted(got.values()) == [100, 101, 102, 103]
+
+
+def test_a_two_worker_local_cluster_writes_the_same_files_as_one_job(tmp_path, local_cluster):
+    cfg = ScenarioConfig(tasks=3)
+    run_experiment(cfg, 2, tmp_path / "one", jobs=1, engine="runner", progress=False)
+    address = local_cluster.client.scheduler.address  # an already running scheduler, as with --cluster
+    run_experiment(cfg, 2, tmp_path / "dask", jobs=1, engine="runner", progress=False, cluster=address)
+    one, dask = _files(tmp_path / "one"), _files(tmp_path / "dask")
+    assert len(one) == 6 * 2 + 6  # 6 runs of 2 files; table1.json/.md, per_task.csv, report.md, 2 figures
+    assert one == dask
