@@ -23,12 +23,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
 from .scenario import ScenarioConfig
+from .stats import wilson_interval
 
 BINS = ((1, 10), (11, 20), (21, 30), (31, 40))
 # the authors' types, read as ours (their default mood ran their stubborn file and behaves like our normal
@@ -58,16 +58,6 @@ REFUSED_BY_STATE = {"reactive": {("FailedToGrasp",): (24, 40), ("Evaluating",): 
                                   ("Tired", "NoAttention", "Recovery"): (0, 10)}}
 
 
-def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """The 95 % Wilson score interval of k successes in n."""
-    if n == 0:
-        return 0.0, 1.0
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return max(0.0, centre - half), min(1.0, centre + half)
-
-
 def _row(name, ours, authors, low, high, tolerance, n_ours=None):
     ok = ours is not None and low - 1e-12 <= ours <= high + 1e-12
     return {"name": name, "ours": ours, "authors": authors, "tolerance": tolerance, "low": low, "high": high,
@@ -75,7 +65,7 @@ def _row(name, ours, authors, low, high, tolerance, n_ours=None):
 
 
 def _share_row(name, ours_k, ours_n, k, n):
-    low, high = wilson(k, n)
+    low, high = wilson_interval(k, n)
     return _row(name, ours_k / ours_n if ours_n else None, k / n, low, high,
                 f"95 % Wilson interval of {k}/{n}", ours_n)
 

@@ -32,7 +32,7 @@ from typing import Callable
 import numpy as np
 
 from .collab.metrics import METRICS, REFERENCES, TaskLog, scenario_metrics, write_summary
-from .pomdp.evaluate import mean_ci95
+from .stats import mean_ci95, paired_permutation_p, smallest_p, wilson_interval
 from .scenario import FIELDS, ScenarioConfig
 
 
@@ -388,26 +388,6 @@ def table_markdown(table: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def permutation_test(differences, rng_seed: int = 0) -> float:
-    """Two-sided paired sign-flip permutation p-value for mean(differences) = 0."""
-    d = np.asarray([x for x in differences if x is not None], dtype=float)
-    if len(d) == 0 or np.allclose(d, 0):
-        return 1.0
-    observed = abs(d.mean())
-    n = len(d)
-    if n <= 16:
-        signs = np.array(list(product((-1.0, 1.0), repeat=n)))
-    else:
-        signs = np.random.default_rng(rng_seed).choice((-1.0, 1.0), size=(20000, n))
-    flipped = np.abs((signs * d).mean(axis=1))
-    return float(np.mean(flipped >= observed - 1e-12))
-
-
-def smallest_p(n: int) -> float:
-    """The smallest two-sided p the exact sign-flip test can give with n scenarios (2 / 2^n)."""
-    return 2.0 / 2 ** n if n <= 16 else 1.0 / 20000
-
-
 def _verdict(mean: float, expect: int, p: float, n: int) -> str:
     if (mean > 0) != (expect > 0) or mean == 0:
         return "not supported"
@@ -469,7 +449,7 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
         col = METRICS[c.metric].task_column
         xa, xb = _per_scenario(rows, c.a, col, first, last), _per_scenario(rows, c.b, col, first, last)
         diff = [x - y for x, y in zip(xa, xb)]
-        p = permutation_test(diff)
+        p = paired_permutation_p(diff)
         mean = float(np.mean(diff))
         claims.append({"claim": c.text, "tasks": f"{first}–{last}", "mean_difference": mean, "p_value": p,
                        "scenarios": len(diff), "verdict": _verdict(mean, c.expect, p, len(diff))})
@@ -480,7 +460,7 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
     xa = _per_scenario(rows, "proactive", success, 1, first)
     xb = _per_scenario(rows, "reactive", success, 1, first)
     diff = [x - y for x, y in zip(xa, xb)]
-    p = permutation_test(diff)
+    p = paired_permutation_p(diff)
     claims.append({"claim": "no real difference in the first 10 tasks", "tasks": f"1–{first}",
                    "mean_difference": float(np.mean(diff)), "p_value": p, "scenarios": len(diff),
                    "verdict": "supported (no significant difference)" if p >= 0.05 else "not supported"})
@@ -488,7 +468,7 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
         early = np.array(diff)
         later = np.array([x - y for x, y in zip(_per_scenario(rows, "proactive", success, first + 1, n_tasks),
                                                  _per_scenario(rows, "reactive", success, first + 1, n_tasks))])
-        p = permutation_test(later - early)
+        p = paired_permutation_p(later - early)
         claims.append({"claim": "the proactive advantage grows after the first 10 tasks",
                        "tasks": f"{first + 1}–{n_tasks} vs 1–{first}", "mean_difference": float(np.mean(later - early)),
                        "p_value": p, "scenarios": len(early),
@@ -503,14 +483,20 @@ def breakdown_markdown(runs, types=()) -> str:
     from collections import Counter
     seen = [t.human_type for r in runs.values() for _, ts in r for t in ts]
     types = tuple(types) + tuple(dict.fromkeys(t for t in seen if t not in types))
-    lines = ["## Where the conditions differ", "", "Success rate per human type (pooled tasks; n in brackets).", "",
+    lines = ["## Where the conditions differ", "", "Success rate per human type (pooled tasks; in brackets their number "
+             "and the 95 % Wilson interval of the rate; tasks of one scenario are not independent, so read it as a "
+             "lower bound on the uncertainty).", "",
              "| condition | " + " | ".join(types) + " |", "|---|" + "---|" * len(types)]
     for cond, scenario_runs in runs.items():
         tasks = [t for _, ts in scenario_runs for t in ts]
         cells = []
         for ty in types:
             sel = [t.outcome == "success" for t in tasks if t.human_type == ty]
-            cells.append(f"{100 * np.mean(sel):.1f} % ({len(sel)})" if sel else "–")
+            if sel:
+                low, high = wilson_interval(sum(sel), len(sel))
+                cells.append(f"{100 * np.mean(sel):.1f} % ({len(sel)}; {100 * low:.0f}–{100 * high:.0f})")
+            else:
+                cells.append("–")
         lines.append(f"| {CONDITIONS[cond].label} | " + " | ".join(cells) + " |")
     if "proactive" in runs:
         decisions = [d for _, ts in runs["proactive"] for t in ts for d in t.decisions]

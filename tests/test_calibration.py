@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from cobot_drake.calibration import calibrate, wilson
+from cobot_drake.calibration import calibrate
+from cobot_drake.stats import wilson_interval as wilson
 from cobot_drake.scenario import ScenarioConfig
 
 REPO = Path(__file__).resolve().parents[1]

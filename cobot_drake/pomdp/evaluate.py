@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 from typing import Callable
@@ -12,28 +11,7 @@ import numpy as np
 from .belief import Recovery, update
 from .model import POMDP
 from .planning import Planner
-
-# two-sided 95 % Student-t quantiles for 1..30 degrees of freedom; beyond that the normal 1.96
-_T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
-        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
-        2.045, 2.042]
-
-
-def t_quantile_95(dof: int) -> float:
-    if dof < 1:
-        return math.inf
-    return _T95[dof - 1] if dof <= len(_T95) else 1.96
-
-
-def mean_ci95(values) -> tuple[float, float]:
-    """Mean and half-width of the 95 % Student-t confidence interval."""
-    x = np.asarray(values, dtype=float)
-    if x.size == 0:
-        raise ValueError("no values to summarise")
-    if x.size == 1:
-        return float(x[0]), math.inf
-    return float(x.mean()), t_quantile_95(x.size - 1) * float(x.std(ddof=1)) / math.sqrt(x.size)
-
+from ..stats import mean_ci95
 
 @dataclass(frozen=True)
 class Evaluation:

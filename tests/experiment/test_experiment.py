@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from cobot_drake.collab.metrics import METRICS, Decision, Metric, TaskLog
-from cobot_drake.experiment import aggregate, permutation_test, run_experiment
+from cobot_drake.experiment import aggregate, run_experiment
+from cobot_drake.stats import paired_permutation_p as permutation_test, smallest_p
 from cobot_drake.scenario import ScenarioConfig
 
 REPO = Path(__file__).resolve().parents[2]
@@ -20,7 +21,6 @@ def test_permutation_test_by_hand():
     assert permutation_test([1.0, 2.0, 3.0, 4.0]) == pytest.approx(2 / 16)
     assert permutation_test([1.0, -1.0, 1.0, -1.0]) == 1.0
     assert permutation_test([0.0, 0.0]) == 1.0
-    from cobot_drake.experiment import smallest_p
     assert permutation_test([1.0, 2.0, 3.0, 4.0, 5.0]) == pytest.approx(smallest_p(5)) == pytest.approx(0.0625)
     many = permutation_test(list(np.full(20, 0.5) + np.random.default_rng(0).normal(0, 0.1, 20)))
     assert many < 0.001
@@ -36,8 +36,8 @@ def test_breakdown_by_human_type_and_true_situation():
                                 task("stubborn", False, [("NeedsHelp", "NeedsHelp"), ("NeedsHelp", "MayNotBeCapable")])])],
             "reactive": [({}, [task("stubborn", True), task("stubborn", False)])]}
     md = breakdown_markdown(runs, ("normal", "stubborn", "distracted", "tired"))
-    assert "| proactive | 100.0 % (1) | 0.0 % (1) | – | – |" in md
-    assert "| reactive | – | 50.0 % (2) | – | – |" in md
+    assert "| proactive | 100.0 % (1; 21–100) | 0.0 % (1; 0–79) | – | – |" in md  # Wilson intervals of 1/1, 0/1
+    assert "| reactive | – | 50.0 % (2; 9–91) | – | – |" in md
     assert "| NeedsHelp | 3 | 33.3 % | MayNotBeCapable 67 %, NeedsHelp 33 % |" in md
 
 

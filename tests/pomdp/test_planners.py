@@ -3,7 +3,7 @@ import pytest
 
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, POMCP, POMCPConfig, ParticleBelief, evaluate, solve
 from cobot_drake.pomdp.despot import MDPUpperBound, RolloutLowerBound
-from cobot_drake.pomdp.evaluate import mean_ci95
+from cobot_drake.stats import mean_ci95
 from cobot_drake.pomdp.problems import rock_sample, tiger
 
 
@@ -96,7 +96,7 @@ def test_despot_beats_the_blind_policy_on_rocksample():
 
 def test_mean_ci95():
     mean, ci = mean_ci95([1.0, 2.0, 3.0])
-    assert mean == 2.0 and ci == pytest.approx(4.303 * 1.0 / np.sqrt(3))
+    assert mean == 2.0 and ci == pytest.approx(4.303 * 1.0 / np.sqrt(3), rel=1e-4)  # t(0.975, 2) = 4.3027
 
 
 def test_bad_configuration():

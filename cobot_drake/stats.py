@@ -1,0 +1,55 @@
+"""The statistics every report uses, from SciPy: one place, no hand-written tables.
+
+    mean, half = mean_ci95([0.7, 0.8, 0.9])        # Student-t 95 % interval over scenarios
+    p = paired_permutation_p([0.1, 0.2, -0.05])    # two-sided sign-flip test of mean = 0
+    low, high = wilson_interval(17, 27)            # 95 % Wilson score interval of a rate
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import stats as _stats
+
+EXACT_UP_TO = 16  # scenarios: up to 2^16 sign patterns are enumerated; beyond, Monte Carlo
+MONTE_CARLO_FLIPS = 20000
+
+
+def mean_ci95(values) -> tuple[float, float]:
+    """Mean and half-width of the 95 % Student-t confidence interval (``inf`` from one value)."""
+    x = np.asarray(values, dtype=float)
+    if x.size == 0:
+        raise ValueError("no values to summarise")
+    if x.size == 1:
+        return float(x[0]), math.inf
+    q = float(_stats.t.ppf(0.975, x.size - 1))
+    return float(x.mean()), q * float(x.std(ddof=1)) / math.sqrt(x.size)
+
+
+def paired_permutation_p(differences, seed: int = 0) -> float:
+    """Two-sided p-value of the paired sign-flip permutation test of mean(differences) = 0
+    (``scipy.stats.permutation_test`` on one sample). Exact for up to :data:`EXACT_UP_TO`
+    differences, else :data:`MONTE_CARLO_FLIPS` random sign flips drawn from ``seed``. ``None``
+    entries are left out; all-zero differences give 1."""
+    d = np.asarray([x for x in differences if x is not None], dtype=float)
+    if d.size == 0 or np.allclose(d, 0):
+        return 1.0
+    result = _stats.permutation_test((d,), np.mean, permutation_type="samples", vectorized=True, axis=-1,
+                                     n_resamples=np.inf if d.size <= EXACT_UP_TO else MONTE_CARLO_FLIPS,
+                                     alternative="two-sided", rng=np.random.default_rng(seed))
+    return float(result.pvalue)
+
+
+def smallest_p(n: int) -> float:
+    """The smallest two-sided p the test can give with n differences: 2 / 2^n exact, else the
+    Monte Carlo floor 2 / (flips + 1) (SciPy doubles the smaller one-sided (count + 1) / (flips + 1))."""
+    return 2.0 / 2 ** n if n <= EXACT_UP_TO else 2.0 / (MONTE_CARLO_FLIPS + 1)
+
+
+def wilson_interval(k: int, n: int) -> tuple[float, float]:
+    """The 95 % Wilson score interval of ``k`` successes in ``n`` (``(0, 1)`` when n is 0)."""
+    if n == 0:
+        return 0.0, 1.0
+    ci = _stats.binomtest(int(k), int(n)).proportion_ci(confidence_level=0.95, method="wilson")
+    return float(ci.low), float(ci.high)

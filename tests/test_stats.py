@@ -1,0 +1,40 @@
+"""cobot_drake.stats against numbers worked by hand or enumerated."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from cobot_drake.stats import mean_ci95, paired_permutation_p, smallest_p, wilson_interval
+
+
+def test_t_interval_uses_the_exact_quantile_beyond_30_scenarios():
+    # the old hand-written table fell back to 1.96 beyond 30 degrees of freedom; t(0.975, 39) = 2.0227
+    x = np.arange(40.0)
+    mean, half = mean_ci95(x)
+    assert mean == 19.5 and half == pytest.approx(2.0227 * x.std(ddof=1) / math.sqrt(40), rel=1e-4)
+    assert mean_ci95([3.0]) == (3.0, math.inf)
+    with pytest.raises(ValueError):
+        mean_ci95([])
+
+
+def test_exact_sign_flip_p_equals_enumeration():
+    d = np.array([0.1, -0.3, 0.2, 0.05, -0.1, 0.3, 0.2])
+    flips = np.array(list(itertools.product((-1.0, 1.0), repeat=d.size)))
+    by_hand = np.mean(np.abs((flips * d).mean(axis=1)) >= abs(d.mean()) - 1e-12)
+    assert paired_permutation_p(d) == pytest.approx(by_hand)
+    assert paired_permutation_p([1.0, None, 2.0]) == pytest.approx(0.5)  # None left out: 2 of 4 patterns
+    assert smallest_p(5) == 0.0625 and smallest_p(30) == pytest.approx(2 / 20001)
+
+
+def test_monte_carlo_p_is_reproducible_and_floored():
+    d = list(np.full(30, 0.5) + np.random.default_rng(0).normal(0, 0.1, 30))
+    assert paired_permutation_p(d) == paired_permutation_p(d) == pytest.approx(smallest_p(30))
+
+
+def test_wilson_interval():
+    low, high = wilson_interval(17, 20)  # centre (p + z²/2n)/(1 + z²/n), worked by hand
+    assert low == pytest.approx(0.6396, abs=1e-4) and high == pytest.approx(0.9476, abs=1e-4)
+    assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == 1.0
+    assert wilson_interval(0, 0) == (0.0, 1.0)
