@@ -37,3 +37,18 @@ def proactive_reference():
 def reactive_reference():
     from cobot_drake.pomdp import read_pomdpx
     return read_pomdpx(reference_file("reactive_robot_pomdp.pomdpx"))
+
+
+# --- property-based fuzzing (Hypothesis) ---------------------------------------------------
+# make test runs a bounded, derandomized number of examples per property, so it is quick and
+# repeatable; FUZZ_EXAMPLES=N (and FUZZ_RANDOM=1 for fresh random inputs) widens a run on demand.
+import os as _os
+
+from hypothesis import HealthCheck, settings as _hyp_settings
+
+FUZZ_EXAMPLES = int(_os.environ.get("FUZZ_EXAMPLES", "60"))
+_hyp_settings.register_profile(
+    "fuzz", max_examples=FUZZ_EXAMPLES, deadline=None, derandomize=not _os.environ.get("FUZZ_RANDOM"),
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture, HealthCheck.data_too_large],
+    database=None)
+_hyp_settings.load_profile("fuzz")

@@ -22,6 +22,36 @@ log = logging.getLogger(__name__)
 
 ROW_TOLERANCE = 1e-6
 
+# The largest model the engine accepts: its dense tables T, O, R and R's expectation (float64) may
+# take this many bytes together. Building them takes about twice that at the peak (the tables and
+# one working copy), so the default of 512 MiB keeps a run under its 2 GiB. Set
+# COBOT_DRAKE_MAX_MODEL_MIB to change it (a larger machine, or a deliberately small limit).
+DEFAULT_MAX_MODEL_MIB = 512
+
+
+def max_model_bytes() -> int:
+    import os
+    raw = os.environ.get("COBOT_DRAKE_MAX_MODEL_MIB")
+    try:
+        mib = float(raw) if raw else DEFAULT_MAX_MODEL_MIB
+    except ValueError:
+        raise ModelError(f"COBOT_DRAKE_MAX_MODEL_MIB must be a number of MiB, got {raw!r}") from None
+    return int(mib * 2 ** 20)
+
+
+def model_bytes(states: int, actions: int, observations: int) -> int:
+    """Bytes of a model's dense float64 tables: T and R (A·S·S each), O (A·S·Z), E[R] (A·S)."""
+    return 8 * actions * states * (2 * states + observations + 1)
+
+
+def check_model_size(name: str, states: int, actions: int, observations: int) -> None:
+    """Refuse, before anything is allocated, a model whose dense tables exceed :func:`max_model_bytes`."""
+    need, limit = model_bytes(states, actions, observations), max_model_bytes()
+    if need > limit:
+        raise ModelError(f"model '{name}': {states} states x {actions} actions x {observations} observations need "
+                         f"{need / 2 ** 20:,.0f} MiB of dense tables, over the limit of {limit / 2 ** 20:,.0f} MiB "
+                         f"(COBOT_DRAKE_MAX_MODEL_MIB); this engine stores T, O and R densely")
+
 
 class ModelError(ValueError):
     """A model table is malformed; the message names model, table, action and row."""
@@ -86,6 +116,7 @@ class POMDP:
         states = _as_names(states, "state", name)
         actions = _as_names(actions, "action", name)
         S, A = len(states), len(actions)
+        check_model_size(name, S, A, S if observations is None else len(observations))
         if observations is None:
             if O is not None:
                 raise ModelError(f"model '{name}': an observation table needs observation names")

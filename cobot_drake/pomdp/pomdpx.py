@@ -17,7 +17,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .model import POMDP, ROW_TOLERANCE, ModelError
+from .model import POMDP, ROW_TOLERANCE, ModelError, check_model_size
 
 log = logging.getLogger(__name__)
 
@@ -46,6 +46,9 @@ class _Var:
         raise POMDPXError(f"{where}: '{token}' is not a value of variable '{self.name}' ({list(self.values)})")
 
 
+MAX_VALUES = 1_000_000  # values of one variable (its names are made before any table)
+
+
 def _values_of(elem: ET.Element, kind: str, where: str) -> tuple[str, ...]:
     enum = elem.find("ValueEnum")
     num = elem.find("NumValues")
@@ -58,6 +61,8 @@ def _values_of(elem: ET.Element, kind: str, where: str) -> tuple[str, ...]:
             raise POMDPXError(f"{where}: <NumValues> is not an integer: {num.text.strip()!r}") from None
         if n <= 0:
             raise POMDPXError(f"{where}: <NumValues> must be positive, got {n}")
+        if n > MAX_VALUES:
+            raise POMDPXError(f"{where}: <NumValues> {n} is over the {MAX_VALUES:,} values a variable may have")
         prefix = "s" if kind in ("prev", "curr") else kind[0]
         return tuple(f"{prefix}{i}" for i in range(n))
     raise POMDPXError(f"{where}: needs <ValueEnum> or <NumValues>")
@@ -248,8 +253,11 @@ class _Reader:
     def build(self, name: str, terminal_states: Sequence[str]) -> POMDP:
         prev, curr, act = self.state_prev, self.state_curr, self.action_var
         sizes = [len(v.values) for v in curr]
-        S, A = int(np.prod(sizes)), len(act.values)
+        S, A = int(np.prod(sizes, dtype=object)), len(act.values)
         k = len(curr)
+        Z = int(np.prod([len(v.values) for v in self.obs_vars] + [len(v.values) for v in curr if v.fully_observed],
+                        dtype=object))
+        check_model_size(name, S, A, Z)  # before the joint tables are allocated
 
         discount_el = self.root.find("Discount")
         if discount_el is None:
@@ -403,8 +411,21 @@ def _rows(matrix: np.ndarray) -> str:
     return "\n".join(" ".join(_fmt(x) for x in row) for row in matrix)
 
 
+def _writable_names(model: POMDP, fmt: str, forbidden: str, reserved=()) -> None:
+    """Refuse names the format cannot carry: empty, with whitespace (names are space-separated
+    lists) or unprintable characters (XML 1.0 has no control characters), with one of
+    ``forbidden``, or one of the format's ``reserved`` words."""
+    for kind, names in (("state", model.states), ("action", model.actions), ("observation", model.observations)):
+        bad = [n for n in names if not n or n in reserved or
+               any(c.isspace() or not c.isprintable() or c in forbidden for c in n)]
+        if bad:
+            raise ModelError(f"model '{model.name}': {kind} names {bad} cannot be written in {fmt} format")
+
+
 def write_pomdpx(model: POMDP, path) -> None:
-    """Write ``model`` as a flat (one state variable) POMDPX file; reading it back gives identical arrays."""
+    """Write ``model`` as a flat (one state variable) POMDPX file; reading it back gives identical
+    arrays. Names with whitespace, or the wildcards ``*`` and ``-``, are refused (ModelError)."""
+    _writable_names(model, "POMDPX", "", reserved=("*", "-", "null", "uniform", "identity"))
     path = Path(path)
     root = ET.Element("pomdpx", version="0.1", id=model.name)
     ET.SubElement(root, "Description").text = f"{model.name}, written by cobot_drake"
@@ -460,10 +481,7 @@ def write_pomdpx(model: POMDP, path) -> None:
 
 def write_cassandra(model: POMDP, path) -> None:
     """Write ``model`` in Cassandra's ``.pomdp`` format (as read by pomdp-solve and SARSOP)."""
-    for kind, names in (("state", model.states), ("action", model.actions), ("observation", model.observations)):
-        bad = [n for n in names if not n or any(c.isspace() or c in ":#" for c in n)]
-        if bad:
-            raise ModelError(f"model '{model.name}': {kind} names {bad} cannot be written in Cassandra format")
+    _writable_names(model, "Cassandra", ":#", reserved=("*",))
     lines = [
         f"# {model.name}, written by cobot_drake",
         f"discount: {_fmt(model.discount)}",

@@ -1,0 +1,80 @@
+"""Fuzzing the exact belief update and the planners on random small POMDPs: the belief never
+holds NaN and always sums to 1 (or the observation is refused as impossible); every planner
+returns a valid action within its budget, without an exception."""
+
+import time
+
+import numpy as np
+from hypothesis import given, strategies as st
+
+from cobot_drake.pomdp.belief import ImpossibleObservation, Recovery, update
+from cobot_drake.pomdp.model import POMDP
+from cobot_drake.pomdp.planners import make_planner
+
+
+def sparse_rows(rng, shape, zero_share):
+    """Random probability rows over the last axis, some entries exactly 0 (never a whole row)."""
+    x = rng.dirichlet(np.ones(shape[-1]), size=shape[:-1])
+    mask = rng.random(shape) < zero_share
+    mask[..., 0] &= ~np.all(mask, axis=-1)  # keep one entry of every row
+    x = np.where(mask, 0.0, x)
+    return x / x.sum(axis=-1, keepdims=True)
+
+
+@st.composite
+def random_pomdps(draw, max_states=6, max_actions=3, max_observations=4):
+    """A valid random POMDP: sizes, sparsity, rewards, discount and terminal states all drawn."""
+    S, A, Z = draw(st.integers(1, max_states)), draw(st.integers(1, max_actions)), draw(st.integers(1, max_observations))
+    rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
+    zero = draw(st.sampled_from([0.0, 0.3, 0.7]))
+    terminal = [f"s{i}" for i in range(S) if S > 1 and i > 0 and draw(st.booleans()) and draw(st.booleans())]
+    return POMDP.create(name="random", states=[f"s{i}" for i in range(S)], actions=[f"a{i}" for i in range(A)],
+                        observations=[f"o{i}" for i in range(Z)], T=sparse_rows(rng, (A, S, S), zero),
+                        O=sparse_rows(rng, (A, S, Z), zero), R=rng.normal(0, draw(st.sampled_from([1.0, 100.0])), (A, S)),
+                        discount=draw(st.sampled_from([0.5, 0.9, 0.95, 0.99])),
+                        initial_belief=sparse_rows(rng, (S,), zero), terminal_states=terminal)
+
+
+def random_walk(model: POMDP, rng, steps: int, recovery=Recovery.RAISE) -> tuple[int, int]:
+    """``steps`` updates with random actions and observations (not sampled from the model, so
+    impossible ones come up); returns (updates, impossible observations)."""
+    b, impossible = model.initial_belief.copy(), 0
+    for _ in range(steps):
+        a, o = int(rng.integers(model.n_actions)), int(rng.integers(model.n_observations))
+        try:
+            b2 = update(model, b, a, o, recovery)
+        except ImpossibleObservation:
+            impossible += 1
+            continue
+        assert not np.any(np.isnan(b2)) and np.all(b2 >= 0) and abs(b2.sum() - 1.0) < 1e-9
+        b = b2
+    return steps, impossible
+
+
+@given(model=random_pomdps(), seed=st.integers(0, 2 ** 32 - 1), likelihood=st.booleans())
+def test_belief_update_never_nan_always_sums_to_one(model, seed, likelihood):
+    random_walk(model, np.random.default_rng(seed), 1000, Recovery.LIKELIHOOD if likelihood else Recovery.RAISE)
+
+
+BUDGET_S = 0.05
+SLACK_S = 0.5  # a loaded CI machine; the check is for a search that ignores its budget, not for speed
+PLANNERS = {"despot": {"scenarios": 30, "budget_ms": 1e3 * BUDGET_S}, "despot_trials": {"scenarios": 30, "trials": 20},
+            "pomcp": {"budget_ms": 1e3 * BUDGET_S}, "offline": {"solve_time_s": BUDGET_S}}
+
+
+@given(model=random_pomdps(max_states=5), kind=st.sampled_from(sorted(PLANNERS)), seed=st.integers(0, 2 ** 32 - 1))
+def test_planners_return_a_valid_action_within_budget(model, kind, seed):
+    rng = np.random.default_rng(seed)
+    t0 = time.perf_counter()
+    planner = make_planner(kind.split("_")[0], model, rng, **PLANNERS[kind])
+    if kind == "offline":
+        assert time.perf_counter() - t0 <= BUDGET_S + SLACK_S
+    b = sparse_rows(rng, (model.n_states,), 0.3)
+    for _ in range(3):
+        t0 = time.perf_counter()
+        result = planner.plan(b)
+        elapsed = time.perf_counter() - t0
+        assert 0 <= result.action < model.n_actions and isinstance(result.action, (int, np.integer))
+        if "budget_ms" in PLANNERS[kind]:
+            assert elapsed <= BUDGET_S + SLACK_S, elapsed
+        b = sparse_rows(rng, (model.n_states,), 0.0)
