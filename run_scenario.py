@@ -68,7 +68,21 @@ def _parser():
                    help="simulated seconds per wall second (default 1 with --meshcat, else as fast as possible; 0: "
                         "as fast as possible)")
     p.add_argument("--record", type=Path, metavar="FILE.html", help="write a self-contained replay")
+    p.add_argument("--meshcat-host", default="localhost", metavar="HOST",
+                   help="the interface Meshcat listens on (default localhost; another one, such as 0.0.0.0, lets "
+                        "other machines watch and press the operator panel's buttons, and prints a warning)")
     return p
+
+
+LOCAL_HOSTS = ("localhost", "127.0.0.1", "::1")
+
+
+def meshcat_host_warning(host: str) -> str | None:
+    """The warning for a Meshcat served beyond this machine (None for localhost)."""
+    if host in LOCAL_HOSTS:
+        return None
+    return (f"Meshcat listens on {host}, not only on localhost: anyone who can reach this machine's port can watch "
+            f"the cell and, with --human operator, press the worker's buttons (no password, no encryption)")
 
 
 def _config(args, prog: str, names, base=None):
@@ -82,7 +96,7 @@ def _config(args, prog: str, names, base=None):
 
 
 def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, realtime_rate: float | None = None,
-            wait: bool = True, wait_s: float | None = None) -> dict:
+            wait: bool = True, wait_s: float | None = None, meshcat_host: str = "localhost") -> dict:
     """One run. With ``meshcat_live`` the clock starts once a viewer is there (unless not ``wait``),
     runs at ``realtime_rate`` (default 1; with only ``record``, as fast as possible), and the
     replay is published to the live page, served until Ctrl-C."""
@@ -96,7 +110,10 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         realtime_rate = 1.0 if meshcat_live else 0.0
     if meshcat_live or record:
         from pydrake.geometry import Meshcat, MeshcatParams
-        meshcat = Meshcat(MeshcatParams(host="localhost"))
+        warning = meshcat_host_warning(meshcat_host)
+        if warning:
+            print(f"warning: {warning}", file=sys.stderr, flush=True)
+        meshcat = Meshcat(MeshcatParams(host=meshcat_host))
         meshcat.SetCameraPose(np.array([2.2, -2.4, 2.0]), np.array([0.0, 0.1, 0.8]))
         if meshcat_live:
             print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
@@ -301,7 +318,10 @@ def main(argv=None) -> int:
             value = getattr(args, name)
             if value is not None and not value >= 0:
                 raise UsageError(f"run_scenario.py: argument --{name.replace('_', '-')}: must be >= 0, got {value}")
-        run_one(cfg, args.out, args.meshcat, args.record, args.realtime_rate, not args.no_wait, args.wait_s)
+        if args.meshcat_host != "localhost" and not (args.meshcat or args.record):
+            raise UsageError("run_scenario.py: --meshcat-host needs --meshcat or --record")
+        run_one(cfg, args.out, args.meshcat, args.record, args.realtime_rate, not args.no_wait, args.wait_s,
+                args.meshcat_host)
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
         return 2

@@ -91,3 +91,20 @@ def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
     assert (tmp_path / "summary.json").is_file() and proc.poll() is None  # the run is over, the page still served
     proc.send_signal(signal.SIGINT)
     assert proc.wait(timeout=30) == 0
+
+
+def test_meshcat_host_beyond_localhost_warns(tmp_path):
+    proc = subprocess.run(_cli(tmp_path, "--no-wait", "--meshcat-host", "0.0.0.0"), capture_output=True, text=True,
+                          timeout=300, stdin=subprocess.DEVNULL)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning: Meshcat listens on 0.0.0.0, not only on localhost" in proc.stderr
+    assert "Meshcat: http://" in proc.stderr
+
+
+def test_meshcat_host_default_is_localhost_without_warning():
+    import run_scenario
+    assert run_scenario._parser().parse_args(["--robot", "none"]).meshcat_host == "localhost"
+    assert run_scenario.meshcat_host_warning("localhost") is None
+    assert run_scenario.meshcat_host_warning("127.0.0.1") is None
+    assert "anyone who can reach" in run_scenario.meshcat_host_warning("192.168.1.5")
+    assert run_scenario.main(["--robot", "none", "--meshcat-host", "0.0.0.0"]) == 2  # without --meshcat: misuse
