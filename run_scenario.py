@@ -30,7 +30,6 @@ import time
 import warnings
 from pathlib import Path
 
-import numpy as np
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")  # every model is ours: never download
 
@@ -114,7 +113,8 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         if warning:
             print(f"warning: {warning}", file=sys.stderr, flush=True)
         meshcat = Meshcat(MeshcatParams(host=meshcat_host))
-        meshcat.SetCameraPose(np.array([2.2, -2.4, 2.0]), np.array([0.0, 0.1, 0.8]))
+        from cobot_drake.view import CAMERA_EYE, CAMERA_TARGET
+        meshcat.SetCameraPose(CAMERA_EYE, CAMERA_TARGET)  # the board beside the cell faces this camera
         if meshcat_live:
             print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
                   f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)

@@ -166,9 +166,12 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None) -> Station:
         if cell.robot is not None:
             planner = systems["robot_planner"]
             colours = {name: t.colour for name, t in cell.types.items()}
-            display = builder.AddNamedSystem("meshcat_display", MeshcatDisplay(meshcat, planner.states, colours))
+            display = builder.AddNamedSystem("meshcat_display", MeshcatDisplay(
+                meshcat, planner.states, colours, actions=cell.robot.model.actions, tasks=cfg.tasks))
             connect(planner, "belief", display, "belief")
             connect(human_sim, "ground_truth", display, "ground_truth")
+            connect(scheduler, "task_info", display, "task_info")
+            connect(planner, "decision", display, "decision")
     diagram = builder.Build()
     diagram.set_name("cobot_cell")
     return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems, cell=cell)

@@ -6,6 +6,9 @@ minimal stdlib websocket, so nothing else is installed):
     python run_scenario.py --robot proactive --human operator --meshcat --tasks 1 &   # prints its URL
     python docs/screenshot_page.py http://localhost:7000 docs/operator_panel.png
 
+    python run_scenario.py --robot proactive --tasks 3 --meshcat --wait-s 0 --realtime-rate 2 &
+    sleep 30; python docs/screenshot_page.py http://localhost:7000 docs/cell.png --closed   # the board, mid-task
+
 The named folders of the control panel are opened too (e.g. ``Animations``). docs/live_replay.png
 shows the replay controls of a run's recording (``--record``), opened by a script in the page:
 the same Animations controls a live run publishes to its page when it ends.
@@ -67,8 +70,9 @@ class _WebSocket:
         return payload.decode() if first & 0x0F == 1 else self.recv()
 
 
-def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_folders=()) -> None:
-    """Open ``url``, open the control panel (and the folders named), save a PNG to ``path``."""
+def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_folders=(), controls: bool = True) -> None:
+    """Open ``url``, open the control panel (and the folders named) unless not ``controls``, save a
+    PNG to ``path``."""
     browser = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--use-angle=swiftshader",
                                 "--enable-unsafe-swiftshader", "--disable-background-networking", "--no-first-run",
                                 f"--user-data-dir={tempfile.mkdtemp()}", f"--remote-debugging-port={port}",
@@ -93,7 +97,8 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_fol
                 if reply.get("id") == n:
                     return reply.get("result", {})
         time.sleep(4)  # let the page connect and draw
-        call("Runtime.evaluate", expression="document.querySelector('.dg.main .close-button').click()")
+        if controls:
+            call("Runtime.evaluate", expression="document.querySelector('.dg.main .close-button').click()")
         for name in open_folders:  # dat.gui folder titles
             call("Runtime.evaluate", expression=f"[...document.querySelectorAll('.dg li.title')].filter(e => "
                                                 f"e.textContent.trim() == {json.dumps(name)}).forEach(e => e.click())")
@@ -106,4 +111,7 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_fol
 
 
 if __name__ == "__main__":
-    screenshot(sys.argv[1], sys.argv[2], open_folders=sys.argv[3:])
+    args = sys.argv[1:]
+    closed = "--closed" in args  # the view alone, the control panel left shut (docs/cell.png)
+    args = [a for a in args if a != "--closed"]
+    screenshot(args[0], args[1], open_folders=args[2:], controls=not closed)

@@ -100,6 +100,30 @@ def test_recording_is_self_contained(tmp_path):
     assert "<script src" not in html and len(html) > 100_000
     assert _recorded_paths_contain(html, b"/cobot/belief")  # the belief bars are in the recording
     assert _recorded_paths_contain(html, b"mannequin")
+    # the board's labels travel with it: state names, legend and status as textured glTF quads
+    for needle in (b"/cobot/board/names/0", b"/cobot/board/legend/truth", b"/cobot/board/action/grasp",
+                   b"/cobot/board/time_digits/4/0", b"KHR_materials_unlit"):
+        assert _recorded_paths_contain(html, needle), needle
+
+
+def test_the_board_records_every_visibility_from_its_first_frame():
+    """A recording's track holds its first value before its first frame: each toggled label must
+    be sent at the first publish, not only when it first changes."""
+    from pydrake.geometry import Meshcat, MeshcatParams
+    from pydrake.systems.analysis import Simulator
+    from cobot_drake.scenario import ScenarioConfig
+    from cobot_drake.station import build_station
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    station = build_station(ScenarioConfig(robot="proactive", tasks=1, seed=3), meshcat=meshcat)
+    display = station.diagram.GetSubsystemByName("meshcat_display")
+    toggled = {lab.path for lab in display.board.labels if not lab.visible}
+    sim = Simulator(station.diagram)
+    sim.Initialize()
+    assert toggled <= display._recorded  # all of them, at time 0
+    sim.AdvanceTo(3.0)
+    shown = {p for p in toggled if display._sent[p]}
+    assert "/cobot/board/action/idle" in shown and "/cobot/board/type_name/normal" in shown
+    assert sum(p.startswith("/cobot/board/action/") for p in shown) == 1
 
 
 def _recorded_paths_contain(html: str, needle: bytes) -> bool:
