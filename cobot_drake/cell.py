@@ -101,13 +101,15 @@ class HumanModelWarning(UserWarning):
 
 
 def check_human_type(t: HumanType, cfg: ScenarioConfig, tasks: int = 10) -> list[str]:
-    """Why type ``t`` could not finish a task alone, if it could not: its most likely action is
-    never graspAttempt in a working state, or it wins none of ``tasks`` human-alone tasks (tasks
-    1..n, when grasps seldom fail) on the plant-free runner."""
+    """Why type ``t`` could not finish a task alone, if it could not: it (almost) never chooses
+    graspAttempt in any working state (under 1 % everywhere), or it wins none of ``tasks``
+    human-alone tasks (tasks 1..n, when grasps seldom fail) on the plant-free runner."""
     from .collab.episode import ScenarioRunner
     problems = []
-    likely = {s: HUMAN_ACTIONS[int(t.policy[t.mdp.state_index(s)].argmax())] for s in WORKING_STATES}
-    if "graspAttempt" not in likely.values():
+    grasp = HUMAN_ACTIONS.index("graspAttempt")
+    chance = {s: float(t.policy[t.mdp.state_index(s), grasp]) for s in WORKING_STATES}
+    if max(chance.values()) < 0.01:
+        likely = {s: HUMAN_ACTIONS[int(t.policy[t.mdp.state_index(s)].argmax())] for s in WORKING_STATES}
         problems.append("it never chooses graspAttempt in a working state (most likely: "
                         + ", ".join(f"{s} → {a}" for s, a in likely.items()) + ")")
     alone = dataclasses.replace(cfg, robot="none", tasks=tasks, seed=0, human_models=())

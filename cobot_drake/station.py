@@ -52,6 +52,8 @@ class Station:
     systems: dict = field(default_factory=dict)
     simulated_s: float = 0.0  # simulator time at the end of the last run
     cell: object = None  # the plain-Python parts (cobot_drake.cell.Cell)
+    extras: object = None  # what build_station's ``extend`` returned
+    simulator: object = None  # the Simulator of the last run
 
     def run(self, realtime_rate: float = 0.0):
         """Simulate until the scheduler's monitor ends the scenario; returns the task logs.
@@ -66,6 +68,7 @@ class Station:
         sim.Initialize()
         horizon = self.config.tasks * (self.scheduler.rules.timing.t_max + 10.0) + 10.0
         status = sim.AdvanceTo(horizon)
+        self.simulator = sim  # kept: its context holds every system's final state (and a logger's log)
         self.simulated_s = sim.get_context().get_time()
         if status.reason() != SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             raise RuntimeError(f"simulation stopped at {self.simulated_s:.1f} s before the scenario ended, with "
@@ -75,11 +78,14 @@ class Station:
         return self.logger.tasks
 
 
-def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None) -> Station:
+def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None) -> Station:
     """The cell's Diagram for scenario ``cfg``: the plant, the scene and the named systems.
 
     ``meshcat`` (a pydrake ``Meshcat``) adds the visualizer and the belief display; ``on_task``
-    is called with each TaskLog as its task ends. Build a fresh station for every run."""
+    is called with each TaskLog as its task ends. ``extend(builder, systems)``, if given, is
+    called before the diagram is built, to add systems of your own (a logger on a port, say;
+    ``systems`` maps names to the station's systems); what it returns is ``station.extras``.
+    Build a fresh station for every run."""
     cell = make_cell(cfg)
     layout, timing = cell.layout, cell.timing
 
@@ -172,6 +178,7 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None) -> Station:
             connect(human_sim, "ground_truth", display, "ground_truth")
             connect(scheduler, "task_info", display, "task_info")
             connect(planner, "decision", display, "decision")
+    extras = None if extend is None else extend(builder, {**systems, "plant": plant, "logger": logger})
     diagram = builder.Build()
     diagram.set_name("cobot_cell")
-    return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems, cell=cell)
+    return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems, cell=cell, extras=extras)

@@ -47,6 +47,8 @@ class HumanType:
     source: str = ""
     truth: TruthProfile = TruthProfile()  # how its steps read as the proactive robot's situations
     colour: tuple[float, float, float] = (0.6, 0.6, 0.6)  # of its marker in the Meshcat view
+    policy_kind: str = "greedy"  # how the policy was made from the MDP's values: greedy | softmax
+    temperature: float = 1.0  # of a softmax policy
 
     def action_probabilities(self, state: str) -> np.ndarray:
         return self.policy[_S[state]]
@@ -115,7 +117,8 @@ def load_human_type(path) -> HumanType:
                            T=T, R=R, discount=discount, terminal_states=OUTCOME_STATES)
     except ModelError as exc:
         raise ConfigError(path, "transitions", None, str(exc)) from None
-    return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path), truth, colour)
+    return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path), truth, colour, kind,
+                     temperature)
 
 
 def _truth_profile(path, f: Fields) -> TruthProfile:
@@ -147,7 +150,7 @@ def _colour(path, f: Fields) -> tuple[float, float, float]:
 STATE_ABBREVIATIONS = {"GS": "GlobalSuccess", "GF": "GlobalFail", "TR": "TaskRobot", "TH": "TaskHuman"}
 
 
-def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", temperature: float = 1.0,
+def load_human_type_pomdpx(path, type_name: str, policy: str | None = None, temperature: float | None = None,
                            grasp_failure_scale: float = 1.0, base: HumanType | None = None,
                            terminal=None) -> HumanType:
     """A human type from a POMDPX MDP that uses :data:`HUMAN_STATES` and :data:`HUMAN_ACTIONS`,
@@ -156,7 +159,10 @@ def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", tempera
     or GS/GF/TR/TH) says so. A DESPOT-style file, whose GlobalSuccess is absorbing and pays a
     reward on every step there, thus keeps the value of finishing. (The simulator still takes
     success and failure from the trays, whatever the MDP would sample.) ``base``, the registered
-    type it replaces, lends its ground-truth readings and colour."""
+    type it replaces, lends its ground-truth readings, its colour and, unless ``policy`` and
+    ``temperature`` are given, how she picks among the MDP's actions (a POMDPX file holds an MDP,
+    not a person's decision noise: the shipped types are softmax at 0.4, and a greedy stubborn
+    type idles for ever). Without a base the policy is greedy."""
     path = Path(path)
     mdp = read_pomdpx(path)
     missing = [s for s in HUMAN_STATES if s not in mdp.states] + [a for a in HUMAN_ACTIONS if a not in mdp.actions]
@@ -175,7 +181,10 @@ def load_human_type_pomdpx(path, type_name: str, policy: str = "greedy", tempera
     mdp = POMDP.create(name=f"human-{type_name}", states=HUMAN_STATES, actions=HUMAN_ACTIONS, observations=None,
                        T=T, R=R, discount=mdp.discount, terminal_states=terminal)
     extra = {} if base is None else {"truth": base.truth, "colour": base.colour}
-    return HumanType(type_name, mdp, _policy_from(mdp, policy, temperature), grasp_failure_scale, str(path), **extra)
+    policy = policy or (base.policy_kind if base is not None else "greedy")
+    temperature = temperature if temperature is not None else (base.temperature if base is not None else 1.0)
+    return HumanType(type_name, mdp, _policy_from(mdp, policy, temperature), grasp_failure_scale, str(path), **extra,
+                     policy_kind=policy, temperature=temperature)
 
 
 def despot_style(t: HumanType) -> POMDP:

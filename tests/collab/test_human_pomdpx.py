@@ -59,9 +59,26 @@ def test_the_plausibility_check_warns_on_a_type_that_never_grasps_and_strict_ref
     with pytest.warns(HumanModelWarning) as record:
         make_cell(ScenarioConfig(robot="none", tasks=1, human_models=forced))
     text = " ".join(str(w.message) for w in record)
-    assert "never chooses graspAttempt" in text and "won none of 10 tasks" in text and "'stubborn'" in text
-    with pytest.raises(ConfigError, match="never chooses graspAttempt"):
+    # as the stubborn type she picks softmax at 0.4: graspAttempt 6.7 % of the time, never once finishing
+    assert "won none of 10 tasks" in text and "'stubborn'" in text and "never chooses" not in text
+    with pytest.raises(ConfigError, match="won none of 10 tasks"):
         make_cell(ScenarioConfig(robot="none", tasks=1, human_models=forced, strict=True))
+    greedy = load_human_type_pomdpx(HAND, "stubborn", policy="greedy", terminal=("GS", "GF"))
+    from cobot_drake.cell import check_human_type
+    assert "never chooses graspAttempt" in check_human_type(greedy, ScenarioConfig())[0]
+
+
+def test_a_pomdpx_type_picks_its_actions_as_the_type_it_replaces(tmp_path):
+    """The file holds the MDP; her decision noise is the registered type's (softmax at 0.4)."""
+    from cobot_drake.collab.human import default_human_types, despot_style
+    from cobot_drake.pomdp import write_pomdpx
+    ours = default_human_types()["stubborn"]
+    path = tmp_path / "stubborn.pomdpx"
+    write_pomdpx(despot_style(ours), path)
+    loaded = load_human_type_pomdpx(path, "stubborn", base=ours)
+    assert (loaded.policy_kind, loaded.temperature) == ("softmax", 0.4)
+    assert np.allclose(loaded.policy, ours.policy, atol=1e-6)
+    assert load_human_type_pomdpx(path, "stubborn").policy_kind == "greedy"  # no base: greedy, as before
 
 
 def test_the_cli_takes_terminal_states_and_warns_on_stderr(tmp_path):
@@ -73,7 +90,7 @@ def test_the_cli_takes_terminal_states_and_warns_on_stderr(tmp_path):
     assert warned.returncode == 0 and "warning: human type 'normal'" in warned.stderr and "Traceback" not in warned.stderr
     strict = subprocess.run(base + ["--human-model", f"normal={HAND}:terminal=GS,GF", "--strict"],
                             capture_output=True, text=True, timeout=300)
-    assert strict.returncode == 2 and "never chooses graspAttempt" in strict.stderr
+    assert strict.returncode == 2 and "won none of 10 tasks" in strict.stderr
 
 
 def test_a_scenario_yaml_names_the_terminal_states(tmp_path):
