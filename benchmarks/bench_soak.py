@@ -1,8 +1,10 @@
 """Soak: 1,000 tasks in one Drake diagram, resident memory and wall time per 100 tasks.
 
 Targets (issue 13): after the first 100 tasks, resident memory grows by less than 10 % and the
-wall time per task stays flat (each later block of 100 within 15 % of the second block's, judged
-per simulated task second so that a block of shorter tasks is not mistaken for a faster engine).
+time per task stays flat: the CPU time per simulated task second of each later block of 100 within
+15 % of the second block's (per simulated second, so that a block of shorter tasks is not mistaken
+for a faster engine; CPU time, so that another process sharing the cores does not look like a
+slower engine). Wall time is shown beside it.
 
 The shipped schedule ends its bands at task 200 (a shift is 40 tasks); past it every human would
 be the default type with no failed grasps, a different world. So the soak runs on a copy of the
@@ -59,14 +61,15 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         cfg = ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed,
                              models_dir=str(stretched_models(args.tasks, Path(tmp))))
-        marks = []  # (tasks done, wall s, simulated task seconds so far, RSS MiB)
+        marks = []  # (tasks done, wall s, simulated task seconds so far, RSS MiB, CPU s)
         simulated = [0.0]
-        start = time.perf_counter()
+        start, cpu0 = time.perf_counter(), time.process_time()
 
         def on_task(t):
             simulated[0] += t.duration_s
             if t.index % args.block == 0:
-                marks.append((t.index, time.perf_counter() - start, simulated[0], rss_mib()))
+                marks.append((t.index, time.perf_counter() - start, simulated[0], rss_mib(),
+                              time.process_time() - cpu0))
                 print(f"  {t.index:5d} tasks  {marks[-1][1]:7.1f} s wall  RSS {marks[-1][3]:6.0f} MiB",
                       file=sys.stderr, flush=True)
 
@@ -75,21 +78,22 @@ def main(argv=None) -> int:
         logs = station.run()
     assert len(logs) == args.tasks
     print(f"soak: robot {args.robot}, {args.tasks} tasks, seed {args.seed}, one diagram")
-    print("| tasks | wall s | wall s per task | task s per wall s | RSS MiB |")
-    print("|---|---|---|---|---|")
-    prev = (0, 0.0, 0.0)
+    print("| tasks | wall s | CPU s | wall s per task | CPU ms per task second | RSS MiB |")
+    print("|---|---|---|---|---|---|")
+    prev = (0, 0.0, 0.0, 0.0, 0.0)
     rows = []
-    for n, wall, sim, rss in marks:
-        dt, ds = wall - prev[1], sim - prev[2]
-        rows.append((dt / (n - prev[0]), ds / dt, rss))
-        print(f"| {prev[0] + 1}–{n} | {dt:.1f} | {dt / (n - prev[0]):.3f} | {ds / dt:.1f} | {rss:.0f} |")
-        prev = (n, wall, sim)
+    for n, wall, sim, rss, cpu in marks:
+        dt, ds, dc = wall - prev[1], sim - prev[2], cpu - prev[4]
+        rows.append((dt / (n - prev[0]), 1e3 * dc / ds, rss))
+        print(f"| {prev[0] + 1}–{n} | {dt:.1f} | {dc:.1f} | {dt / (n - prev[0]):.3f} | {1e3 * dc / ds:.1f} | "
+              f"{rss:.0f} |")
+        prev = (n, wall, sim, rss, cpu)
     growth = marks[-1][3] / marks[0][3] - 1
     base_rate = rows[1][1]
     worst = max(abs(r[1] / base_rate - 1) for r in rows[1:])
     print(f"memory growth after the first {args.block} tasks: {100 * growth:+.1f} % (target < 10 %: "
           f"{'met' if growth < 0.10 else 'MISSED'})")
-    print(f"speed (simulated task s per wall s) of blocks 2..{len(rows)}: worst {100 * worst:.1f} % from block 2's "
+    print(f"CPU time per simulated task second, blocks 2..{len(rows)}: worst {100 * worst:.1f} % from block 2's "
           f"(target flat, within 15 %: {'met' if worst <= 0.15 else 'MISSED'})")
     print(f"total {marks[-1][1]:.0f} s wall for {marks[-1][2]:.0f} simulated s")
     return 0

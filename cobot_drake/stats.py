@@ -10,7 +10,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import stats as _stats
+
+
+def _scipy_stats():
+    """``scipy.stats``, imported on first use: it takes most of a second and ~50 MiB, which a
+    worker process that only simulates should not pay."""
+    from scipy import stats
+    return stats
 
 EXACT_UP_TO = 16  # scenarios: up to 2^16 sign patterns are enumerated; beyond, Monte Carlo
 MONTE_CARLO_FLIPS = 20000
@@ -23,7 +29,7 @@ def mean_ci95(values) -> tuple[float, float]:
         raise ValueError("no values to summarise")
     if x.size == 1:
         return float(x[0]), math.inf
-    q = float(_stats.t.ppf(0.975, x.size - 1))
+    q = float(_scipy_stats().t.ppf(0.975, x.size - 1))
     return float(x.mean()), q * float(x.std(ddof=1)) / math.sqrt(x.size)
 
 
@@ -35,7 +41,7 @@ def paired_permutation_p(differences, seed: int = 0) -> float:
     d = np.asarray([x for x in differences if x is not None], dtype=float)
     if d.size == 0 or np.allclose(d, 0):
         return 1.0
-    result = _stats.permutation_test((d,), np.mean, permutation_type="samples", vectorized=True, axis=-1,
+    result = _scipy_stats().permutation_test((d,), np.mean, permutation_type="samples", vectorized=True, axis=-1,
                                      n_resamples=np.inf if d.size <= EXACT_UP_TO else MONTE_CARLO_FLIPS,
                                      alternative="two-sided", rng=np.random.default_rng(seed))
     return float(result.pvalue)
@@ -51,5 +57,5 @@ def wilson_interval(k: int, n: int) -> tuple[float, float]:
     """The 95 % Wilson score interval of ``k`` successes in ``n`` (``(0, 1)`` when n is 0)."""
     if n == 0:
         return 0.0, 1.0
-    ci = _stats.binomtest(int(k), int(n)).proportion_ci(confidence_level=0.95, method="wilson")
+    ci = _scipy_stats().binomtest(int(k), int(n)).proportion_ci(confidence_level=0.95, method="wilson")
     return float(ci.low), float(ci.high)
