@@ -21,18 +21,24 @@ def sparse_rows(rng, shape, zero_share):
     return x / x.sum(axis=-1, keepdims=True)
 
 
+def random_pomdp(rng, S: int, A: int, Z: int, zero: float, reward_scale: float = 1.0, discount: float = 0.95,
+                 terminal=()) -> POMDP:
+    """A valid random POMDP with S states, A actions and Z observations, a share ``zero`` of
+    its probabilities exactly 0 (so some observations are impossible), rewards N(0, scale)."""
+    return POMDP.create(name="random", states=[f"s{i}" for i in range(S)], actions=[f"a{i}" for i in range(A)],
+                        observations=[f"o{i}" for i in range(Z)], T=sparse_rows(rng, (A, S, S), zero),
+                        O=sparse_rows(rng, (A, S, Z), zero), R=rng.normal(0, reward_scale, (A, S)), discount=discount,
+                        initial_belief=sparse_rows(rng, (S,), zero), terminal_states=terminal)
+
+
 @st.composite
 def random_pomdps(draw, max_states=6, max_actions=3, max_observations=4):
     """A valid random POMDP: sizes, sparsity, rewards, discount and terminal states all drawn."""
     S, A, Z = draw(st.integers(1, max_states)), draw(st.integers(1, max_actions)), draw(st.integers(1, max_observations))
     rng = np.random.default_rng(draw(st.integers(0, 2 ** 32 - 1)))
-    zero = draw(st.sampled_from([0.0, 0.3, 0.7]))
     terminal = [f"s{i}" for i in range(S) if S > 1 and i > 0 and draw(st.booleans()) and draw(st.booleans())]
-    return POMDP.create(name="random", states=[f"s{i}" for i in range(S)], actions=[f"a{i}" for i in range(A)],
-                        observations=[f"o{i}" for i in range(Z)], T=sparse_rows(rng, (A, S, S), zero),
-                        O=sparse_rows(rng, (A, S, Z), zero), R=rng.normal(0, draw(st.sampled_from([1.0, 100.0])), (A, S)),
-                        discount=draw(st.sampled_from([0.5, 0.9, 0.95, 0.99])),
-                        initial_belief=sparse_rows(rng, (S,), zero), terminal_states=terminal)
+    return random_pomdp(rng, S, A, Z, draw(st.sampled_from([0.0, 0.3, 0.7])), draw(st.sampled_from([1.0, 100.0])),
+                        draw(st.sampled_from([0.5, 0.9, 0.95, 0.99])), terminal)
 
 
 def random_walk(model: POMDP, rng, steps: int, recovery=Recovery.RAISE) -> tuple[int, int]:
