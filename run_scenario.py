@@ -113,7 +113,7 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         if warning:
             print(f"warning: {warning}", file=sys.stderr, flush=True)
         meshcat = Meshcat(MeshcatParams(host=meshcat_host))
-        from cobot_drake.view import CAMERA_EYE, CAMERA_TARGET
+        from cobot_drake.view import CAMERA_EYE, CAMERA_TARGET, RECORDING_FPS
         meshcat.SetCameraPose(CAMERA_EYE, CAMERA_TARGET)  # the board beside the cell faces this camera
         if meshcat_live:
             print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
@@ -134,7 +134,7 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         if meshcat is not None:
             if meshcat_live and wait:
                 wait_for_viewer(meshcat.GetNumActiveConnections, wait_s=wait_s, stdin=sys.stdin)
-            meshcat.StartRecording()
+            meshcat.StartRecording(frames_per_second=RECORDING_FPS)
         logs = station.run(realtime_rate=realtime_rate)
     finally:
         tasks_file.close()

@@ -24,7 +24,7 @@ from multiprocessing import get_context
 
 from cobot_drake.collab.episode import ScenarioRunner
 from cobot_drake.collab.metrics import scenario_metrics
-from cobot_drake.pomdp.evaluate import mean_ci95
+from cobot_drake.stats import mean_ci95
 from cobot_drake.scenario import PlannerConfig, ScenarioConfig
 
 

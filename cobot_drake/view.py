@@ -136,6 +136,13 @@ LEGEND = (
 )
 TIME_DIGITS = 5  # up to 99,999 simulated seconds
 
+# Keyframes a second in a recording (--record, and the replay a live run leaves on its page). Every
+# keyframe holds the pose of every moving frame (arm, products, mannequin bones: about 7 KB), so
+# Meshcat's default of 64 made 350 KB per simulated second and a 40-task replay of 300 MB; at 8 the
+# browser's linear interpolation still draws the arm's 1-2 s motions smoothly, and a replay takes
+# about 46 KB per simulated second. The live view keeps the visualizer's 64 Hz.
+RECORDING_FPS = 8.0
+
 
 @dataclass
 class Board:

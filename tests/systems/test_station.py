@@ -106,6 +106,22 @@ def test_recording_is_self_contained(tmp_path):
         assert _recorded_paths_contain(html, needle), needle
 
 
+def test_a_recording_takes_at_most_50_kb_per_simulated_second():
+    from pydrake.geometry import Meshcat, MeshcatParams
+    from cobot_drake.scenario import ScenarioConfig
+    from cobot_drake.station import build_station
+    from cobot_drake.view import RECORDING_FPS
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    station = build_station(ScenarioConfig(robot="proactive", tasks=1, seed=1), meshcat=meshcat)
+    scene = len(meshcat.StaticHtml())  # the viewer and the scene, before any frame
+    meshcat.StartRecording(frames_per_second=RECORDING_FPS)
+    station.run()
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    per_s = (len(meshcat.StaticHtml()) - scene) / station.simulated_s
+    assert 20_000 < per_s <= 50_000, per_s  # the arm, the products and the mannequin move in it
+
+
 def test_the_board_records_every_visibility_from_its_first_frame():
     """A recording's track holds its first value before its first frame: each toggled label must
     be sent at the first publish, not only when it first changes."""

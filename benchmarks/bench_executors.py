@@ -1,0 +1,71 @@
+"""The local process pool against a Dask LocalCluster: start-up, a small experiment, memory.
+
+    python benchmarks/bench_executors.py [--jobs 2] [--scenarios 4] [--tasks 10]
+
+Why the pool is the default for --jobs: it starts faster and holds less memory for the same
+runs. Both write byte-identical files (checked here too).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
+
+from cobot_drake.executor import make_executor  # noqa: E402
+from cobot_drake.experiment import run_experiment  # noqa: E402
+from cobot_drake.scenario import ScenarioConfig  # noqa: E402
+
+
+def _noop():
+    return os.getpid()
+
+
+def _tree_rss_mib(pids) -> float:
+    total = 0
+    for pid in pids:
+        try:
+            with open(f"/proc/{pid}/statm") as f:
+                total += int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+        except OSError:
+            pass
+    return total / 2 ** 20
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--scenarios", type=int, default=4)
+    p.add_argument("--tasks", type=int, default=10)
+    args = p.parse_args(argv)
+    print(f"| executor | start-up and {args.jobs} first calls s | workers' RSS MiB | experiment {args.scenarios} x "
+          f"{args.tasks} x 3 (runner) s |")
+    print("|---|---|---|---|")
+    files = {}
+    for label, cluster in (("local process pool (--jobs)", None), ("Dask LocalCluster (--cluster local:N)",
+                                                                   f"local:{args.jobs}")):
+        t0 = time.perf_counter()
+        with make_executor(args.jobs, cluster) as ex:
+            pids = {pid for _, pid in ex.imap_unordered(_noop, [()] * (4 * args.jobs), progress=False)}
+            start = time.perf_counter() - t0
+            rss = _tree_rss_mib(pids)
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            run_experiment(ScenarioConfig(tasks=args.tasks), args.scenarios, Path(tmp), args.jobs, progress=False,
+                           engine="runner", cluster=cluster)
+            run = time.perf_counter() - t0
+            files[label] = {str(q.relative_to(tmp)): q.read_bytes() for q in sorted(Path(tmp).rglob("*"))
+                            if q.is_file() and q.name != ".lock"}
+        print(f"| {label} | {start:.1f} | {rss:.0f} ({len(pids)} processes) | {run:.1f} |")
+    a, b = files.values()
+    print(f"files identical: {a == b} ({len(a)} files)")
+    return 0 if a == b else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
