@@ -8,6 +8,8 @@ the outcomes not listed. Rows must sum to 1 (±1e-6).
 
 from __future__ import annotations
 
+import math
+
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -122,7 +124,12 @@ def check_number(file, field, v, low=None, high=None, reasoned=True) -> float:
         v = v[0]
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ConfigError(file, field, v, "expected a number")
-    v = float(v)
+    try:
+        v = float(v)
+    except OverflowError:  # an integer beyond any float
+        raise ConfigError(file, field, v, "expected a finite number") from None
+    if not math.isfinite(v):  # .nan, .inf: every comparison below would let NaN through
+        raise ConfigError(file, field, v, "expected a finite number")
     if low is not None and v < low:
         raise ConfigError(file, field, v, f"must be >= {low}")
     if high is not None and v > high:

@@ -36,6 +36,10 @@ STAGE2 = ("NeedsToBeReminded", "NeedsHelp", "NoNeedHelp")
 TERMINAL = ("GlobalSuccess", "GlobalFail")
 
 
+REWARD_LIMIT = 1e6  # the task's rewards are a few units; beyond a million a value is a typo, and would
+# overflow the value iterations and bounds computed from it
+
+
 def load_rewards(path, states, actions) -> np.ndarray:
     """R[a, s'] for the given state and action names (entries naming others are ignored)."""
     path, data = load_yaml(path)
@@ -45,7 +49,7 @@ def load_rewards(path, states, actions) -> np.ndarray:
     for s in table.data:
         row = table.sub(s)
         for a in row.data:
-            value = row.number(a)
+            value = row.number(a, low=-REWARD_LIMIT, high=REWARD_LIMIT)
             if a not in PROACTIVE_ACTIONS:
                 raise ConfigError(path, row.name(a), a, f"unknown action; known: {', '.join(PROACTIVE_ACTIONS)}")
             if s not in PROACTIVE_STATES + REACTIVE_STATES:

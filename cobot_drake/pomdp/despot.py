@@ -114,11 +114,13 @@ class DESPOT:
 
     With ``budget_s=None`` and a ``max_trials`` cap the search is a pure function of the seed;
     a wall-clock budget makes the number of trials (and so the result) depend on the machine.
-    Usually built by name: ``make_planner("despot", model, rng, scenarios=200, trials=30)``.
+    With the default bounds a node is expanded by one compiled call (numba), with the same numbers
+    as the numpy expansion (``compiled_expansion=False``). Usually built by name: ``make_planner("despot", model, rng, scenarios=200, trials=30)``.
     """
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
-                 lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None):
+                 lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None,
+                 compiled_expansion: bool = True):
         if config.budget_s is None and config.max_trials is None:
             raise ValueError("DESPOT needs a time budget, a trial cap, or both")
         if config.scenarios < 1 or config.depth < 1:
@@ -132,6 +134,11 @@ class DESPOT:
         self._discounts = model.discount ** np.arange(config.depth + 2)
         self._streams = np.zeros((0, 0, 2))
         self._expand_cost = 0.0
+        self._kernel = None  # the compiled expansion, for the default bounds (same numbers, faster)
+        if type(self.lower_bound) is BlindPolicyLowerBound and type(self.upper_bound) is MDPUpperBound \
+                and compiled_expansion:
+            from ._despot_kernel import expand
+            self._kernel = expand
 
     # -- tree mechanics ----------------------------------------------------------------
     def _new_vnode(self, depth, states, scenarios):
@@ -151,6 +158,55 @@ class DESPOT:
         return v
 
     def _expand(self, v):
+        if self._kernel is not None:
+            return self._expand_compiled(v)
+        return self._expand_numpy(v)
+
+    def _expand_compiled(self, v):
+        """:meth:`_expand_numpy`'s numbers from one compiled call (:mod:`._despot_kernel`), for the
+        default bounds; only the tree's node objects are made here."""
+        m, K, lam = self.model, self.K, self.config.regularization
+        u_t = self._streams[v.scenarios, v.depth, 0]
+        u_o = self._streams[v.scenarios, v.depth, 1]
+        step, nxt, order, g_a, g_o, g_lo, g_hi, g_term, g_lower, g_lower_a, g_upper = self._kernel(
+            v.states, u_t, u_o, self._cum_T, self._cum_O, m.R, m.terminal, self.lower_bound.values,
+            self.upper_bound.values)
+        scale = self._discounts[v.depth] / K
+        child_scale = self._discounts[v.depth + 1] / K
+        states_sorted = np.take_along_axis(nxt, order, axis=1)  # each action's particles, grouped
+        scenarios_sorted = v.scenarios[order]
+        depth = v.depth + 1
+        v.children = []
+        # bounds stay numpy floats, as in the numpy expansion: Python's sum() adds exact floats with
+        # compensation (3.12) but numpy floats plainly, and the two can differ in the last bit
+        rows = zip(g_a.tolist(), g_o.tolist(), g_lo.tolist(), g_hi.tolist(), g_term.tolist(),
+                   g_lower * child_scale, g_lower_a.tolist(), g_upper * child_scale)
+        q = None
+        for a, o, lo, hi, term, lower, lower_a, upper in rows:
+            if q is None or a != q.action:
+                if q is not None:
+                    self._finish_q(q, v)
+                q = _QNode(a)
+                q.step_reward = float(step[a]) * scale - lam
+                st, sc = states_sorted[a], scenarios_sorted[a]
+            c = _VNode(depth, st[lo:hi], sc[lo:hi])
+            if term:
+                c.default_lower, c.default_action, c.upper = 0.0, 0, 0.0
+            else:
+                c.default_lower, c.default_action, c.upper = lower, lower_a, upper
+            c.default_lower -= lam
+            c.upper = max(c.upper, c.default_lower)
+            c.lower = c.default_lower
+            q.children[o] = c
+        self._finish_q(q, v)
+
+    def _finish_q(self, q, v):
+        self._nodes += len(q.children)
+        q.lower = q.step_reward + sum(c.lower for c in q.children.values())
+        q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+        v.children.append(q)
+
+    def _expand_numpy(self, v):
         m = self.model
         u_t = self._streams[v.scenarios, v.depth, 0][:, None]
         u_o = self._streams[v.scenarios, v.depth, 1][:, None]

@@ -14,6 +14,7 @@ function of its seed. Adding a planner is one :class:`PlannerKind` entry in :dat
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
@@ -46,9 +47,9 @@ class Setting:
     def check(self, value):
         if value is None:
             return None
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or \
                 (self.kind is int and value != int(value)):
-            raise SettingError(self.name, value, f"expected {'a whole number' if self.kind is int else 'a number'}")
+            raise SettingError(self.name, value, f"expected {'a whole number' if self.kind is int else 'a finite number'}")
         if not self.low <= value <= self.high:
             raise SettingError(self.name, value, f"expected a value in [{self.low:g}, {self.high:g}]")
         return self.kind(value)
@@ -105,7 +106,7 @@ PLANNERS: dict[str, PlannerKind] = {p.name: p for p in (
 
 
 def planner_kind(name: str) -> PlannerKind:
-    if name not in PLANNERS:
+    if not isinstance(name, str) or name not in PLANNERS:
         raise SettingError("kind", name, f"unknown planner; known: {', '.join(PLANNERS)}")
     return PLANNERS[name]
 

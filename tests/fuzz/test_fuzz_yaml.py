@@ -98,3 +98,28 @@ def test_mutated_scenario_yaml_loads_or_is_a_config_error(tmp_path_factory, data
         assert str(path) in str(exc)
         return
     assert isinstance(cfg, ScenarioConfig) and cfg.tasks >= 1
+
+
+# what the long campaign (benchmarks/bench_fuzz.py) found, kept as plain cases
+@pytest.mark.parametrize("planner, field", [({"kind": []}, "planner.kind"), ({"kind": "despot", "scenarios": float("nan")},
+                                                                              "planner.scenarios"),
+                                            ({"kind": "pomcp", "trials": float("inf")}, "planner.trials")])
+def test_found_by_fuzzing_bad_planner_values_are_config_errors(tmp_path, planner, field):
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({"robot": "proactive", "planner": planner}))
+    with pytest.raises(ConfigError) as info:
+        load_scenario(path)
+    assert info.value.field == field and str(path) in str(info.value)
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), 1e300])
+def test_found_by_fuzzing_a_non_finite_or_huge_reward_names_the_rewards_file(models_copy, value):
+    original = (models_copy / "robot_rewards.yaml").read_text()
+    data = yaml.safe_load(original)
+    data["rewards"]["GlobalSuccess"]["idle"] = [value, "a typo"]
+    (models_copy / "robot_rewards.yaml").write_text(yaml.safe_dump(data))
+    try:
+        with pytest.raises(ConfigError, match="robot_rewards.yaml: field 'rewards.GlobalSuccess.idle'"):
+            _proactive(models_copy, models_copy / "robot_rewards.yaml")
+    finally:
+        (models_copy / "robot_rewards.yaml").write_text(original)
