@@ -139,6 +139,11 @@ class DESPOT:
                 and compiled_expansion:
             from ._despot_kernel import expand
             self._kernel = expand
+            # compile (or load from numba's cache) now, for these arrays' types: never inside a
+            # budgeted decision
+            one = np.zeros(1, dtype=np.int64)
+            expand(one, np.zeros(1), np.zeros(1), self._cum_T, self._cum_O, model.R, model.terminal,
+                   self.lower_bound.values, self.upper_bound.values)
 
     # -- tree mechanics ----------------------------------------------------------------
     def _new_vnode(self, depth, states, scenarios):
