@@ -163,7 +163,9 @@ class DESPOT:
         return v
 
     def _expand(self, v):
-        if self._kernel is not None:
+        # the bounds may be swapped after construction: the kernel computes only the default ones
+        if self._kernel is not None and type(self.lower_bound) is BlindPolicyLowerBound \
+                and type(self.upper_bound) is MDPUpperBound:
             return self._expand_compiled(v)
         return self._expand_numpy(v)
 
