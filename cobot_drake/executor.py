@@ -118,7 +118,7 @@ class DaskExecutor:
 
     name = "dask"
 
-    def __init__(self, address: str | None = None, jobs: int = 1):
+    def __init__(self, address: str | None = None, jobs: int = 1, connect_timeout_s: float = 10.0):
         try:
             from distributed import Client, LocalCluster
         except ImportError as exc:  # pragma: no cover - a dependency of the package
@@ -130,7 +130,7 @@ class DaskExecutor:
                                              dashboard_address=None, host="127.0.0.1")
                 self.client = Client(self._cluster)
             else:
-                self.client = Client(address, timeout="10s")
+                self.client = Client(address, timeout=f"{connect_timeout_s}s")
         except OSError as exc:
             self.close()
             raise ExecutorError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
