@@ -2,8 +2,8 @@
 
     python benchmarks/bench_executors.py [--jobs 2] [--scenarios 4] [--tasks 10]
 
-Why the pool is the default for --jobs: it starts faster and holds less memory for the same
-runs. Both write byte-identical files (checked here too).
+Why the pool is the default for --jobs: it starts faster, holds less memory a worker and opens no
+ports; both write byte-identical files (checked here too).
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ def main(argv=None) -> int:
     p.add_argument("--scenarios", type=int, default=4)
     p.add_argument("--tasks", type=int, default=10)
     args = p.parse_args(argv)
-    print(f"| executor | start-up and {args.jobs} first calls s | workers' RSS MiB | experiment {args.scenarios} x "
+    print(f"| executor | start-up and {4 * args.jobs} empty calls, s | workers' RSS MiB | experiment {args.scenarios} x "
           f"{args.tasks} x 3 (runner) s |")
     print("|---|---|---|---|")
     files = {}

@@ -9,9 +9,10 @@
 ``fn`` must be a module-level function and every item a picklable tuple of its arguments; results
 come back as they complete, each paired with its item, under one progress bar (tqdm, on stderr).
 
-The local pool is the default: it starts in well under a second, where a Dask ``LocalCluster``
-(scheduler, nanny and worker processes) needs a few seconds and more memory for the same work
-(``benchmarks/bench_executors.py`` measures both). Both retry the runs of a lost worker: the
+The local pool is the default: it opens no ports and starts no scheduler or nanny processes; here
+it started in 0.3 s against the ``LocalCluster``'s 0.9 s, its worker holding 34 MiB against about
+60 MiB a Dask worker, and a small experiment ran about as fast on either (4.3 s and 3.8 s;
+``benchmarks/bench_executors.py`` measures both in one run). Both retry the runs of a lost worker: the
 pool by restarting itself (``BrokenProcessPool``) up to ``retries`` times, Dask through its
 scheduler (``distributed.scheduler.allowed-failures``). An exception raised by ``fn`` itself is
 not retried: it is re-raised here, as from a plain call.
