@@ -210,22 +210,23 @@ def output_folder(out: Path):
         lock.close()
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``path`` through a temporary file and a rename: a kill leaves the old file or the new one."""
+@contextmanager
+def replacing(path: Path):
+    """Yield a temporary name beside ``path``; once the block has written it, rename it to
+    ``path``. A kill leaves the old file or the new one, never half of one."""
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
+    yield tmp
     tmp.replace(path)
+
+
+def write_atomic(path: Path, text: str) -> None:
+    with replacing(path) as tmp:
+        tmp.write_text(text)
 
 
 def save_figure(fig, path: Path, dpi: int) -> None:
-    """``fig.savefig`` through a temporary file and a rename (see :func:`write_atomic`)."""
-    tmp = path.with_name(path.name + ".tmp")
-    fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip("."))
-    tmp.replace(path)
-
-
-def _run_item(condition, k, cfg, out, engine):
-    return run_one(condition, k, cfg, out, engine)
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip("."))
 
 
 def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs") -> None:
@@ -237,7 +238,7 @@ def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc
     if not todo:
         return
     with make_executor(jobs, cluster) as executor:
-        for _ in executor.imap_unordered(_run_item, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
+        for _ in executor.imap_unordered(run_one, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
                                          initial=len(runs) - len(todo), total=len(runs)):
             pass
 
@@ -300,8 +301,7 @@ def write_per_task(path: Path, runs) -> None:
     import csv
     from .collab.metrics import TASK_ID_COLUMNS, task_columns, task_row
     columns = list(PER_TASK_ID) + [c for c in task_columns() if c not in TASK_ID_COLUMNS]
-    tmp = path.with_name(path.name + ".tmp")
-    with tmp.open("w", newline="") as f:
+    with replacing(path) as tmp, tmp.open("w", newline="") as f:
         w = csv.DictWriter(f, columns)
         w.writeheader()
         for cond, scenario_runs in runs.items():
@@ -312,7 +312,6 @@ def write_per_task(path: Path, runs) -> None:
                                task=t.index, trust=int(t.trust))
                     del row["index"]
                     w.writerow(row)
-    tmp.replace(path)
 
 
 def read_per_task(path: Path) -> list[dict]:
@@ -679,12 +678,10 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
                 for summary, tasks in load_runs(folder, c, scenarios):
                     rows.append({"axis": axis, "value": value, "condition": c, "scenario": summary["scenario"],
                                  **scenario_metrics(tasks, with_robot)})
-        tmp = out / "ablation.csv.tmp"
-        with tmp.open("w", newline="") as f:
+        with replacing(out / "ablation.csv") as tmp, tmp.open("w", newline="") as f:
             w = csv.DictWriter(f, ["axis", "value", "condition", "scenario", *METRICS])
             w.writeheader()
             w.writerows(rows)
-        tmp.replace(out / "ablation.csv")
         _ablation_plots(rows, axes, out)
     return out / "ablation.csv"
 
