@@ -135,8 +135,7 @@ class DESPOT:
         self._streams = np.zeros((0, 0, 2))
         self._expand_cost = 0.0
         self._kernel = None  # the compiled expansion, for the default bounds (same numbers, faster)
-        if type(self.lower_bound) is BlindPolicyLowerBound and type(self.upper_bound) is MDPUpperBound \
-                and compiled_expansion:
+        if compiled_expansion and self._default_bounds():
             from ._despot_kernel import expand
             self._kernel = expand
             # compile (or load from numba's cache) now, for these arrays' types: never inside a
@@ -150,22 +149,37 @@ class DESPOT:
         v = _VNode(depth, states, scenarios)
         scale = self._discounts[depth] / self.K
         if self.model.terminal[states].all():
-            v.default_lower, v.default_action, v.upper = 0.0, 0, 0.0
+            self._leaf_bounds(v, None, 0, None)
         else:
             lb, a = self.lower_bound(states, scenarios, depth)
-            v.default_lower, v.default_action = lb * scale, a
-            v.upper = self.upper_bound(states) * scale
-        lam = self.config.regularization
-        v.default_lower -= lam  # a leaf still costs one policy node
-        v.upper = max(v.upper, v.default_lower)
-        v.lower = v.default_lower
+            self._leaf_bounds(v, lb * scale, a, self.upper_bound(states) * scale)
         self._nodes += 1
         return v
 
+    def _leaf_bounds(self, v, lower, action, upper) -> None:
+        """A new node's bounds from its default policy's value and its upper bound, in root units
+        (both None: every particle is terminal, worth exactly 0)."""
+        if lower is None:
+            v.default_lower, v.default_action, v.upper = 0.0, 0, 0.0
+        else:
+            v.default_lower, v.default_action, v.upper = lower, action, upper
+        v.default_lower -= self.config.regularization  # a leaf still costs one policy node
+        v.upper = max(v.upper, v.default_lower)
+        v.lower = v.default_lower
+
+    @staticmethod
+    def _q_bounds(q) -> None:
+        """An action node's bounds: its step reward plus its children's."""
+        q.lower = q.step_reward + sum(c.lower for c in q.children.values())
+        q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+
+    def _default_bounds(self) -> bool:
+        """Whether the bounds are the defaults, the only ones the compiled expansion computes (a
+        caller may swap them after construction)."""
+        return type(self.lower_bound) is BlindPolicyLowerBound and type(self.upper_bound) is MDPUpperBound
+
     def _expand(self, v):
-        # the bounds may be swapped after construction: the kernel computes only the default ones
-        if self._kernel is not None and type(self.lower_bound) is BlindPolicyLowerBound \
-                and type(self.upper_bound) is MDPUpperBound:
+        if self._kernel is not None and self._default_bounds():
             return self._expand_compiled(v)
         return self._expand_numpy(v)
 
@@ -197,20 +211,13 @@ class DESPOT:
                 q.step_reward = float(step[a]) * scale - lam
                 st, sc = states_sorted[a], scenarios_sorted[a]
             c = _VNode(depth, st[lo:hi], sc[lo:hi])
-            if term:
-                c.default_lower, c.default_action, c.upper = 0.0, 0, 0.0
-            else:
-                c.default_lower, c.default_action, c.upper = lower, lower_a, upper
-            c.default_lower -= lam
-            c.upper = max(c.upper, c.default_lower)
-            c.lower = c.default_lower
+            self._leaf_bounds(c, None if term else lower, lower_a, None if term else upper)
             q.children[o] = c
         self._finish_q(q, v)
 
     def _finish_q(self, q, v):
         self._nodes += len(q.children)
-        q.lower = q.step_reward + sum(c.lower for c in q.children.values())
-        q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+        self._q_bounds(q)
         v.children.append(q)
 
     def _expand_numpy(self, v):
@@ -230,8 +237,7 @@ class DESPOT:
             for idx in np.split(order, cuts):
                 o = int(obs[idx[0]])
                 q.children[o] = self._new_vnode(v.depth + 1, nxt[idx], v.scenarios[idx])
-            q.lower = q.step_reward + sum(c.lower for c in q.children.values())
-            q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+            self._q_bounds(q)
             v.children.append(q)
 
     @staticmethod
@@ -239,8 +245,7 @@ class DESPOT:
         """Update bounds bottom-up along ``path`` = [(vnode, qnode taken from it), ..., (leaf, None)]."""
         for v, q in reversed(path):
             if q is not None:
-                q.lower = q.step_reward + sum(c.lower for c in q.children.values())
-                q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+                DESPOT._q_bounds(q)
             if v.children:
                 lower = max(v.default_lower, max(qn.lower for qn in v.children))
                 upper = max(qn.upper for qn in v.children)
