@@ -1,4 +1,4 @@
-"""DESPOT throughput: trials per second, compiled expansion against the numpy one (today's
+"""DESPOT throughput: trials per second, the compiled search against the Python one (today's
 baseline, measured in the same run), and beside C++ DESPOT (``despot_pomdpx``) on the reference
 model when ../shared/anchors is there.
 
@@ -6,6 +6,8 @@ model when ../shared/anchors is there.
 
 Each planner decides from the same beliefs with the same seed and a trial cap, so both of ours
 must return the same actions and bounds (checked); trials per second = trials / wall time.
+Against C++, both run as C++ does here: 20 searches of 0.5 s each at equal K and depth, trials
+per second = trials / search time (C++'s from its own log, which reports CPU seconds).
 """
 
 from __future__ import annotations
@@ -29,13 +31,21 @@ ANCHORS = REPO.parent / "shared" / "anchors"
 
 def run(model, K, depth, trials, beliefs, compiled):
     planner = DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=K, depth=depth, budget_s=None,
-                                                                   max_trials=trials), compiled_expansion=compiled)
+                                                                   max_trials=trials), compiled=compiled)
     planner.plan(beliefs[0])  # compile / warm up
     t0 = time.perf_counter()
     results = [planner.plan(b) for b in beliefs]
     wall = time.perf_counter() - t0
     done = sum(r.stats.trials for r in results)
     return done / wall, 1e3 * wall / len(beliefs), [(r.action, r.stats.lower, r.stats.upper) for r in results]
+
+
+def budgeted_trials_per_second(model, K, depth, budget_s=0.5, searches=20):
+    """Our compiled search as the C++ one runs below: ``searches`` searches of ``budget_s`` each,
+    from the model's initial belief."""
+    planner = DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=K, depth=depth, budget_s=budget_s))
+    results = [planner.plan(model.initial_belief) for _ in range(searches)]
+    return sum(r.stats.trials for r in results) / sum(r.stats.elapsed_s for r in results)
 
 
 def cpp_trials_per_second(binary: Path, model: Path, K: int, depth: int, budget_s: float = 0.5):
@@ -62,7 +72,7 @@ def main(argv=None) -> int:
     models = {"model v2 (29 states, 180 observations)": load_proactive_model()}
     if REFERENCE.is_file():
         models["reference (11 states, 12 observations)"] = read_pomdpx(REFERENCE, ["GlobalSuccess", "GlobalFail"])
-    print("| model | K | numpy expansion (today) trials/s | compiled trials/s | speed-up | ms/decision | same results |")
+    print("| model | K | Python search (today) trials/s | compiled trials/s | speed-up | ms/decision | same results |")
     print("|---|---|---|---|---|---|---|")
     for name, model in models.items():
         beliefs = [np.random.default_rng(i).dirichlet(np.full(model.n_states, 0.3)) for i in range(args.decisions)]
@@ -78,10 +88,17 @@ def main(argv=None) -> int:
             if built.returncode != 0:
                 print(f"C++ DESPOT: not built ({built.stderr.strip()[-300:]})")
                 return 0
+        reference = models["reference (11 states, 12 observations)"]
+        print("\n| reference model, 20 searches of 0.5 s | K | ours (compiled) trials/s | C++ despot_pomdpx trials/s "
+              "| C++ / ours |")
+        print("|---|---|---|---|---|")
         for K in args.scenarios:
+            ours = budgeted_trials_per_second(reference, K, args.depth)
             rate, info = cpp_trials_per_second(binary, REFERENCE, K, args.depth)
-            print(f"C++ despot_pomdpx, reference model, K = {K}, depth {args.depth}: "
-                  + (f"{rate:.0f} trials/s ({info})" if rate else f"no trial counts in its log: {info}"))
+            if rate is None:
+                print(f"| C++ gave no trial counts in its log: {info} | {K} | {ours:.0f} | – | – |")
+            else:
+                print(f"| depth {args.depth} | {K} | {ours:.0f} | {rate:.0f} ({info}) | {rate / ours:.2f} |", flush=True)
     else:
         print("C++ DESPOT: skipped (../shared/anchors or the reference model is absent)")
     return 0

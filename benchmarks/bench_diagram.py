@@ -1,9 +1,15 @@
-"""Real-time factor and peak memory of a full scenario on the Drake diagram (plant in the loop).
+"""Real-time factor, peak memory and arm tracking of a full scenario on the Drake diagram (plant
+in the loop), at the plant's default time step and at 10 ms (today's baseline), measured in the
+same run; and where the time goes: the same plant alone for the same simulated time.
 
-Target (issue 4): a 40-task proactive scenario at default settings runs >= 30x faster than real
-time on this machine, under 2 GiB.
+Target (issue 11): the proactive 40-task run at >= 100x real time with the full plant in the loop
+and the same planner settings, under 2 GiB.
 
-    python benchmarks/bench_diagram.py [--tasks 40] [--robot proactive] [--seed 0]
+    python benchmarks/bench_diagram.py [--tasks 40] [--robot proactive] [--seed 0] [--time-steps 0.05 0.01]
+
+For each plant time step it prints the wall time, the real-time factor, whether the task logs are
+those of the first time step's run (the robot's decisions never read the plant: tests/test_parity.py),
+and how far the palm is from where the executor's desired joint angles put it (sampled every tick).
 """
 
 from __future__ import annotations
@@ -14,10 +20,74 @@ import resource
 import sys
 import time
 
+import numpy as np
+
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
+from pydrake.math import RigidTransform  # noqa: E402
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig  # noqa: E402
+from pydrake.multibody.tree import PdControllerGains  # noqa: E402
+from pydrake.systems.analysis import Simulator  # noqa: E402
+from pydrake.systems.framework import DiagramBuilder  # noqa: E402
+from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink  # noqa: E402
+
+from cobot_drake.cell import make_cell  # noqa: E402
+from cobot_drake.resources import make_parser  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.station import build_station  # noqa: E402
+
+
+def run_diagram(cfg: ScenarioConfig):
+    """(task logs, simulated s, wall s, palm tracking errors in m) of one diagram run."""
+    def loggers(builder, systems):
+        plant = systems["plant"]
+        actual = builder.AddSystem(VectorLogSink(plant.num_multibody_states(), cfg.period_s))
+        desired = builder.AddSystem(VectorLogSink(16, cfg.period_s))
+        builder.Connect(plant.get_state_output_port(), actual.get_input_port())
+        builder.Connect(systems["robot_executor"].GetOutputPort("arm_desired_state"), desired.get_input_port())
+        return actual, desired
+
+    station = build_station(cfg, extend=loggers)
+    t0 = time.perf_counter()
+    logs = station.run()
+    wall = time.perf_counter() - t0
+    ctx = station.simulator.get_context()
+    actual, desired = (s.FindLog(ctx).data() for s in station.extras)  # from the root context
+    plant = station.plant
+    pc = plant.CreateDefaultContext()
+    palm = plant.GetBodyByName("palm")
+    n = plant.num_positions()
+
+    def palm_at(q):
+        plant.SetPositions(pc, q)
+        return plant.EvalBodyPoseInWorld(pc, palm).translation()
+
+    errors = np.array([np.linalg.norm(palm_at(actual[:n, k]) - palm_at(desired[:n, k]))
+                       for k in range(actual.shape[1])])
+    return logs, station.simulated_s, wall, errors
+
+
+def plant_alone(cfg: ScenarioConfig, simulated_s: float) -> float:
+    """Wall seconds of the station's plant alone (same models, contact settings and gains), held
+    at its home pose, for ``simulated_s``: the part of a run no Python system can shorten."""
+    layout = make_cell(cfg).layout
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=cfg.time_step_s,
+                                                      discrete_contact_approximation="lagged"), builder)
+    parser = make_parser(plant)
+    parser.AddModels(url="package://cobot_drake/cell.sdf")
+    arm, = parser.AddModels(url="package://cobot_drake/arm.sdf")
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", arm), RigidTransform(layout.arm_base))
+    plant.Finalize()
+    for idx in plant.GetJointActuatorIndices(arm):
+        plant.get_joint_actuator(idx).set_controller_gains(PdControllerGains(p=600.0, d=40.0))
+    source = builder.AddSystem(ConstantVectorSource(np.zeros(2 * plant.num_positions(arm))))
+    builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(arm))
+    sim = Simulator(builder.Build())
+    sim.Initialize()
+    t0 = time.perf_counter()
+    sim.AdvanceTo(simulated_s)
+    return time.perf_counter() - t0
 
 
 def main(argv=None) -> int:
@@ -25,21 +95,28 @@ def main(argv=None) -> int:
     p.add_argument("--tasks", type=int, default=40)
     p.add_argument("--robot", default="proactive", choices=["proactive", "reactive", "none"])
     p.add_argument("--seed", type=int, default=0)
+    default_step = ScenarioConfig().time_step_s
+    p.add_argument("--time-steps", type=float, nargs="+", default=sorted({default_step, 0.01}, reverse=True),
+                   help=f"plant time steps to run (default: ours, {default_step}, and today's baseline, 0.01)")
     args = p.parse_args(argv)
-    t0 = time.perf_counter()
-    station = build_station(ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed))
-    build = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    logs = station.run()
-    wall = time.perf_counter() - t0
-    sim_time = station.simulated_s
-    assert len(logs) == args.tasks
+    print(f"robot {args.robot}, {args.tasks} tasks, seed {args.seed}\n")
+    print("| plant time step | simulated s | wall s | real time | plant alone s | Python systems and framework s "
+          "| palm error mean / max (mm) | task logs as the first row |")
+    print("|---|---|---|---|---|---|---|---|")
+    first = None
+    factors = {}
+    for step in args.time_steps:
+        cfg = ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed, time_step_s=step)
+        logs, sim_s, wall, errors = run_diagram(cfg)
+        alone = plant_alone(cfg, sim_s)
+        first = logs if first is None else first
+        factors[step] = sim_s / wall
+        print(f"| {1e3 * step:g} ms | {sim_s:.0f} | {wall:.1f} | {sim_s / wall:.1f}x | {alone:.1f} | {wall - alone:.1f} "
+              f"| {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} | {logs == first} |", flush=True)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"robot {args.robot}, {args.tasks} tasks, seed {args.seed}: build {build:.1f} s, "
-          f"simulated {sim_time:.0f} s in {wall:.1f} s wall = {sim_time / wall:.1f}x real time; "
-          f"peak memory {peak:.0f} MiB")
-    print(f"target >= 30x real time: {'met' if sim_time / wall >= 30 else 'MISSED'}; "
-          f"< 2 GiB: {'met' if peak < 2048 else 'MISSED'}")
+    best = factors.get(default_step, max(factors.values()))
+    print(f"\npeak memory {peak:.0f} MiB; at the default time step ({1e3 * default_step:g} ms): {best:.1f}x real time; "
+          f"target >= 100x: {'met' if best >= 100 else 'MISSED'}; < 2 GiB: {'met' if peak < 2048 else 'MISSED'}")
     return 0
 
 

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import PdControllerGains
@@ -27,6 +29,7 @@ from pydrake.systems.primitives import ConstantValueSource
 from pydrake.common.value import AbstractValue
 
 from .cell import make_cell
+from .collab import arm_motion
 from .collab.arm_motion import ArmPoses
 from .collab.messages import Decision, Recognized
 from .collab.task import ExecutorProcess, HumanProcess, Product, RecognizerProcess
@@ -78,14 +81,18 @@ class Station:
         return self.logger.tasks
 
 
-def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None) -> Station:
+def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, illustration=None) -> Station:
     """The cell's Diagram for scenario ``cfg``: the plant, the scene and the named systems.
 
     ``meshcat`` (a pydrake ``Meshcat``) adds the visualizer and the belief display; ``on_task``
     is called with each TaskLog as its task ends. ``extend(builder, systems)``, if given, is
     called before the diagram is built, to add systems of your own (a logger on a port, say;
     ``systems`` maps names to the station's systems); what it returns is ``station.extras``.
-    Build a fresh station for every run."""
+    ``illustration``: register the products' and the mannequin's geometry with the scene graph
+    (default: when ``meshcat`` is given; pass True for a visualizer of your own). Build a fresh
+    station for every run."""
+    if illustration is None:
+        illustration = meshcat is not None
     cell = make_cell(cfg)
     layout, timing = cell.layout, cell.timing
 
@@ -99,6 +106,8 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None) 
     plant.Finalize()
     for idx in plant.GetJointActuatorIndices(arm):  # after Finalize (see DRAKE-NOTES)
         plant.get_joint_actuator(idx).set_controller_gains(PdControllerGains(p=600.0, d=40.0))
+    # the arm starts where the executor first wants it (home, fingers open), not swinging there
+    plant.SetDefaultPositions(arm, np.concatenate([arm_motion.HOME, [arm_motion.FINGER_OPEN] * 2]))
 
     p = cfg.period_s
     scheduler = builder.AddNamedSystem("task_scheduler", TaskScheduler(cell.rules, p))
@@ -107,7 +116,7 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None) 
     palm = plant.GetBodyByName("palm", arm).index()
     scene = builder.AddNamedSystem("scene", Scene(scene_graph, models_dir() / "products.sdf",
                                                   models_dir() / "mannequin.sdf", Product(cell.rules), layout,
-                                                  cell.person, p, palm))
+                                                  cell.person, p, palm, illustration=illustration))
     executor = builder.AddNamedSystem("robot_executor",
                                       RobotExecutor(ExecutorProcess(timing, ArmPoses.from_layout(layout)), p))
     systems = {"task_scheduler": scheduler, "human_simulator": human_sim, "scene": scene, "robot_executor": executor}
@@ -144,7 +153,8 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None) 
     connect(human_sim, "joints", scene, "joints")
     connect(executor, "arm_status", scene, "arm_status")
     builder.Connect(plant.get_body_poses_output_port(), scene.GetInputPort("body_poses"))
-    builder.Connect(scene.GetOutputPort("geometry_pose"), scene_graph.get_source_pose_port(scene.source_id))
+    if scene.source_id is not None:
+        builder.Connect(scene.GetOutputPort("geometry_pose"), scene_graph.get_source_pose_port(scene.source_id))
     connect(scene, "product_status", scheduler, "product_status")
     builder.Connect(executor.GetOutputPort("arm_desired_state"), plant.get_desired_state_input_port(arm))
 

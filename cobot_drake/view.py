@@ -158,7 +158,6 @@ class Board:
 
     def __post_init__(self):
         self.situations, self.actions = tuple(self.situations), tuple(self.actions)
-        n = len(self.situations)
         for i, s in enumerate(self.situations):  # names under the bars, reading upward
             self.labels.append(Label(f"/cobot/board/names/{i}", s, SPACING * 0.92, LABEL_DEPTH,
                                      self.bar_x(i) - SPACING * 0.46, -LABEL_DEPTH - 0.02, rotate=True))

@@ -3,8 +3,6 @@
 
 from __future__ import annotations
 
-import copy
-
 from pydrake.common.value import AbstractValue
 
 
@@ -27,12 +25,11 @@ def state_vector_output(system, name: str, size: int, calc):
 
 
 def process_update(system, period: float, step) -> None:
-    """Every ``period`` seconds: copy abstract state 0, let ``step(context, s)`` change the copy, store it.
-    (Drake gives unrestricted updates a state to write; the processes change their state in place.)"""
+    """Every ``period`` seconds: let ``step(context, s)`` change ``s``, the copy of abstract state 0
+    that Drake hands an unrestricted update to write (a deep copy of the context's, so the context
+    is unchanged until Drake stores it; the processes change their state in place)."""
     def update(context, state):
-        s = copy.deepcopy(context.get_abstract_state(0).get_value())
-        step(context, s)
-        state.get_mutable_abstract_state(0).set_value(s)
+        step(context, state.get_mutable_abstract_state(0).get_mutable_value())
     system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)
 
 

@@ -2,7 +2,8 @@
 kinematic geometry of the products and the human mannequin, registered with SceneGraph from
 models/products.sdf and models/mannequin.sdf at the places of the cell layout (models/layout.yaml).
 Products are not plant bodies (no contact cost): a carried product follows the gripper's pose
-from the plant, inside the diagram."""
+from the plant, inside the diagram. The geometry has the illustration role only, so it is
+registered only for a run that shows it (``illustration=False``: the product's place, no poses)."""
 
 from __future__ import annotations
 
@@ -73,7 +74,7 @@ class _State(CheapCopy):
 
 class Scene(LeafSystem):
     def __init__(self, scene_graph, products_sdf, mannequin_sdf, product: Product, layout: Layout, person: Person,
-                 period: float, gripper_body_index=None):
+                 period: float, gripper_body_index=None, illustration: bool = True):
         super().__init__()
         self.product, self.layout, self.gripper_body_index = product, layout, gripper_body_index
         self.t_max = product.rules.timing.t_max
@@ -86,8 +87,14 @@ class Scene(LeafSystem):
         process_update(self, period, self._update)
         abstract_output(self, "product_status", ProductStatus(), lambda s: s.product)
 
+        self.source_id = None  # no geometry: nothing to pose
+        self.product_frames, self.joint_frames, self.bone_frames = [], [], []
+        if illustration:
+            self._register(scene_graph, products_sdf, mannequin_sdf, person)
+
+    def _register(self, scene_graph, products_sdf, mannequin_sdf, person):
+        """The products' and the mannequin's frames and geometry, and the port that poses them."""
         self.source_id = scene_graph.RegisterSource("scene")
-        self.product_frames = []
         for name, (shape, X, rgba) in read_visuals(products_sdf).items():
             f = scene_graph.RegisterFrame(self.source_id, GeometryFrame(f"product_{name}"))
             g = scene_graph.RegisterGeometry(self.source_id, f, GeometryInstance(X, _shape(*shape), name))
@@ -95,7 +102,6 @@ class Scene(LeafSystem):
             self.product_frames.append(f)
         skeleton = pose("idle", 0.0, person)
         man = read_visuals(mannequin_sdf)
-        self.joint_frames, self.bone_frames = [], []
         for j in JOINTS:
             shape, X, rgba = man[j]
             f = scene_graph.RegisterFrame(self.source_id, GeometryFrame(f"mannequin_{j}"))
@@ -120,7 +126,8 @@ class Scene(LeafSystem):
         info = read(self, context, "task_info")
         s.product = self.product.update(s.product, info, read(self, context, "body"), read(self, context, "arm_status"),
                                         context.get_time())
-        s.poses = self._poses(context, s.product, info)
+        if self.source_id is not None:
+            s.poses = self._poses(context, s.product, info)
 
     # -- geometry ----------------------------------------------------------------------------
     def _product_pose(self, context, p: ProductStatus, info: TaskInfo) -> RigidTransform:

@@ -114,13 +114,13 @@ class DESPOT:
 
     With ``budget_s=None`` and a ``max_trials`` cap the search is a pure function of the seed;
     a wall-clock budget makes the number of trials (and so the result) depend on the machine.
-    With the default bounds a node is expanded by one compiled call (numba), with the same numbers
-    as the numpy expansion (``compiled_expansion=False``). Usually built by name: ``make_planner("despot", model, rng, scenarios=200, trials=30)``.
+    With the default bounds the search runs compiled (numba, :mod:`._despot_kernel`) with the same
+    numbers as the Python search (``compiled=False``, which any other bounds use). Usually built by name: ``make_planner("despot", model, rng, scenarios=200, trials=30)``.
     """
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
                  lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None,
-                 compiled_expansion: bool = True):
+                 compiled: bool = True):
         if config.budget_s is None and config.max_trials is None:
             raise ValueError("DESPOT needs a time budget, a trial cap, or both")
         if config.scenarios < 1 or config.depth < 1:
@@ -134,15 +134,17 @@ class DESPOT:
         self._discounts = model.discount ** np.arange(config.depth + 2)
         self._streams = np.zeros((0, 0, 2))
         self._expand_cost = 0.0
-        self._kernel = None  # the compiled expansion, for the default bounds (same numbers, faster)
-        if compiled_expansion and self._default_bounds():
-            from ._despot_kernel import expand
-            self._kernel = expand
+        self._tree = self._kernel = None  # the compiled search (default bounds only: same numbers, faster)
+        if compiled and self._default_bounds():
+            from . import _despot_kernel as kernel
+            self._kernel = kernel
+            # the most one trial can add: an expansion per level, each with A action nodes and up
+            # to A·K children (and their particles)
+            self._room = (config.depth * model.n_actions * config.scenarios, config.depth * model.n_actions)
+            self._tree = kernel.ArrayTree(self._room[0] + config.scenarios + 1, self._room[1])  # + the root
             # compile (or load from numba's cache) now, for these arrays' types: never inside a
             # budgeted decision
-            one = np.zeros(1, dtype=np.int64)
-            expand(one, np.zeros(1), np.zeros(1), self._cum_T, self._cum_O, model.R, model.terminal,
-                   self.lower_bound.values, self.upper_bound.values)
+            self._run_trials(np.zeros((1, config.depth + 1, 2)), 0, 0)
 
     # -- tree mechanics ----------------------------------------------------------------
     def _new_vnode(self, depth, states, scenarios):
@@ -169,56 +171,20 @@ class DESPOT:
 
     @staticmethod
     def _q_bounds(q) -> None:
-        """An action node's bounds: its step reward plus its children's."""
-        q.lower = q.step_reward + sum(c.lower for c in q.children.values())
-        q.upper = q.step_reward + sum(c.upper for c in q.children.values())
+        """An action node's bounds: its step reward plus its children's, added one after another
+        in observation order (not ``sum()``, which compensates Python floats: the compiled search
+        adds plainly)."""
+        lower = upper = 0.0
+        for c in q.children.values():
+            lower += c.lower
+            upper += c.upper
+        q.lower = q.step_reward + lower
+        q.upper = q.step_reward + upper
 
     def _default_bounds(self) -> bool:
         """Whether the bounds are the defaults, the only ones the compiled expansion computes (a
         caller may swap them after construction)."""
         return type(self.lower_bound) is BlindPolicyLowerBound and type(self.upper_bound) is MDPUpperBound
-
-    def _expand(self, v):
-        if self._kernel is not None and self._default_bounds():
-            return self._expand_compiled(v)
-        return self._expand_numpy(v)
-
-    def _expand_compiled(self, v):
-        """:meth:`_expand_numpy`'s numbers from one compiled call (:mod:`._despot_kernel`), for the
-        default bounds; only the tree's node objects are made here."""
-        m, K, lam = self.model, self.K, self.config.regularization
-        u_t = self._streams[v.scenarios, v.depth, 0]
-        u_o = self._streams[v.scenarios, v.depth, 1]
-        step, nxt, order, g_a, g_o, g_lo, g_hi, g_term, g_lower, g_lower_a, g_upper = self._kernel(
-            v.states, u_t, u_o, self._cum_T, self._cum_O, m.R, m.terminal, self.lower_bound.values,
-            self.upper_bound.values)
-        scale = self._discounts[v.depth] / K
-        child_scale = self._discounts[v.depth + 1] / K
-        states_sorted = np.take_along_axis(nxt, order, axis=1)  # each action's particles, grouped
-        scenarios_sorted = v.scenarios[order]
-        depth = v.depth + 1
-        v.children = []
-        # bounds stay numpy floats, as in the numpy expansion: Python's sum() adds exact floats with
-        # compensation (3.12) but numpy floats plainly, and the two can differ in the last bit
-        rows = zip(g_a.tolist(), g_o.tolist(), g_lo.tolist(), g_hi.tolist(), g_term.tolist(),
-                   g_lower * child_scale, g_lower_a.tolist(), g_upper * child_scale)
-        q = None
-        for a, o, lo, hi, term, lower, lower_a, upper in rows:
-            if q is None or a != q.action:
-                if q is not None:
-                    self._finish_q(q, v)
-                q = _QNode(a)
-                q.step_reward = float(step[a]) * scale - lam
-                st, sc = states_sorted[a], scenarios_sorted[a]
-            c = _VNode(depth, st[lo:hi], sc[lo:hi])
-            self._leaf_bounds(c, None if term else lower, lower_a, None if term else upper)
-            q.children[o] = c
-        self._finish_q(q, v)
-
-    def _finish_q(self, q, v):
-        self._nodes += len(q.children)
-        self._q_bounds(q)
-        v.children.append(q)
 
     def _expand_numpy(self, v):
         m = self.model
@@ -264,7 +230,7 @@ class DESPOT:
                 t0 = time.perf_counter()
                 if deadline is not None and t0 + self._expand_cost > deadline:
                     break  # an expansion started now would overrun the budget
-                self._expand(v)
+                self._expand_numpy(v)
                 # running estimate of one expansion's wall time, weighted toward the slow ones
                 self._expand_cost = max(0.9 * self._expand_cost, time.perf_counter() - t0)
             q = max(v.children, key=lambda qn: qn.upper)
@@ -274,6 +240,73 @@ class DESPOT:
                 break
         path.append((v, None))
         self._backup(path)
+
+    # -- the compiled search ----------------------------------------------------------------
+    def _run_trials(self, streams, max_trials, max_expansions):
+        """One call of the compiled trials on the kept tree (:func:`._despot_kernel.run_trials`)."""
+        t, m, cfg = self._tree, self.model, self.config
+        return self._kernel.run_trials(t.vint, t.vflt, t.qint, t.qflt, t.pool, t.counters, streams, self._cum_T,
+                                       self._cum_O, m.R, m.terminal, self.lower_bound.values,
+                                       self.upper_bound.values, self._discounts, self.K, self.depth, cfg.xi,
+                                       cfg.regularization, max_trials, max_expansions, *self._room)
+
+    def _search_compiled(self, root, deadline) -> int:
+        """The trials of :meth:`plan` on the array tree, from ``root``'s particles and bounds;
+        returns the trials done. With a trial cap and no budget, one call. With a budget, calls of
+        a few trials each, checking the clock between them; each call may make only as many
+        expansions as fit in the time left at the running cost of one (the Python search's rule)."""
+        k, t, cfg = self._kernel, self._tree, self.config
+        t.counters[:] = 0
+        t.ensure(self.K + 1, 0)  # the root
+        t.counters[:] = (1, 0, self.K)
+        t.pool[:self.K, 0], t.pool[:self.K, 1] = root.states, root.scenarios
+        t.vint[0] = (0, 0, self.K, root.default_action, -1, -1)
+        t.vflt[0, k.V_LOWER], t.vflt[0, k.V_UPPER], t.vflt[0, k.V_DEFAULT] = root.lower, root.upper, root.default_lower
+        cap = cfg.max_trials if cfg.max_trials is not None else np.iinfo(np.int64).max
+        trials, trial_cost = 0, 0.0
+        while trials < cap:
+            t.ensure(*self._room)
+            if deadline is None:
+                batch, allowed = cap - trials, np.iinfo(np.int64).max
+            else:
+                left = deadline - time.perf_counter()
+                if left <= 0:
+                    break
+                # the first call makes one expansion, to measure its cost
+                allowed = int(left / self._expand_cost) if self._expand_cost > 0 else 1
+                if allowed < 1:
+                    break  # an expansion started now would overrun the budget
+                batch = min(cap - trials, max(1, int(0.25 * left / trial_cost)) if trial_cost > 0 else 1)
+            t0 = time.perf_counter()
+            done, expansions = self._run_trials(self._streams, batch, allowed)
+            elapsed = time.perf_counter() - t0
+            trials += done
+            if done:
+                trial_cost = elapsed / done
+            if expansions:
+                # running estimate of one expansion's wall time, weighted toward the slow ones
+                self._expand_cost = max(0.9 * self._expand_cost, elapsed / expansions)
+            if done < batch and t.has_room(*self._room) and (deadline is None or expansions < allowed):
+                break  # the root's gap has closed
+        return trials
+
+    def _best_branch_compiled(self):
+        """:meth:`_best_branch` on the array tree."""
+        k, t, A = self._kernel, self._tree, self.model.n_actions
+        vint, vflt, qint, qflt = t.vint, t.vflt, t.qint, t.qflt
+        if vint[0, k.V_FIRST_Q] < 0:
+            return int(vint[0, k.V_ACTION]), (int(vint[0, k.V_ACTION]),)
+        planned, v = [], 0
+        while vint[v, k.V_FIRST_Q] >= 0:
+            q0 = int(vint[v, k.V_FIRST_Q])
+            q = q0 + int(np.argmax(qflt[q0:q0 + A, k.Q_LOWER]))  # the first maximum, as max()
+            if qflt[q, k.Q_LOWER] < vflt[v, k.V_DEFAULT]:  # the default policy is better than anything searched
+                planned.append(int(vint[v, k.V_ACTION]))
+                break
+            planned.append(int(qint[q, k.Q_ACTION]))
+            c0 = int(qint[q, k.Q_FIRST_CHILD])
+            v = c0 + int(np.argmax(vint[c0:c0 + qint[q, k.Q_CHILDREN], k.V_COUNT]))
+        return planned[0], tuple(planned)
 
     # -- public --------------------------------------------------------------------------
     def plan(self, belief) -> PlanResult:
@@ -289,22 +322,29 @@ class DESPOT:
             states = sample_states(self.model, belief, self.rng, self.K)
             self._streams = self.rng.random((self.K, self.depth + 1, 2))
             root = self._new_vnode(0, states, np.arange(self.K))
-            trials = 0
-            while root.upper - root.lower > 1e-9:
-                if cfg.max_trials is not None and trials >= cfg.max_trials:
-                    break
-                if deadline is not None and time.perf_counter() >= deadline:
-                    break
-                self._trial(root, deadline)
-                trials += 1
-            action, planned = self._best_branch(root)
+            if self._tree is not None and self._default_bounds():
+                trials = self._search_compiled(root, deadline)
+                action, planned = self._best_branch_compiled()
+                k = self._kernel
+                self._nodes = int(self._tree.counters[k.N_V])
+                lower, upper = float(self._tree.vflt[0, k.V_LOWER]), float(self._tree.vflt[0, k.V_UPPER])
+            else:
+                trials = 0
+                while root.upper - root.lower > 1e-9:
+                    if cfg.max_trials is not None and trials >= cfg.max_trials:
+                        break
+                    if deadline is not None and time.perf_counter() >= deadline:
+                        break
+                    self._trial(root, deadline)
+                    trials += 1
+                action, planned = self._best_branch(root)
+                lower, upper = root.lower, root.upper
         finally:
             if collecting:
                 gc.enable()
-        stats = SearchStats(trials=trials, nodes=self._nodes, lower=root.lower, upper=root.upper,
+        stats = SearchStats(trials=trials, nodes=self._nodes, lower=lower, upper=upper,
                             elapsed_s=time.perf_counter() - start)
         return PlanResult(action=action, planned_actions=planned, stats=stats)
-
     @staticmethod
     def _best_branch(root):
         """Action with the best lower bound at each node, following the most populated observation."""

@@ -1,4 +1,5 @@
-"""Classic benchmark POMDPs built in code: Tiger, RockSample(n, k) and (as factored POMDPX) Tag."""
+"""Classic benchmark POMDPs built in code: Tiger, RockSample(n, k), a Hallway-class navigation
+model and (as factored POMDPX) Tag."""
 
 from __future__ import annotations
 
@@ -204,3 +205,81 @@ def tag_pomdpx(discount: float = 0.95) -> str:
 
 def tag_terminal_states() -> list[str]:
     return [f"c{x}_{y}|tagged" for x, y in tag_grid()]
+
+
+HALLWAY_MAP = ("#############",
+               "#...........#",
+               "##.#.##.##.##",
+               "#############")
+"""The default :func:`hallway` map: an 11-cell corridor with four alcoves below it (15 cells, so
+60 states with 4 headings, the size of Littman, Cassandra & Kaelbling's Hallway). '#': wall."""
+
+
+def hallway(layout=HALLWAY_MAP, goal=(10, 2), discount: float = 0.95, move_success: float = 0.8,
+            turn_success: float = 0.9, sensor_accuracy: float = 0.9) -> POMDP:
+    """A Hallway-class navigation POMDP (after Littman, Cassandra & Kaelbling 1995), generated
+    from a map: the agent is on a free cell with one of four headings and does not know where.
+
+    Actions: ``stay``, ``forward`` (moves with ``move_success`` if the cell ahead is free, else
+    stays), ``left``, ``right``, ``about`` (turn; each works with ``turn_success``). Each step it
+    senses a wall or an opening to its front, left, back and right, each sensor right with
+    ``sensor_accuracy`` (16 observations); in an alcove (a free cell with three walls) it also
+    sees that alcove's landmark (one observation per alcove, ``sensor_accuracy``, else the wall
+    pattern). Reaching the ``goal`` cell (x, y: column, row from the top) earns 1 and the next
+    step starts the agent afresh anywhere but the goal, uniformly, as the initial belief does.
+    """
+    free = [(x, y) for y, row in enumerate(layout) for x, ch in enumerate(row) if ch == "."]
+    if tuple(goal) not in free:
+        raise ValueError(f"hallway: the goal {tuple(goal)} is not a free cell of the map")
+    cell_set = set(free)
+    headings = ((0, -1), (1, 0), (0, 1), (-1, 0))  # north (up the map), east, south, west
+    names = "NESW"
+    states = [f"x{x}y{y}{names[h]}" for (x, y) in free for h in range(4)]
+    index = {(c, h): i for i, (c, h) in enumerate((c, h) for c in free for h in range(4))}
+    S = len(states)
+
+    def is_open(c, d):
+        return (c[0] + d[0], c[1] + d[1]) in cell_set
+
+    alcoves = [c for c in free if sum(is_open(c, d) for d in headings) == 1]
+    walls = [f"{'o' if f else 'w'}{'o' if lf else 'w'}{'o' if b else 'w'}{'o' if r else 'w'}"
+             for f, lf, b, r in itertools.product((0, 1), repeat=4)]
+    observations = [f"walls-{w}" for w in walls] + [f"landmark-{i}" for i in range(len(alcoves))]
+    actions = ("stay", "forward", "left", "right", "about")
+    A, Z = len(actions), len(observations)
+    goal_states = [index[(tuple(goal), h)] for h in range(4)]
+    restart = np.full(S, 1.0 / (S - len(goal_states)))
+    restart[goal_states] = 0.0
+    T = np.zeros((A, S, S))
+    for (c, h), s in index.items():
+        if c == tuple(goal):
+            T[:, s] = restart
+            continue
+        for a, name in enumerate(actions):
+            if name == "stay":
+                T[a, s, s] = 1.0
+            elif name == "forward":
+                d = headings[h]
+                if is_open(c, d):
+                    T[a, s, index[((c[0] + d[0], c[1] + d[1]), h)]] += move_success
+                    T[a, s, s] += 1.0 - move_success
+                else:
+                    T[a, s, s] = 1.0
+            else:
+                turn = {"left": 3, "right": 1, "about": 2}[name]
+                T[a, s, index[(c, (h + turn) % 4)]] += turn_success
+                T[a, s, s] += 1.0 - turn_success
+    O = np.zeros((S, Z))  # the same for every action: what the agent senses where it arrives
+    for (c, h), s in index.items():
+        truth = [is_open(c, headings[(h + k) % 4]) for k in (0, 3, 2, 1)]  # front, left, back, right
+        for k, pattern in enumerate(itertools.product((0, 1), repeat=4)):
+            right = sum(int(p == t) for p, t in zip(pattern, truth))
+            O[s, k] = sensor_accuracy ** right * (1.0 - sensor_accuracy) ** (4 - right)
+        if c in alcoves:
+            O[s, :16] *= 1.0 - sensor_accuracy
+            O[s, 16 + alcoves.index(c)] = sensor_accuracy
+    R = np.zeros((A, S, S))
+    R[:, :, goal_states] = 1.0
+    R[:, goal_states, :] = 0.0  # leaving the goal (the restart) earns nothing
+    return POMDP.create(name="hallway", states=states, actions=actions, observations=observations,
+                        T=T, O=np.broadcast_to(O, (A, S, Z)).copy(), R=R, discount=discount, initial_belief=restart)

@@ -1,4 +1,4 @@
-"""The compiled DESPOT expansion gives the numpy expansion's numbers bit for bit: the same tree,
+"""The compiled DESPOT search gives the Python search's numbers bit for bit: the same tree,
 bounds and decisions for the same seed (a search stays the same function of its seed)."""
 
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 
 from cobot_drake.collab.robot_models import load_proactive_model
 from cobot_drake.pomdp import DESPOT, DESPOTConfig
-from cobot_drake.pomdp._despot_kernel import pairwise_sum
+from cobot_drake.pomdp import _despot_kernel as k
 from cobot_drake.pomdp.problems import rock_sample, tiger
 
 
@@ -14,18 +14,36 @@ def test_pairwise_sum_is_numpys_sum():
     rng = np.random.default_rng(0)
     for n in list(range(0, 300)) + [511, 1000, 4097]:
         a = rng.normal(size=n) * rng.choice([1.0, 1e6, 1e-6])
-        assert pairwise_sum(a, 0, n) == (a.sum() if n else 0.0), n
+        assert k.pairwise_sum(a, 0, n) == (a.sum() if n else 0.0), n
         if n > 3:
-            assert pairwise_sum(a, 2, n - 3) == a[2:n - 1].sum(), n
+            assert k.pairwise_sum(a, 2, n - 3) == a[2:n - 1].sum(), n
 
 
 def _tree(v):
-    """The whole search tree as plain numbers, children in order."""
+    """The Python search's tree as plain numbers, children in order."""
+    node = (v.depth, v.states.tolist(), v.scenarios.tolist(), float(v.lower), float(v.upper),
+            float(v.default_lower), int(v.default_action))
     if v.children is None:
-        return (v.depth, v.states.tolist(), v.scenarios.tolist(), v.lower, v.upper, v.default_lower, v.default_action)
-    return (v.depth, v.states.tolist(), v.scenarios.tolist(), v.lower, v.upper, v.default_lower, v.default_action,
-            [(q.action, q.step_reward, q.lower, q.upper, [(o, _tree(c)) for o, c in q.children.items()])
-             for q in v.children])
+        return node
+    return node + ([(q.action, float(q.step_reward), float(q.lower), float(q.upper),
+                     [(o, _tree(c)) for o, c in q.children.items()]) for q in v.children],)
+
+
+def _array_tree(t: k.ArrayTree, n_actions: int, v: int = 0):
+    """The compiled search's tree in :func:`_tree`'s form."""
+    d, start, count, action, first_q, _ = t.vint[v].tolist()
+    lower, upper, default = t.vflt[v].tolist()
+    node = (d, t.pool[start:start + count, 0].tolist(), t.pool[start:start + count, 1].tolist(), lower, upper,
+            default, action)
+    if first_q < 0:
+        return node
+    children = []
+    for q in range(first_q, first_q + n_actions):
+        a, c0, n = t.qint[q].tolist()
+        step, q_lower, q_upper = t.qflt[q].tolist()
+        children.append((a, step, q_lower, q_upper,
+                         [(int(t.vint[c, k.V_OBS]), _array_tree(t, n_actions, c)) for c in range(c0, c0 + n)]))
+    return node + (children,)
 
 
 MODELS = {"proactive v2": load_proactive_model, "tiger": tiger, "rocksample(4,4)": lambda: rock_sample(4, 4)}
@@ -33,23 +51,47 @@ MODELS = {"proactive v2": load_proactive_model, "tiger": tiger, "rocksample(4,4)
 
 @pytest.mark.parametrize("name", sorted(MODELS))
 @pytest.mark.parametrize("scenarios, regularization", [(200, 0.0), (500, 0.0), (60, 0.05)])
-def test_compiled_and_numpy_expansions_build_the_same_tree(name, scenarios, regularization, proactive_reference=None):
+def test_compiled_and_python_searches_build_the_same_tree(name, scenarios, regularization):
     model = MODELS[name]()
     config = DESPOTConfig(scenarios=scenarios, depth=30, budget_s=None, max_trials=25, regularization=regularization)
     for seed in range(4):
         belief = np.random.default_rng(100 + seed).dirichlet(np.full(model.n_states, 0.5))
         results, trees = [], []
         for compiled in (True, False):
-            planner = DESPOT(model, np.random.default_rng(seed), config, compiled_expansion=compiled)
-            assert (planner._kernel is not None) == compiled
+            planner = DESPOT(model, np.random.default_rng(seed), config, compiled=compiled)
+            assert (planner._tree is not None) == compiled
             roots = []
             original = planner._new_vnode
             planner._new_vnode = lambda *a: roots.append(original(*a)) or roots[-1]  # keep the root
             r = planner.plan(belief)
             results.append((r.action, r.planned_actions, r.stats.trials, r.stats.nodes, r.stats.lower, r.stats.upper))
-            trees.append(_tree(roots[0]))
+            trees.append(_array_tree(planner._tree, model.n_actions) if compiled else _tree(roots[0]))
         assert results[0] == results[1]
         assert trees[0] == trees[1]
+
+
+def test_the_tree_grows_between_trials_and_searches_stay_alike():
+    """A tree that outgrows its arrays is copied into larger ones between trials, unchanged; a
+    second search on the same planner reuses them."""
+    model = rock_sample(4, 4)
+    config = DESPOTConfig(scenarios=100, depth=40, budget_s=None, max_trials=60)
+    fast, slow = (DESPOT(model, np.random.default_rng(3), config, compiled=c) for c in (True, False))
+    fast._tree = k.ArrayTree(1, 1)  # force growth from almost nothing
+    for seed in range(3):
+        belief = np.random.default_rng(seed).dirichlet(np.ones(model.n_states))
+        a, b = fast.plan(belief), slow.plan(belief)
+        assert (a.action, a.planned_actions, a.stats.trials, a.stats.nodes, a.stats.lower, a.stats.upper) == \
+            (b.action, b.planned_actions, b.stats.trials, b.stats.nodes, b.stats.lower, b.stats.upper)
+    assert len(fast._tree.vint) >= a.stats.nodes > 1
+
+
+def test_a_budgeted_compiled_search_keeps_its_budget():
+    model = load_proactive_model()
+    planner = DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=500, depth=90, budget_s=0.05))
+    belief = np.full(model.n_states, 1 / model.n_states)
+    results = [planner.plan(belief) for _ in range(5)]
+    assert all(r.stats.trials > 1 for r in results)
+    assert max(r.stats.elapsed_s for r in results) < 0.05 + 0.02  # a little slack for a busy host
 
 
 def test_the_reference_model_searches_alike(proactive_reference):
@@ -57,6 +99,6 @@ def test_the_reference_model_searches_alike(proactive_reference):
     for seed in range(3):
         b = np.random.default_rng(seed).dirichlet(np.ones(proactive_reference.n_states))
         a = DESPOT(proactive_reference, np.random.default_rng(seed), config).plan(b)
-        n = DESPOT(proactive_reference, np.random.default_rng(seed), config, compiled_expansion=False).plan(b)
-        assert (a.action, a.planned_actions, a.stats.nodes, a.stats.lower, a.stats.upper) == \
-            (n.action, n.planned_actions, n.stats.nodes, n.stats.lower, n.stats.upper)
+        n = DESPOT(proactive_reference, np.random.default_rng(seed), config, compiled=False).plan(b)
+        assert (a.action, a.planned_actions, a.stats.trials, a.stats.nodes, a.stats.lower, a.stats.upper) == \
+            (n.action, n.planned_actions, n.stats.trials, n.stats.nodes, n.stats.lower, n.stats.upper)
