@@ -1,14 +1,18 @@
-"""Wall time of the paper's full evaluation: 5 scenarios x 40 tasks x 3 conditions, every run a
-full Drake diagram with the plant in the loop, in parallel workers.
+"""Wall time of the paper's evaluation: N scenarios x 40 tasks x 3 conditions in parallel
+workers, on the Drake diagram (the plant in the loop), on the plant-free runner (the same task
+logs: tests/test_parity.py) and, as today's baseline in the same run, on the diagram at the
+former 10 ms plant step; each Table 1 must be the first one's.
 
-Target (issue 5): <= 5 minutes wall on this 2-core machine.
+Targets (issue 11): 5 x 40 x 3 in <= 60 s wall and 30 x 40 x 3 in <= 5 min on 2 cores.
 
-    python benchmarks/bench_experiment.py [--out out/bench_experiment] [--jobs 2] [--scenarios 5] [--tasks 40]
+    python benchmarks/bench_experiment.py [--scenarios 5] [--tasks 40] [--jobs 2] [--no-baseline]
+        [--out out/bench_experiment]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import sys
@@ -27,15 +31,29 @@ def main(argv=None) -> int:
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     p.add_argument("--scenarios", type=int, default=5)
     p.add_argument("--tasks", type=int, default=40)
+    p.add_argument("--no-baseline", action="store_true", help="skip the 10 ms-plant diagram run")
     args = p.parse_args(argv)
-    shutil.rmtree(args.out, ignore_errors=True)  # time it from scratch
-    t0 = time.perf_counter()
-    run_experiment(ScenarioConfig(tasks=args.tasks), args.scenarios, args.out, args.jobs)
-    wall = time.perf_counter() - t0
-    runs = 3 * args.scenarios
-    print(f"{args.scenarios} scenarios x {args.tasks} tasks x 3 conditions = {runs} diagram runs, {args.jobs} jobs: "
-          f"{wall:.0f} s wall, {runs / (wall / 60):.1f} scenario runs per minute "
-          f"(target <= 300 s: {'met' if wall <= 300 else 'MISSED'}); outputs in {args.out}/")
+    target = 60.0 if args.scenarios <= 5 else 300.0
+    runs = [("diagram", "diagram", ScenarioConfig(tasks=args.tasks)),
+            ("runner", "runner", ScenarioConfig(tasks=args.tasks))]
+    if not args.no_baseline:
+        runs.append(("diagram, 10 ms plant step (baseline)", "diagram", ScenarioConfig(tasks=args.tasks, time_step_s=0.01)))
+    print(f"{args.scenarios} scenarios x {args.tasks} tasks x 3 conditions, {args.jobs} jobs\n")
+    print("| engine | wall s | runs per minute | Table 1 as the first row's | target |")
+    print("|---|---|---|---|---|")
+    first = None
+    for k, (label, engine, cfg) in enumerate(runs):
+        out = args.out / f"run{k}"
+        shutil.rmtree(out, ignore_errors=True)  # time it from scratch
+        t0 = time.perf_counter()
+        run_experiment(cfg, args.scenarios, out, args.jobs, progress=False, engine=engine)
+        wall = time.perf_counter() - t0
+        table = json.loads((out / "table1.json").read_text())
+        first = table if first is None else first
+        verdict = ("met" if wall <= target else "MISSED") + f" (<= {target:.0f} s)"
+        print(f"| {label} | {wall:.0f} | {3 * args.scenarios / (wall / 60):.1f} | {table == first} | {verdict} |",
+              flush=True)
+    print(f"\noutputs in {args.out}/")
     return 0
 
 

@@ -8,7 +8,9 @@
 * Exploration: heuristic-search trials from the initial belief, choosing the action with the
   best upper bound and the observation with the largest weighted excess gap.
 
-The alpha vectors make a policy (:class:`AlphaVectorPolicy`) usable as a planner.
+Every belief operation (next beliefs, both bounds, the backups) runs compiled on the beliefs'
+supports and sparse transition and observation rows (:mod:`._offline_kernel`). The alpha vectors
+make a policy (:class:`AlphaVectorPolicy`) usable as a planner.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import numpy as np
 from .mdp import blind_policy_values, value_iteration
 from .model import POMDP
 from .planning import PlanResult, SearchStats, as_distribution
+from . import _offline_kernel as _kernel
 
 
 FIB_MAX_ENTRIES = 20_000_000  # S*S*Z per action above which the corners fall back to QMDP
@@ -98,32 +101,79 @@ def _sawtooth(beliefs: np.ndarray, corners: np.ndarray, points: np.ndarray, valu
     return np.minimum(base, base + (c * drop[None, :]).min(axis=1))
 
 
+class _Grow:
+    """Rows appended to a preallocated array that doubles when full (no copy per append)."""
+
+    def __init__(self, rows: np.ndarray):
+        self.store, self.n = np.array(rows, dtype=float, ndmin=2), len(rows)
+
+    @property
+    def rows(self) -> np.ndarray:
+        return self.store[:self.n]
+
+    def append(self, row) -> None:
+        if self.n == len(self.store):
+            self.store = np.concatenate([self.store, np.empty((max(len(self.store), 16), self.store.shape[1]))])
+        self.store[self.n] = row
+        self.n += 1
+
+    def keep(self, mask) -> None:
+        kept = self.rows[mask]
+        self.n = len(kept)
+        self.store[:self.n] = kept
+
+
 class _Bounds:
+    """The solver's two bounds: alpha vectors below, corner values and sawtooth points above.
+    Every belief operation runs compiled on the beliefs' supports (:mod:`._offline_kernel`)."""
+
     def __init__(self, model: POMDP):
         self.m = model
-        blind = blind_policy_values(model)
-        self.alphas = blind.copy()
+        self._alphas = _Grow(blind_policy_values(model))
         self.alpha_actions = np.arange(model.n_actions)
         self.corners = fast_informed_bound(model).max(axis=0)
-        self._set_points(np.zeros((0, model.n_states)), np.zeros(0))
+        self.csr = _kernel.transitions_csr(model.T)  # sparse T_a rows, for b·T_a and T_a·v
+        self.obs_csr = _kernel.observations_csr(model.O)  # sparse O(· | a, s') rows
+        self._points = _Grow(np.zeros((0, model.n_states)))
+        self.point_values = np.zeros(0)
+        self._points_changed()
 
-    def _set_points(self, points, values):
-        self.points, self.point_values = points, values
-        with np.errstate(divide="ignore"):
-            self.inverse = np.where(points > 0, 1.0 / np.where(points > 0, points, 1.0), np.inf)
+    @property
+    def alphas(self) -> np.ndarray:
+        return self._alphas.rows
+
+    @property
+    def points(self) -> np.ndarray:
+        return self._points.rows
+
+    def _points_changed(self):
+        """Rebuild the points' supports (CSR), their drops below the corners, and the mask."""
+        self.support = _kernel.supports(self.points)
+        self.drop = self.point_values - self.points @ self.corners
+        self.keep = np.ones(self._points.n, dtype=bool)
+
+    def _add_point(self, b, value):
+        starts, states, inverse = self.support
+        live = np.flatnonzero(b > 0)
+        self._points.append(b)
+        self.point_values = np.append(self.point_values, value)
+        self.support = (np.append(starts, starts[-1] + len(live)), np.concatenate([states, live]),
+                        np.concatenate([inverse, 1.0 / b[live]]))
+        self.drop = np.append(self.drop, value - b @ self.corners)
+        self.keep = np.append(self.keep, True)
 
     def lower(self, b):
-        return float(np.max(self.alphas @ b))
+        return float(self.lower_many(b[None, :])[0])
+
+    def lower_many(self, B):
+        return _kernel.lower_many(np.ascontiguousarray(B), self._alphas.store, self._alphas.n)
 
     def upper_many(self, B):
-        return _sawtooth(B, self.corners, self.points, self.point_values, self.inverse)
+        return _kernel.sawtooth(np.ascontiguousarray(B), self.corners, *self.support, self.drop, self.keep)
 
     def successors(self, b, a):
-        """P(o|b,a) and the next beliefs (rows) for the observations with P > 0."""
-        joint = (b @ self.m.T[a])[:, None] * self.m.O[a]  # (S, Z)
-        p = joint.sum(axis=0)
-        live = np.flatnonzero(p > 1e-12)
-        return p, live, (joint[:, live] / p[live]).T
+        """P(o|b,a), the observations with P > 0 and their next beliefs (rows)."""
+        return _kernel.successors(b, a, *self.csr, self.m.O)
 
     def q_upper(self, b):
         """Q_U(b, a) for every action, with each action's (P(o), live o, next beliefs, their U)."""
@@ -141,29 +191,23 @@ class _Bounds:
 
     def backup_lower(self, b):
         m = self.m
-        best_val, best_alpha, best_a = -np.inf, None, 0
-        for a in range(m.n_actions):
-            joint = (b @ m.T[a])[:, None] * m.O[a]  # (S, Z)
-            best = np.argmax(self.alphas @ joint, axis=0)  # best vector per observation
-            vec = (m.O[a] * self.alphas[best].T).sum(axis=1)  # Σ_o O(o|s',a) α_o(s')
-            alpha = m.expected_reward[a] + m.discount * (m.T[a] @ vec)
-            alpha[m.terminal] = 0.0
-            val = float(alpha @ b)
-            if val > best_val:
-                best_val, best_alpha, best_a = val, alpha, a
-        if best_val > self.lower(b) + 1e-12:
-            self.alphas = np.vstack([self.alphas, best_alpha])
-            self.alpha_actions = np.append(self.alpha_actions, best_a)
+        alpha, action, value = _kernel.backup_lower(b, self._alphas.store, self._alphas.n, *self.csr, *self.obs_csr,
+                                                    m.n_observations, m.expected_reward, m.discount, m.terminal)
+        if value > self.lower(b) + 1e-12:
+            self._alphas.append(alpha)
+            self.alpha_actions = np.append(self.alpha_actions, action)
 
     def backup_upper(self, b, q_upper):
         value = float(q_upper.max())
         support = np.flatnonzero(b > 1e-12)
         if len(support) == 1:  # a corner
             s = support[0]
-            self.corners[s] = min(self.corners[s], value)
+            if value < self.corners[s]:
+                self.corners[s] = value
+                self.drop = self.point_values - self.points @ self.corners  # every point's drop changes
             return
         if value < float(self.upper_many(b[None, :])[0]) - 1e-12:
-            self._set_points(np.vstack([self.points, b]), np.append(self.point_values, value))
+            self._add_point(b, value)
 
     def prune(self):
         # lower: drop pointwise-dominated vectors (never one that is best somewhere)
@@ -174,24 +218,28 @@ class _Bounds:
                 dominated = keep & np.all(a <= a[i] + 1e-12, axis=1)
                 dominated[i] = False
                 keep &= ~dominated
-        self.alphas, self.alpha_actions = a[keep], self.alpha_actions[keep]
+        self.alpha_actions = self.alpha_actions[keep]
+        self._alphas.keep(keep)
         # upper: drop points that the others already bound at least as tightly
-        if len(self.points) > 1:
-            keep = np.ones(len(self.points), dtype=bool)
-            for i in range(len(self.points)):
+        if self._points.n > 1:
+            keep = self.keep  # the compiled sawtooth skips the points set aside
+            for i in range(self._points.n):
                 keep[i] = False
-                others = _sawtooth(self.points[i:i + 1], self.corners, self.points[keep], self.point_values[keep])[0]
-                keep[i] = self.point_values[i] < others - 1e-12
-            self._set_points(self.points[keep], self.point_values[keep])
+                keep[i] = self.point_values[i] < self.upper_many(self.points[i:i + 1])[0] - 1e-12
+            keep = keep.copy()
+            self.point_values = self.point_values[keep]
+            self._points.keep(keep)
+            self._points_changed()
 
 
 def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, relative_gap: bool = True,
-          max_trials: int | None = None, max_depth: int = 500,
+          max_trials: int | None = None, max_depth: int = 500, trial_gap=(0.9, 0.5),
           progress: Callable[[float, int, float, float], None] | None = None,
           initial_belief: np.ndarray | None = None) -> OfflineSolution:
     """Run HSVI-style trials until the gap at the initial belief is below ``target_gap``
     (relative to max(1, |lower|) when ``relative_gap``), the time limit or the trial cap.
 
+    ``trial_gap``: the fraction(s) of the root gap at which a trial stops, used in turn (see below).
     ``progress(t, trials, lower, upper)`` is called about once a second.
     """
     start = time.perf_counter()
@@ -219,7 +267,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             p, live, nb, u = cache[int(np.argmax(q))]
             if len(live) == 0:
                 break
-            excess = u - np.max(nb @ bounds.alphas.T, axis=1) - eps * model.discount ** (-(d + 1))
+            excess = u - bounds.lower_many(nb) - eps * model.discount ** (-(d + 1))
             k = int(np.argmax(p[live] * excess))
             stack.append(b)
             b, ub_b = nb[k], float(u[k])
@@ -237,9 +285,14 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             break
         if max_trials is not None and trials >= max_trials:
             break
-        # Each trial aims to halve the root gap: shallower trials than a fixed target, faster closure
-        # (measured on the reference proactive model: 3.9 % gap after 20 s against 5.0 % with ε = 0.1·gap).
-        eps = max(target(lb), 0.5 * (ub - lb))
+        # Each trial stops where the gap is below a fraction of the root gap (times γ^-depth), taken in
+        # turn from ``trial_gap``: a shallow trial (0.9), which tightens the upper bound, then a deeper
+        # one (0.5), which carries rewards far off into the lower bound. At 60 s against SARSOP
+        # (benchmarks/bench_offline.py) 0.5 alone left Tag's gap at 1.56x SARSOP's and the Hallway-class
+        # lower bound 6.6 % short; (0.9, 0.5) gave 1.49x and 0.6 %. (0.9, 0.9, 0.5) lost on Tag's lower
+        # bound (4.2 % short).
+        fractions = trial_gap if isinstance(trial_gap, tuple) else (trial_gap,)
+        eps = max(target(lb), fractions[trials % len(fractions)] * (ub - lb))
         explore(eps)
         trials += 1
         if trials % 25 == 0:
@@ -251,8 +304,8 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         history.append((time.perf_counter() - start, trials, lb, ub))
     bounds.prune()
     lb, ub = bounds_at_root()
-    return OfflineSolution(model=model, alphas=bounds.alphas, alpha_actions=bounds.alpha_actions,
-                           corner_values=bounds.corners, points=bounds.points, point_values=bounds.point_values,
+    return OfflineSolution(model=model, alphas=bounds.alphas.copy(), alpha_actions=bounds.alpha_actions,
+                           corner_values=bounds.corners, points=bounds.points.copy(), point_values=bounds.point_values,
                            lower_bound=lb, upper_bound=ub, trials=trials,
                            elapsed_s=time.perf_counter() - start, history=history)
 

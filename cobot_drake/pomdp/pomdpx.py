@@ -102,7 +102,7 @@ class _Reader:
         self.state_curr: list[_Var] = []
         self.obs_vars: list[_Var] = []
         self.action_var: _Var | None = None
-        self.reward_var: str | None = None
+        self.reward_vars: list[str] = []  # the total reward is the sum of their Funcs
         for el in var_el:
             w = self.where("Variable", el.tag)
             if el.tag == "StateVar":
@@ -129,7 +129,7 @@ class _Reader:
                 self._add(_Var(name, _values_of(el, "action", f"{w} '{name}'"), "action"), w)
                 self.action_var = self.vars[name]
             elif el.tag == "RewardVar":
-                self.reward_var = el.get("vname")
+                self.reward_vars.append(el.get("vname"))
             else:
                 raise POMDPXError(f"{w}: unknown variable element")
         if not self.state_curr:
@@ -149,9 +149,10 @@ class _Reader:
         if var_el is None or not (var_el.text or "").split():
             raise POMDPXError(f"{where}: missing <Var>")
         out_names = var_el.text.split()
-        if not with_var:  # a reward Func names the reward variable, which has no values
-            if self.reward_var is not None and out_names != [self.reward_var]:
-                raise POMDPXError(f"{where}: <Var> is '{' '.join(out_names)}', expected reward variable '{self.reward_var}'")
+        if not with_var:  # a reward Func names one reward variable, which has no values
+            if self.reward_vars and (len(out_names) != 1 or out_names[0] not in self.reward_vars):
+                raise POMDPXError(f"{where}: <Var> is '{' '.join(out_names)}', expected one reward variable of "
+                                  f"'{' '.join(self.reward_vars)}'")
             out_names = []
         out_vars = [self._var(n, where) for n in out_names]
         parent_names = (par_el.text or "").split() if par_el is not None else []

@@ -28,6 +28,13 @@ def tiger(listen_accuracy: float = 0.85, discount: float = 0.95) -> POMDP:
                         T=T, O=O, R=R, discount=discount, initial_belief=[0.5, 0.5])
 
 
+def default_rock_positions(size: int, n_rocks: int, start=(0, 1)) -> list[tuple[int, int]]:
+    """RockSample's rocks: a fixed random layout per (n, k), never on the start cell."""
+    rng = np.random.default_rng(size * 100 + n_rocks)
+    cells = [(x, y) for x in range(size) for y in range(size) if (x, y) != tuple(start)]
+    return [cells[i] for i in rng.choice(len(cells), n_rocks, replace=False)]
+
+
 def rock_sample(size: int = 4, n_rocks: int = 4, rock_positions=None, start=(0, 1),
                 half_efficiency_distance: float = 20.0, discount: float = 0.95) -> POMDP:
     """Smith & Simmons (2004) RockSample(n, k).
@@ -37,11 +44,8 @@ def rock_sample(size: int = 4, n_rocks: int = 4, rock_positions=None, start=(0, 
     (1 + η)/2 falls with distance, η = 2^(−d / d0). Moving east off the grid exits (+10) into a
     terminal state. Other moves into the border leave the rover in place.
     """
-    if rock_positions is None:
-        rng = np.random.default_rng(size * 100 + n_rocks)  # a fixed layout per (n, k)
-        cells = [(x, y) for x in range(size) for y in range(size) if (x, y) != tuple(start)]
-        rock_positions = [cells[i] for i in rng.choice(len(cells), n_rocks, replace=False)]
-    rock_positions = [tuple(p) for p in rock_positions]
+    rock_positions = default_rock_positions(size, n_rocks, start) if rock_positions is None else \
+        [tuple(p) for p in rock_positions]
     if len(rock_positions) != n_rocks:
         raise ValueError(f"rock_sample: {n_rocks} rocks but {len(rock_positions)} positions")
     configs = list(itertools.product((0, 1), repeat=n_rocks))  # 1 = good
@@ -283,3 +287,75 @@ def hallway(layout=HALLWAY_MAP, goal=(10, 2), discount: float = 0.95, move_succe
     R[:, goal_states, :] = 0.0  # leaving the goal (the restart) earns nothing
     return POMDP.create(name="hallway", states=states, actions=actions, observations=observations,
                         T=T, O=np.broadcast_to(O, (A, S, Z)).copy(), R=R, discount=discount, initial_belief=restart)
+
+
+def rock_sample_pomdpx(size: int = 7, n_rocks: int = 8, start=(0, 1), half_efficiency_distance: float = 20.0,
+                       discount: float = 0.95) -> str:
+    """:func:`rock_sample` as a *factored* POMDPX document (a fully observed rover variable, one
+    good/bad variable per rock), for a solver that reads factored models: RockSample(7,8)
+    flattens to 12,545 states, too many for dense tables. The same dynamics, rewards and
+    sensor; ``exit`` is absorbing with zero reward (the flat model's terminal state)."""
+    rocks = default_rock_positions(size, n_rocks, start)
+    cells = [(x, y) for y in range(size) for x in range(size)]
+    cell_names = [f"x{x}y{y}" for x, y in cells] + ["exit"]
+    moves = {"north": (0, 1), "south": (0, -1), "east": (1, 0), "west": (-1, 0)}
+    actions = list(moves) + ["sample"] + [f"check-{i}" for i in range(n_rocks)]
+    stars = " ".join(["*"] * n_rocks)
+    parts = ['<?xml version="1.0"?>', f'<pomdpx version="0.1" id="rocksample-{size}-{n_rocks}">',
+             f"<Discount>{discount}</Discount>", "<Variable>",
+             f'<StateVar vnamePrev="rover_0" vnameCurr="rover_1" fullyObs="true"><ValueEnum>{" ".join(cell_names)}'
+             "</ValueEnum></StateVar>"]
+    parts += [f'<StateVar vnamePrev="rock{i}_0" vnameCurr="rock{i}_1"><ValueEnum>good bad</ValueEnum></StateVar>'
+              for i in range(n_rocks)]
+    parts += ['<ObsVar vname="sensor"><ValueEnum>none good bad</ValueEnum></ObsVar>',
+              f'<ActionVar vname="act"><ValueEnum>{" ".join(actions)}</ValueEnum></ActionVar>',
+              '<RewardVar vname="move_reward"/><RewardVar vname="sample_reward"/>', "</Variable>",
+              "<InitialStateBelief>",
+              '<CondProb><Var>rover_0</Var><Parent>null</Parent><Parameter type="TBL"><Entry><Instance>'
+              f"{cell_names[cells.index(tuple(start))]}</Instance><ProbTable>1</ProbTable></Entry></Parameter></CondProb>"]
+    parts += [f'<CondProb><Var>rock{i}_0</Var><Parent>null</Parent><Parameter type="TBL"><Entry><Instance>-'
+              "</Instance><ProbTable>uniform</ProbTable></Entry></Parameter></CondProb>" for i in range(n_rocks)]
+    parts += ["</InitialStateBelief>", "<StateTransitionFunction>",
+              '<CondProb><Var>rover_1</Var><Parent>act rover_0</Parent><Parameter type="TBL">',
+              "<Entry><Instance>* - -</Instance><ProbTable>identity</ProbTable></Entry>"]
+    for a, (dx, dy) in moves.items():
+        for (x, y), name in zip(cells, cell_names):
+            nx, ny = x + dx, y + dy
+            to = "exit" if nx >= size else (cell_names[cells.index((nx, ny))] if 0 <= nx and 0 <= ny < size else name)
+            if to != name:
+                parts.append(f"<Entry><Instance>{a} {name} {to}</Instance><ProbTable>1</ProbTable></Entry>"
+                             f"<Entry><Instance>{a} {name} {name}</Instance><ProbTable>0</ProbTable></Entry>")
+    parts.append("</Parameter></CondProb>")
+    for i, cell in enumerate(rocks):
+        parts += [f'<CondProb><Var>rock{i}_1</Var><Parent>act rover_0 rock{i}_0</Parent><Parameter type="TBL">',
+                  "<Entry><Instance>* * - -</Instance><ProbTable>identity</ProbTable></Entry>",
+                  f"<Entry><Instance>sample {cell_names[cells.index(cell)]} - -</Instance>"
+                  "<ProbTable>0 1 0 1</ProbTable></Entry></Parameter></CondProb>"]
+    parts += ["</StateTransitionFunction>", "<ObsFunction>",
+              f'<CondProb><Var>sensor</Var><Parent>act rover_1 {" ".join(f"rock{i}_1" for i in range(n_rocks))}'
+              '</Parent><Parameter type="TBL">',
+              f"<Entry><Instance>* * {stars} -</Instance><ProbTable>1 0 0</ProbTable></Entry>"]
+    for i, (rx, ry) in enumerate(rocks):
+        for (x, y), name in zip(cells, cell_names):
+            accuracy = 0.5 * (1.0 + 2.0 ** (-float(np.hypot(x - rx, y - ry)) / half_efficiency_distance))
+            for value, good in (("good", accuracy), ("bad", 1.0 - accuracy)):
+                rock = " ".join(value if j == i else "*" for j in range(n_rocks))
+                parts.append(f"<Entry><Instance>check-{i} {name} {rock} -</Instance>"
+                             f"<ProbTable>0 {repr(good)} {repr(1.0 - good)}</ProbTable></Entry>")
+    parts += ["</Parameter></CondProb>", "</ObsFunction>", "<RewardFunction>",
+              '<Func><Var>move_reward</Var><Parent>act rover_0</Parent><Parameter type="TBL">',
+              "<Entry><Instance>* *</Instance><ValueTable>0</ValueTable></Entry>"]
+    parts += [f"<Entry><Instance>east x{size - 1}y{y}</Instance><ValueTable>10</ValueTable></Entry>" for y in range(size)]
+    parts += ["</Parameter></Func>",
+              f'<Func><Var>sample_reward</Var><Parent>act rover_0 {" ".join(f"rock{i}_0" for i in range(n_rocks))}'
+              '</Parent><Parameter type="TBL">',
+              f"<Entry><Instance>* * {stars}</Instance><ValueTable>0</ValueTable></Entry>"]
+    parts += [f"<Entry><Instance>sample {name} {stars}</Instance><ValueTable>-10</ValueTable></Entry>"
+              for name in cell_names[:-1]]
+    for i, cell in enumerate(rocks):
+        for value, r in (("good", 10), ("bad", -10)):
+            rock = " ".join(value if j == i else "*" for j in range(n_rocks))
+            parts.append(f"<Entry><Instance>sample {cell_names[cells.index(cell)]} {rock}</Instance>"
+                         f"<ValueTable>{r}</ValueTable></Entry>")
+    parts += ["</Parameter></Func>", "</RewardFunction>", "</pomdpx>"]
+    return "\n".join(parts)

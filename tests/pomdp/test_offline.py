@@ -61,3 +61,51 @@ def test_tag_loads_and_solves_within_a_time_limit(tmp_path):
     s = solve(m, time_limit=8)
     assert s.elapsed_s < 30 and s.trials >= 1
     assert -20.0 <= s.lower_bound <= s.upper_bound <= 10.0
+
+
+def test_compiled_sawtooth_is_the_dense_one():
+    """The support-wise compiled sawtooth gives the dense formula's bound, points set aside skipped."""
+    from cobot_drake.pomdp import _offline_kernel as kernel
+    from cobot_drake.pomdp.offline import _sawtooth
+    rng = np.random.default_rng(0)
+    S = 40
+    for _ in range(20):
+        points = rng.dirichlet(np.full(S, 0.3), size=25) * (rng.random((25, S)) < 0.4)
+        points[:, 0] += 1e-3
+        points /= points.sum(axis=1, keepdims=True)
+        corners = rng.normal(size=S) + 5.0
+        values = points @ corners - rng.random(25)
+        beliefs = rng.dirichlet(np.full(S, 0.2), size=30) * (rng.random((30, S)) < 0.5)
+        beliefs[:, 0] += 1e-3
+        beliefs /= beliefs.sum(axis=1, keepdims=True)
+        keep = rng.random(25) < 0.7
+        got = kernel.sawtooth(beliefs, corners, *kernel.supports(points), values - points @ corners, keep)
+        want = _sawtooth(beliefs, corners, points[keep], values[keep])
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+        assert np.all(got <= beliefs @ corners + 1e-12)
+
+
+def test_hallway_is_a_navigation_pomdp_the_solver_bounds():
+    from cobot_drake.pomdp.problems import hallway
+    m = hallway()
+    assert (m.n_states, m.n_actions) == (60, 5) and m.n_observations == 22
+    assert np.allclose(m.T.sum(axis=2), 1.0) and np.allclose(m.O.sum(axis=2), 1.0)
+    s = solve(m, time_limit=3)
+    assert 0.0 < s.lower_bound <= s.upper_bound <= value_iteration(m).values @ m.initial_belief + 1e-9
+    with pytest.raises(ValueError, match="not a free cell"):
+        hallway(goal=(0, 0))
+
+
+def test_factored_rocksample_is_the_flat_one(tmp_path):
+    """rock_sample_pomdpx's factored file read back has the flat model's MDP value and blind
+    bound (its exit is one state per rock configuration, all worth 0)."""
+    from cobot_drake.pomdp.mdp import blind_policy_values
+    from cobot_drake.pomdp.problems import rock_sample_pomdpx
+    for n, k in [(4, 4), (5, 3)]:
+        flat = rock_sample(n, k)
+        path = tmp_path / f"rs{n}{k}.pomdpx"
+        path.write_text(rock_sample_pomdpx(n, k))
+        factored = read_pomdpx(path)
+        assert factored.n_states == n * n * 2 ** k + 2 ** k
+        for f in (lambda m: value_iteration(m).values, lambda m: blind_policy_values(m).max(axis=0)):
+            assert f(flat) @ flat.initial_belief == pytest.approx(f(factored) @ factored.initial_belief, abs=1e-9)

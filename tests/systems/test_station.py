@@ -63,6 +63,28 @@ def test_a_run_that_stops_before_the_scenario_ends_is_an_error(monkeypatch):
         st.run()
 
 
+def test_the_scene_poses_geometry_only_for_a_run_that_shows_it():
+    """Headless, the products and the mannequin are not registered (nobody would look); with
+    ``illustration=True`` they are, and the task logs are the same either way."""
+    cfg = ScenarioConfig(robot="proactive", tasks=2, seed=3)
+    headless, shown = build_station(cfg), build_station(cfg, illustration=True)
+    assert headless.systems["scene"].source_id is None
+    inspector = shown.scene_graph.model_inspector()
+    names = {inspector.GetName(f).split("::")[-1] for f in inspector.GetAllFrameIds()}
+    assert {"mannequin_head", "mannequin_bone_head_neck"} <= names and any(n.startswith("product_") for n in names)
+    assert headless.run() == shown.run()
+
+
+def test_the_arm_starts_at_home_and_follows_its_path():
+    """The plant's arm starts where the executor first wants it and stays within 2 cm of the
+    desired path at the palm (one plant step per tick)."""
+    import sys as _sys
+    _sys.path.insert(0, str(REPO / "benchmarks"))
+    from bench_diagram import run_diagram
+    _, _, _, errors = run_diagram(ScenarioConfig(robot="proactive", tasks=2, seed=1))
+    assert errors[0] < 1e-6 and errors.max() < 0.02, (errors[0], errors.max())
+
+
 def test_three_task_run_ends_by_its_monitor():
     st = build_station(ScenarioConfig(robot="proactive", tasks=3, seed=4))
     logs = st.run()

@@ -1,0 +1,183 @@
+"""The offline solver's sawtooth upper bound compiled with numba, on the belief points' supports.
+
+U(b) = b·V_c + min(0, min_i c_i(b) (v_i − p_i·V_c)), c_i(b) = min over the support of p_i of
+b(s)/p_i(s): the bound of the dense :func:`cobot_drake.pomdp.offline._sawtooth` (up to the
+rounding of b·V_c), but each point costs only its support, and stops at the first state the
+belief does not hold (c_i = 0: that point cannot lower the bound).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+def supports(points: np.ndarray):
+    """The points' supports as CSR rows: (row starts, states, 1 / p_i(s))."""
+    rows, cols = np.nonzero(points > 0)
+    starts = np.zeros(len(points) + 1, np.int64)
+    np.add.at(starts, rows + 1, 1)
+    return np.cumsum(starts), cols.astype(np.int64), 1.0 / points[rows, cols]
+
+
+@njit(cache=True)
+def sawtooth(beliefs, corners, starts, states, inverse, drop, keep):
+    """The sawtooth bound at each row of ``beliefs``; ``drop[i] = v_i − p_i·V_c``; only the
+    points with ``keep[i]`` count."""
+    n, S = beliefs.shape
+    out = np.empty(n)
+    for k in range(n):
+        b = beliefs[k]
+        base = 0.0
+        for s in range(S):
+            base += b[s] * corners[s]
+        best = np.inf
+        for i in range(drop.shape[0]):
+            if not keep[i]:
+                continue
+            c = np.inf
+            for j in range(starts[i], starts[i + 1]):
+                r = b[states[j]] * inverse[j]
+                if r < c:
+                    c = r
+                    if c == 0.0:
+                        break
+            v = c * drop[i]
+            if v < best:
+                best = v
+        out[k] = min(base, base + best)  # base when no point counts (best = inf)
+    return out
+
+
+# -- belief steps and lower-bound backups on the beliefs' supports ---------------------------------
+def transitions_csr(T: np.ndarray):
+    """Every action's T_a as CSR rows over (a, s): (row starts (A, S + 1), next states, probabilities)."""
+    A, S, _ = T.shape
+    a, s, nxt = np.nonzero(T > 0)
+    starts = np.zeros(A * S + 1, np.int64)
+    np.add.at(starts, a * S + s + 1, 1)
+    return np.cumsum(starts), nxt.astype(np.int64), T[a, s, nxt]
+
+
+@njit(cache=True)
+def step_distribution(b, a, starts, states, probs, S):
+    """b·T_a: the next-state distribution (dense), from the support of ``b``."""
+    out = np.zeros(S)
+    row = a * S
+    for s in range(S):
+        w = b[s]
+        if w > 0.0:
+            for j in range(starts[row + s], starts[row + s + 1]):
+                out[states[j]] += w * probs[j]
+    return out
+
+
+@njit(cache=True)
+def successors(b, a, starts, states, probs, O):
+    """(P(o | b, a) for every o, the observations with P > 1e-12, their next beliefs as rows)."""
+    S, Z = O.shape[1], O.shape[2]
+    nxt = step_distribution(b, a, starts, states, probs, S)
+    p = np.zeros(Z)
+    for s in range(S):
+        if nxt[s] > 0.0:
+            for z in range(Z):
+                p[z] += nxt[s] * O[a, s, z]
+    live = np.flatnonzero(p > 1e-12)
+    beliefs = np.zeros((live.shape[0], S))
+    for s in range(S):
+        if nxt[s] > 0.0:
+            for k in range(live.shape[0]):
+                beliefs[k, s] = nxt[s] * O[a, s, live[k]] / p[live[k]]
+    return p, live, beliefs
+
+
+@njit(cache=True)
+def lower_many(beliefs, alphas, n):
+    """max over the first ``n`` alpha vectors of α·b, for each row b, on b's support."""
+    out = np.empty(beliefs.shape[0])
+    S = beliefs.shape[1]
+    support = np.empty(S, np.int64)
+    for r in range(beliefs.shape[0]):
+        b = beliefs[r]
+        m = 0
+        for s in range(S):
+            if b[s] > 0.0:
+                support[m] = s
+                m += 1
+        best = -np.inf
+        for i in range(n):
+            v = 0.0
+            for k in range(m):
+                v += alphas[i, support[k]] * b[support[k]]
+            if v > best:
+                best = v
+        out[r] = best
+    return out
+
+
+def observations_csr(O: np.ndarray):
+    """Every (a, s')'s observations with P > 0, as CSR rows: (row starts, observations, probabilities)."""
+    return transitions_csr(O)
+
+
+@njit(cache=True)
+def backup_lower(b, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, Z, expected_reward, discount,
+                 terminal):
+    """The point-based backup at ``b`` over the first ``n`` alpha vectors: (the best new vector,
+    its action, its value at b). Per action, each observation takes the vector best at its
+    (unnormalized) next belief, found on the next beliefs' support and the observations each
+    next state can give (``o_*``: :func:`observations_csr`)."""
+    A, S = expected_reward.shape
+    best_value, best_action = -np.inf, 0
+    best_alpha = np.zeros(S)
+    reach = np.empty(S, np.int64)
+    chosen = np.zeros(Z, np.int64)
+    for a in range(A):
+        nxt = step_distribution(b, a, starts, states, probs, S)
+        m = 0
+        for s in range(S):
+            if nxt[s] > 0.0:
+                reach[m] = s
+                m += 1
+        seen = np.zeros(Z, np.bool_)  # the observations possible from b under a
+        for k in range(m):
+            r = a * S + reach[k]
+            for j in range(o_starts[r], o_starts[r + 1]):
+                seen[o_obs[j]] = True
+        scores = np.full(Z, -np.inf)
+        chosen[:] = 0
+        acc = np.zeros(Z)
+        for i in range(n):
+            for z in range(Z):
+                if seen[z]:
+                    acc[z] = 0.0
+            for k in range(m):
+                s = reach[k]
+                w = alphas[i, s] * nxt[s]
+                r = a * S + s
+                for j in range(o_starts[r], o_starts[r + 1]):
+                    acc[o_obs[j]] += w * o_probs[j]
+            for z in range(Z):
+                if seen[z] and acc[z] > scores[z]:
+                    scores[z], chosen[z] = acc[z], i
+        vec = np.zeros(S)  # Σ_o O(o | s', a) α_o(s')
+        for s in range(S):
+            r = a * S + s
+            for j in range(o_starts[r], o_starts[r + 1]):
+                vec[s] += o_probs[j] * alphas[chosen[o_obs[j]], s]
+        alpha = np.empty(S)
+        value = 0.0
+        row = a * S
+        for s in range(S):
+            if terminal[s]:
+                alpha[s] = 0.0
+                continue
+            future = 0.0
+            for j in range(starts[row + s], starts[row + s + 1]):
+                future += probs[j] * vec[states[j]]
+            alpha[s] = expected_reward[a, s] + discount * future
+            value += alpha[s] * b[s]
+        if value > best_value:
+            best_value, best_action = value, a
+            best_alpha[:] = alpha
+    return best_alpha, best_action, best_value
