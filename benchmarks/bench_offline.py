@@ -65,8 +65,8 @@ def models(names, folder: Path):
     if "rocksample78" in names:
         path = folder / "rocksample78.pomdpx"
         path.write_text(rock_sample_pomdpx(7, 8))
-        try:
-            ours = rock_sample(7, 8)
+        try:  # the same model with sparse transitions (its dense tables would take 16 GiB)
+            ours = rock_sample(7, 8, sparse=True)
         except ModelError as e:
             ours = str(e)
         out["RockSample(7,8) (12,545 states)"] = (path, ours)

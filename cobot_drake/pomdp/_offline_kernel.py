@@ -93,26 +93,48 @@ def successors(b, a, starts, states, probs, O):
 
 @njit(cache=True)
 def lower_many(beliefs, alphas, n):
-    """max over the first ``n`` alpha vectors of α·b, for each row b, on b's support."""
+    """max over the first ``n`` alpha vectors of α·b, for each row b, on b's support.
+    ``alphas`` is stored by state, (S, capacity): a state's entries of every vector are adjacent."""
     out = np.empty(beliefs.shape[0])
     S = beliefs.shape[1]
-    support = np.empty(S, np.int64)
+    values = np.empty(n)
     for r in range(beliefs.shape[0]):
         b = beliefs[r]
-        m = 0
+        values[:] = 0.0
         for s in range(S):
-            if b[s] > 0.0:
-                support[m] = s
-                m += 1
+            w = b[s]
+            if w > 0.0:
+                for i in range(n):
+                    values[i] += alphas[s, i] * w
         best = -np.inf
         for i in range(n):
-            v = 0.0
-            for k in range(m):
-                v += alphas[i, support[k]] * b[support[k]]
-            if v > best:
-                best = v
+            if values[i] > best:
+                best = values[i]
         out[r] = best
     return out
+
+
+@njit(cache=True)
+def undominated(alphas, n, tolerance):
+    """Which of the first ``n`` vectors to keep: in order, each kept vector removes every other kept
+    one that is below it (+ ``tolerance``) everywhere. Compared state by state, stopping at the
+    first state where the other is higher."""
+    S = alphas.shape[0]
+    keep = np.ones(n, np.bool_)
+    for i in range(n):
+        if not keep[i]:
+            continue
+        for j in range(n):
+            if j == i or not keep[j]:
+                continue
+            below = True
+            for s in range(S):
+                if alphas[s, j] > alphas[s, i] + tolerance:
+                    below = False
+                    break
+            if below:
+                keep[j] = False
+    return keep
 
 
 def observations_csr(O: np.ndarray):
@@ -144,27 +166,27 @@ def backup_lower(b, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, 
             r = a * S + reach[k]
             for j in range(o_starts[r], o_starts[r + 1]):
                 seen[o_obs[j]] = True
-        scores = np.full(Z, -np.inf)
+        acc = np.zeros((Z, n))  # α_i · P(s', o | b, a), by observation
+        for k in range(m):
+            s = reach[k]
+            r = a * S + s
+            for j in range(o_starts[r], o_starts[r + 1]):
+                w = nxt[s] * o_probs[j]
+                row = acc[o_obs[j]]
+                for i in range(n):
+                    row[i] += alphas[s, i] * w
         chosen[:] = 0
-        acc = np.zeros(Z)
-        for i in range(n):
-            for z in range(Z):
-                if seen[z]:
-                    acc[z] = 0.0
-            for k in range(m):
-                s = reach[k]
-                w = alphas[i, s] * nxt[s]
-                r = a * S + s
-                for j in range(o_starts[r], o_starts[r + 1]):
-                    acc[o_obs[j]] += w * o_probs[j]
-            for z in range(Z):
-                if seen[z] and acc[z] > scores[z]:
-                    scores[z], chosen[z] = acc[z], i
+        for z in range(Z):
+            if seen[z]:
+                best = -np.inf
+                for i in range(n):
+                    if acc[z, i] > best:  # the first maximum
+                        best, chosen[z] = acc[z, i], i
         vec = np.zeros(S)  # Σ_o O(o | s', a) α_o(s')
         for s in range(S):
             r = a * S + s
             for j in range(o_starts[r], o_starts[r + 1]):
-                vec[s] += o_probs[j] * alphas[chosen[o_obs[j]], s]
+                vec[s] += o_probs[j] * alphas[s, chosen[o_obs[j]]]
         alpha = np.empty(S)
         value = 0.0
         row = a * S
@@ -181,3 +203,95 @@ def backup_lower(b, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, 
             best_value, best_action = value, a
             best_alpha[:] = alpha
     return best_alpha, best_action, best_value
+
+
+# -- initial bounds of a sparse model ----------------------------------------------------------------
+@njit(cache=True)
+def qmdp(starts, states, probs, expected_reward, discount, terminal, tolerance, max_iterations):
+    """Q_MDP[a, s] by value iteration on the CSR transitions (the state revealed after each step)."""
+    A, S = expected_reward.shape
+    v = np.zeros(S)
+    q = np.zeros((A, S))
+    for _ in range(max_iterations):
+        for a in range(A):
+            row = a * S
+            for s in range(S):
+                if terminal[s]:
+                    q[a, s] = 0.0
+                    continue
+                f = 0.0
+                for j in range(starts[row + s], starts[row + s + 1]):
+                    f += probs[j] * v[states[j]]
+                q[a, s] = expected_reward[a, s] + discount * f
+        residual = 0.0
+        for s in range(S):
+            best = q[0, s]
+            for a in range(1, A):
+                if q[a, s] > best:
+                    best = q[a, s]
+            residual = max(residual, abs(best - v[s]))
+            v[s] = best
+        if residual < tolerance:
+            break
+    return q
+
+
+@njit(cache=True)
+def fast_informed_bound(starts, states, probs, o_starts, o_obs, o_probs, Z, expected_reward, discount, terminal,
+                        q, tolerance, max_iterations):
+    """FIB Q[a, s] = R(s, a) + γ Σ_o max_a' Σ_s' T(s'|s, a) O(o|s', a) Q[a', s'] (Hauskrecht 2000), iterated
+    from ``q`` (Q_MDP, an upper bound: each iterate stays one) on the sparse rows."""
+    A, S = expected_reward.shape
+    acc = np.zeros((Z, A))
+    touched = np.zeros(Z, np.bool_)
+    new = np.empty((A, S))
+    for _ in range(max_iterations):
+        change = 0.0
+        for a in range(A):
+            row = a * S
+            for s in range(S):
+                if terminal[s]:
+                    new[a, s] = 0.0
+                    continue
+                for j in range(starts[row + s], starts[row + s + 1]):
+                    t, p = states[j], probs[j]
+                    r = row + t
+                    for k in range(o_starts[r], o_starts[r + 1]):
+                        z = o_obs[k]
+                        touched[z] = True
+                        w = p * o_probs[k]
+                        for b in range(A):
+                            acc[z, b] += w * q[b, t]
+                f = 0.0
+                for z in range(Z):
+                    if touched[z]:
+                        best = acc[z, 0]
+                        for b in range(1, A):
+                            if acc[z, b] > best:
+                                best = acc[z, b]
+                        f += best
+                        touched[z] = False
+                        acc[z, :] = 0.0
+                new[a, s] = expected_reward[a, s] + discount * f
+                change = max(change, abs(new[a, s] - q[a, s]))
+        q[:, :] = new
+        if change < tolerance:
+            break
+    return q
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) every kernel for the solver's array types, so that no
+    compilation runs inside a solve's time limit."""
+    T = np.array([[[0.5, 0.5], [0.0, 1.0]]])
+    O = np.array([[[1.0, 0.0], [0.5, 0.5]]])
+    R, terminal, b = np.array([[1.0, 0.0]]), np.array([False, True]), np.array([0.5, 0.5])
+    csr, obs = transitions_csr(T), observations_csr(O)
+    alphas, keep = np.zeros((2, 2)), np.ones(1, dtype=np.bool_)
+    undominated(alphas, 2, 1e-12)
+    successors(b, 0, *csr, O)
+    lower_many(b[None, :], alphas, 1)
+    backup_lower(b, alphas, 1, *csr, *obs, 2, R, 0.9, terminal)
+    sawtooth(b[None, :], np.ones(2), *supports(b[None, :]), np.zeros(1), keep)
+    q = qmdp(*csr, R, 0.9, terminal, 1e-9, 10)
+    fast_informed_bound(*csr, *obs, 2, R, 0.9, terminal, q, 1e-9, 10)

@@ -87,7 +87,7 @@ def _solve(args, out):
 
     sol = solve(model, time_limit=args.time_limit, target_gap=args.target_gap, progress=progress)
     progress(sol.elapsed_s, sol.trials, sol.lower_bound, sol.upper_bound)
-    print(f"alpha vectors: {len(sol.alphas)}, upper-bound points: {len(sol.points)}", file=out)
+    print(f"alpha vectors: {len(sol.alphas)}, upper-bound points: {len(sol.point_values)}", file=out)
     if args.json:
         print(json.dumps({"lower_bound": sol.lower_bound, "upper_bound": sol.upper_bound,
                           "gap": sol.gap, "trials": sol.trials, "elapsed_s": sol.elapsed_s}), file=out)

@@ -24,6 +24,7 @@ import numpy as np
 from .mdp import blind_policy_values, value_iteration
 from .model import POMDP
 from .planning import PlanResult, SearchStats, as_distribution
+from .sparse import SparsePOMDP
 from . import _offline_kernel as _kernel
 
 
@@ -58,11 +59,11 @@ def fast_informed_bound(model: POMDP, tolerance: float = 1e-9, max_iterations: i
 class OfflineSolution:
     """Bounds and the alpha-vector policy reached by :func:`solve`."""
 
-    model: POMDP
+    model: POMDP  # or a SparsePOMDP
     alphas: np.ndarray  # (n, S)
     alpha_actions: np.ndarray  # (n,)
     corner_values: np.ndarray  # (S,)
-    points: np.ndarray  # (m, S) upper-bound belief points
+    point_rows: tuple  # the upper-bound belief points as CSR rows: (starts, states, probabilities)
     point_values: np.ndarray  # (m,)
     lower_bound: float
     upper_bound: float
@@ -74,11 +75,28 @@ class OfflineSolution:
     def gap(self) -> float:
         return self.upper_bound - self.lower_bound
 
+    @property
+    def points(self) -> np.ndarray:
+        """The upper-bound belief points, dense (m, S)."""
+        return _dense_rows(self.point_rows, self.model.n_states)
+
     def lower(self, belief: np.ndarray) -> float:
         return float(np.max(self.alphas @ belief))
 
     def upper(self, belief: np.ndarray) -> float:
-        return float(_sawtooth(belief[None, :], self.corner_values, self.points, self.point_values)[0])
+        starts, states, probs = self.point_rows
+        drop = self.point_values - np.add.reduceat(probs * self.corner_values[states], starts[:-1]) \
+            if len(self.point_values) else self.point_values
+        support = (starts, states, 1.0 / probs)
+        return float(_kernel.sawtooth(np.ascontiguousarray(belief, dtype=float)[None, :], self.corner_values, *support,
+                                      drop, np.ones(len(drop), dtype=bool))[0])
+
+
+def _dense_rows(rows, n_columns: int) -> np.ndarray:
+    starts, cols, vals = rows
+    out = np.zeros((len(starts) - 1, n_columns))
+    out[np.repeat(np.arange(len(starts) - 1), np.diff(starts)), cols] = vals
+    return out
 
 
 def _sawtooth(beliefs: np.ndarray, corners: np.ndarray, points: np.ndarray, values: np.ndarray,
@@ -101,65 +119,96 @@ def _sawtooth(beliefs: np.ndarray, corners: np.ndarray, points: np.ndarray, valu
     return np.minimum(base, base + (c * drop[None, :]).min(axis=1))
 
 
-class _Grow:
-    """Rows appended to a preallocated array that doubles when full (no copy per append)."""
+class _Columns:
+    """Vectors kept as the columns of a preallocated (S, capacity) array that doubles when full,
+    so that one state's entries of every vector are adjacent (the compiled kernels read them so)."""
 
     def __init__(self, rows: np.ndarray):
-        self.store, self.n = np.array(rows, dtype=float, ndmin=2), len(rows)
+        rows = np.asarray(rows, dtype=float)
+        self.store = np.empty((rows.shape[1], max(16, 2 * len(rows))))
+        self.store[:, :len(rows)] = rows.T
+        self.n = len(rows)
 
     @property
     def rows(self) -> np.ndarray:
-        return self.store[:self.n]
+        """The vectors as rows (a copy)."""
+        return np.ascontiguousarray(self.store[:, :self.n].T)
 
-    def append(self, row) -> None:
-        if self.n == len(self.store):
-            self.store = np.concatenate([self.store, np.empty((max(len(self.store), 16), self.store.shape[1]))])
-        self.store[self.n] = row
+    def append(self, vector) -> None:
+        if self.n == self.store.shape[1]:
+            self.store = np.concatenate([self.store, np.empty_like(self.store)], axis=1)
+        self.store[:, self.n] = vector
         self.n += 1
 
     def keep(self, mask) -> None:
-        kept = self.rows[mask]
-        self.n = len(kept)
-        self.store[:self.n] = kept
+        kept = self.store[:, :self.n][:, mask]
+        self.n = kept.shape[1]
+        self.store[:, :self.n] = kept
 
 
 class _Bounds:
     """The solver's two bounds: alpha vectors below, corner values and sawtooth points above.
-    Every belief operation runs compiled on the beliefs' supports (:mod:`._offline_kernel`)."""
+    Every belief operation runs compiled on the beliefs' supports (:mod:`._offline_kernel`); the
+    points are kept as sparse rows only, so a model of many states holds no dense point table."""
 
-    def __init__(self, model: POMDP):
+    def __init__(self, model):
         self.m = model
-        self._alphas = _Grow(blind_policy_values(model))
+        if isinstance(model, SparsePOMDP):
+            self.csr = model.transitions
+            self.obs_csr = _kernel.observations_csr(model.O)
+            blind = _sparse_blind_values(model)
+            q = _kernel.qmdp(*self.csr, model.expected_reward, model.discount, model.terminal, 1e-9, 100_000)
+            self.corners = _kernel.fast_informed_bound(*self.csr, *self.obs_csr, model.n_observations,
+                                                       model.expected_reward, model.discount, model.terminal, q,
+                                                       1e-9, 20_000).max(axis=0)
+        else:
+            self.csr = _kernel.transitions_csr(model.T)  # sparse T_a rows, for b·T_a and T_a·v
+            self.obs_csr = _kernel.observations_csr(model.O)  # sparse O(· | a, s') rows
+            blind = blind_policy_values(model)
+            self.corners = fast_informed_bound(model).max(axis=0)
+        self._alphas = _Columns(blind)
         self.alpha_actions = np.arange(model.n_actions)
-        self.corners = fast_informed_bound(model).max(axis=0)
-        self.csr = _kernel.transitions_csr(model.T)  # sparse T_a rows, for b·T_a and T_a·v
-        self.obs_csr = _kernel.observations_csr(model.O)  # sparse O(· | a, s') rows
-        self._points = _Grow(np.zeros((0, model.n_states)))
-        self.point_values = np.zeros(0)
-        self._points_changed()
+        self._set_points(np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
 
     @property
     def alphas(self) -> np.ndarray:
         return self._alphas.rows
 
-    @property
-    def points(self) -> np.ndarray:
-        return self._points.rows
+    def _set_points(self, starts, states, probs, values):
+        """The points as CSR rows with their values; their sawtooth data (1/p, drops below the
+        corners) and the mask of points that count."""
+        self.point_starts, self.point_states, self.point_probs, self.point_values = starts, states, probs, values
+        self.support = (starts, states, 1.0 / probs)
+        self._update_drops()
+        self.keep = np.ones(len(values), dtype=bool)
 
-    def _points_changed(self):
-        """Rebuild the points' supports (CSR), their drops below the corners, and the mask."""
-        self.support = _kernel.supports(self.points)
-        self.drop = self.point_values - self.points @ self.corners
-        self.keep = np.ones(self._points.n, dtype=bool)
+    def _update_drops(self):
+        """v_i − p_i·V_c for every point (after the corners change)."""
+        if len(self.point_values):
+            dots = np.add.reduceat(self.point_probs * self.corners[self.point_states], self.point_starts[:-1])
+        else:
+            dots = np.zeros(0)
+        self.drop = self.point_values - dots
+
+    @property
+    def point_rows(self):
+        return self.point_starts, self.point_states, self.point_probs
+
+    def _point(self, i) -> np.ndarray:
+        b = np.zeros(self.m.n_states)
+        lo, hi = self.point_starts[i], self.point_starts[i + 1]
+        b[self.point_states[lo:hi]] = self.point_probs[lo:hi]
+        return b
 
     def _add_point(self, b, value):
-        starts, states, inverse = self.support
         live = np.flatnonzero(b > 0)
-        self._points.append(b)
+        self.point_starts = np.append(self.point_starts, self.point_starts[-1] + len(live))
+        self.point_states = np.concatenate([self.point_states, live])
+        self.point_probs = np.concatenate([self.point_probs, b[live]])
         self.point_values = np.append(self.point_values, value)
-        self.support = (np.append(starts, starts[-1] + len(live)), np.concatenate([states, live]),
-                        np.concatenate([inverse, 1.0 / b[live]]))
-        self.drop = np.append(self.drop, value - b @ self.corners)
+        starts, states, inverse = self.support
+        self.support = (self.point_starts, self.point_states, np.concatenate([inverse, 1.0 / b[live]]))
+        self.drop = np.append(self.drop, value - b[live] @ self.corners[live])
         self.keep = np.append(self.keep, True)
 
     def lower(self, b):
@@ -204,32 +253,47 @@ class _Bounds:
             s = support[0]
             if value < self.corners[s]:
                 self.corners[s] = value
-                self.drop = self.point_values - self.points @ self.corners  # every point's drop changes
+                self._update_drops()  # every point's drop changes
             return
         if value < float(self.upper_many(b[None, :])[0]) - 1e-12:
             self._add_point(b, value)
 
     def prune(self):
         # lower: drop pointwise-dominated vectors (never one that is best somewhere)
-        a = self.alphas
-        keep = np.ones(len(a), dtype=bool)
-        for i in range(len(a)):
-            if keep[i]:
-                dominated = keep & np.all(a <= a[i] + 1e-12, axis=1)
-                dominated[i] = False
-                keep &= ~dominated
+        keep = _kernel.undominated(self._alphas.store, self._alphas.n, 1e-12)
         self.alpha_actions = self.alpha_actions[keep]
         self._alphas.keep(keep)
         # upper: drop points that the others already bound at least as tightly
-        if self._points.n > 1:
+        n = len(self.point_values)
+        if n > 1:
             keep = self.keep  # the compiled sawtooth skips the points set aside
-            for i in range(self._points.n):
+            for i in range(n):
                 keep[i] = False
-                keep[i] = self.point_values[i] < self.upper_many(self.points[i:i + 1])[0] - 1e-12
+                keep[i] = self.point_values[i] < self.upper_many(self._point(i)[None, :])[0] - 1e-12
             keep = keep.copy()
-            self.point_values = self.point_values[keep]
-            self._points.keep(keep)
-            self._points_changed()
+            counts = np.diff(self.point_starts)[keep]
+            entries = np.repeat(keep, np.diff(self.point_starts))
+            self._set_points(np.concatenate([[0], np.cumsum(counts)]).astype(np.int64), self.point_states[entries],
+                             self.point_probs[entries], self.point_values[keep])
+
+
+def _sparse_blind_values(model) -> np.ndarray:
+    """:func:`~cobot_drake.pomdp.mdp.blind_policy_values` of a SparsePOMDP, by sparse LU."""
+    from scipy.sparse import csr_array, identity
+    from scipy.sparse.linalg import spsolve
+    S, live = model.n_states, ~model.terminal
+    starts, states, probs = model.transitions
+    values = np.zeros((model.n_actions, S))
+    for a in range(model.n_actions):
+        rows = starts[a * S:(a + 1) * S + 1]
+        T = csr_array((probs[rows[0]:rows[-1]], states[rows[0]:rows[-1]], rows - rows[0]), shape=(S, S))
+        T_live = T[live][:, live]
+        system = (identity(int(live.sum()), format="csc") - model.discount * T_live).tocsc()
+        v = spsolve(system, model.expected_reward[a, live])
+        if not np.all(np.isfinite(v)):
+            raise ValueError(f"model '{model.name}': action '{model.actions[a]}' repeated forever has unbounded value")
+        values[a, live] = v
+    return values
 
 
 def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, relative_gap: bool = True,
@@ -240,8 +304,10 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     (relative to max(1, |lower|) when ``relative_gap``), the time limit or the trial cap.
 
     ``trial_gap``: the fraction(s) of the root gap at which a trial stops, used in turn (see below).
-    ``progress(t, trials, lower, upper)`` is called about once a second.
+    ``progress(t, trials, lower, upper)`` is called about once a second. ``model`` is a
+    :class:`POMDP` or a :class:`~cobot_drake.pomdp.sparse.SparsePOMDP`.
     """
+    _kernel.warm_up()  # compiling is not solving: before the clock starts
     start = time.perf_counter()
     b0 = model.initial_belief if initial_belief is None else as_distribution(model, initial_belief)
     bounds = _Bounds(model)
@@ -304,8 +370,8 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         history.append((time.perf_counter() - start, trials, lb, ub))
     bounds.prune()
     lb, ub = bounds_at_root()
-    return OfflineSolution(model=model, alphas=bounds.alphas.copy(), alpha_actions=bounds.alpha_actions,
-                           corner_values=bounds.corners, points=bounds.points.copy(), point_values=bounds.point_values,
+    return OfflineSolution(model=model, alphas=bounds.alphas, alpha_actions=bounds.alpha_actions,
+                           corner_values=bounds.corners, point_rows=bounds.point_rows, point_values=bounds.point_values,
                            lower_bound=lb, upper_bound=ub, trials=trials,
                            elapsed_s=time.perf_counter() - start, history=history)
 
@@ -319,6 +385,8 @@ class AlphaVectorPolicy:
         self.solution = solution
         self.model = solution.model
         self.plan_depth = plan_depth
+        self._csr = self.model.transitions if isinstance(self.model, SparsePOMDP) else \
+            _kernel.transitions_csr(self.model.T)
 
     def plan(self, belief) -> PlanResult:
         t0 = time.perf_counter()
@@ -329,7 +397,8 @@ class AlphaVectorPolicy:
         planned = [action]
         nb = b
         for _ in range(self.plan_depth - 1):  # follow the most likely observation
-            joint = (nb @ self.model.T[planned[-1]])[:, None] * self.model.O[planned[-1]]
+            nxt = _kernel.step_distribution(nb, planned[-1], *self._csr, self.model.n_states)
+            joint = nxt[:, None] * self.model.O[planned[-1]]
             p = joint.sum(axis=0)
             o = int(np.argmax(p))
             if p[o] <= 0 or np.all(self.model.terminal[joint[:, o] > 0]):

@@ -36,13 +36,16 @@ def default_rock_positions(size: int, n_rocks: int, start=(0, 1)) -> list[tuple[
 
 
 def rock_sample(size: int = 4, n_rocks: int = 4, rock_positions=None, start=(0, 1),
-                half_efficiency_distance: float = 20.0, discount: float = 0.95) -> POMDP:
+                half_efficiency_distance: float = 20.0, discount: float = 0.95, sparse: bool = False):
     """Smith & Simmons (2004) RockSample(n, k).
 
     The rover moves on an n×n grid (x to the east), may ``sample`` the rock under it (+10 if good,
     −10 if bad; a sampled rock turns bad), or ``check-i`` a rock with a sensor whose accuracy
     (1 + η)/2 falls with distance, η = 2^(−d / d0). Moving east off the grid exits (+10) into a
     terminal state. Other moves into the border leave the rover in place.
+
+    ``sparse=True`` gives a :class:`~cobot_drake.pomdp.sparse.SparsePOMDP` (the same model with
+    sparse transitions, for the offline solver): RockSample(7,8)'s dense tables would take 16 GiB.
     """
     rock_positions = default_rock_positions(size, n_rocks, start) if rock_positions is None else \
         [tuple(p) for p in rock_positions]
@@ -59,34 +62,35 @@ def rock_sample(size: int = 4, n_rocks: int = 4, rock_positions=None, start=(0, 
     actions = list(moves) + ["sample"] + [f"check-{i}" for i in range(n_rocks)]
     A = len(actions)
     observations = ("none", "good", "bad")
-    T = np.zeros((A, S, S))
+    rows = []  # (a, s, s', 1): every step is deterministic
     O = np.zeros((A, S, 3))
     R = np.zeros((A, S))
+    O[:, :, 0] = 1.0
+    rock_at = {cell: r for r, cell in enumerate(rock_positions)}
     for (cell, c), s in index.items():
         x, y = cell
         for a, name in enumerate(actions):
-            O[a, s, 0] = 1.0
             if name in moves:
                 dx, dy = moves[name]
                 nx, ny = x + dx, y + dy
                 if nx >= size:
-                    T[a, s, exit_s] = 1.0
+                    rows.append((a, s, exit_s, 1.0))
                     R[a, s] = 10.0
                 elif 0 <= nx and 0 <= ny < size:
-                    T[a, s, index[((nx, ny), c)]] = 1.0
+                    rows.append((a, s, index[((nx, ny), c)], 1.0))
                 else:
-                    T[a, s, s] = 1.0
+                    rows.append((a, s, s, 1.0))
             elif name == "sample":
-                if cell in rock_positions:
-                    r = rock_positions.index(cell)
+                if cell in rock_at:
+                    r = rock_at[cell]
                     R[a, s] = 10.0 if c[r] else -10.0
                     sampled = tuple(0 if i == r else g for i, g in enumerate(c))
-                    T[a, s, index[(cell, sampled)]] = 1.0
+                    rows.append((a, s, index[(cell, sampled)], 1.0))
                 else:
                     R[a, s] = -10.0
-                    T[a, s, s] = 1.0
+                    rows.append((a, s, s, 1.0))
             else:
-                T[a, s, s] = 1.0
+                rows.append((a, s, s, 1.0))
     for a, name in enumerate(actions):
         if name.startswith("check-"):
             r = int(name.split("-")[1])
@@ -96,14 +100,20 @@ def rock_sample(size: int = 4, n_rocks: int = 4, rock_positions=None, start=(0, 
                 accuracy = 0.5 * (1.0 + 2.0 ** (-d / half_efficiency_distance))
                 good = accuracy if c[r] else 1.0 - accuracy
                 O[a, s] = [0.0, good, 1.0 - good]
-    T[:, exit_s, exit_s] = 1.0
-    O[:, exit_s, 0] = 1.0
     b0 = np.zeros(S)
     for c in configs:
         b0[index[(tuple(start), c)]] = 1.0 / len(configs)
-    return POMDP.create(name=f"rocksample-{size}-{n_rocks}", states=states, actions=actions,
-                        observations=observations, T=T, O=O, R=R, discount=discount,
-                        initial_belief=b0, terminal_states=["exit"])
+    name = f"rocksample-{size}-{n_rocks}"
+    if sparse:
+        from .sparse import SparsePOMDP
+        return SparsePOMDP.create(name, states, actions, observations, rows, O, R, discount=discount,
+                                  initial_belief=b0, terminal_states=["exit"])
+    T = np.zeros((A, S, S))
+    for a, s, t, p in rows:
+        T[a, s, t] = p
+    T[:, exit_s, exit_s] = 1.0
+    return POMDP.create(name=name, states=states, actions=actions, observations=observations, T=T, O=O, R=R,
+                        discount=discount, initial_belief=b0, terminal_states=["exit"])
 
 
 def tag_grid() -> list[tuple[int, int]]:

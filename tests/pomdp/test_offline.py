@@ -109,3 +109,34 @@ def test_factored_rocksample_is_the_flat_one(tmp_path):
         assert factored.n_states == n * n * 2 ** k + 2 ** k
         for f in (lambda m: value_iteration(m).values, lambda m: blind_policy_values(m).max(axis=0)):
             assert f(flat) @ flat.initial_belief == pytest.approx(f(factored) @ factored.initial_belief, abs=1e-9)
+
+
+def test_a_sparse_model_solves_as_its_dense_twin():
+    """rock_sample(sparse=True) is the dense model with sparse rows: the same initial bounds and,
+    for a trial cap, the same solve (the sparse FIB and blind values differ in rounding only)."""
+    from cobot_drake.pomdp.mdp import blind_policy_values
+    from cobot_drake.pomdp.offline import _Bounds, _sparse_blind_values
+    dense, sparse = rock_sample(), rock_sample(sparse=True)
+    np.testing.assert_allclose(_sparse_blind_values(sparse), blind_policy_values(dense), atol=1e-9)
+    np.testing.assert_allclose(_Bounds(sparse).corners, _Bounds(dense).corners, atol=1e-6)
+    a, b = (solve(m, time_limit=60, max_trials=40) for m in (dense, sparse))
+    assert a.lower_bound == pytest.approx(b.lower_bound, abs=1e-6)
+    assert a.upper_bound == pytest.approx(b.upper_bound, abs=1e-6)
+    policy = AlphaVectorPolicy(b)
+    assert policy.plan(sparse.initial_belief).action == AlphaVectorPolicy(a).plan(dense.initial_belief).action
+
+
+def test_sparse_model_errors_name_the_table():
+    from cobot_drake.pomdp.model import ModelError
+    from cobot_drake.pomdp.sparse import SparsePOMDP
+    O, R = np.ones((1, 2, 1)), np.zeros((1, 2))
+    good = dict(discount=0.9, initial_belief=[1.0, 0.0])
+    m = SparsePOMDP.create("m", ["a", "b"], ["go"], ["o"], [(0, 0, 1, 1.0), (0, 1, 1, 1.0)], O, R, **good)
+    assert m.step(np.array([1.0, 0.0]), 0).tolist() == [0.0, 1.0]
+    with pytest.raises(ModelError, match=r"T\[go, a\] sums to 0.5"):
+        SparsePOMDP.create("m", ["a", "b"], ["go"], ["o"], [(0, 0, 1, 0.5), (0, 1, 1, 1.0)], O, R, **good)
+    with pytest.raises(ModelError, match="next state index 7"):
+        SparsePOMDP.create("m", ["a", "b"], ["go"], ["o"], [(0, 0, 7, 1.0), (0, 1, 1, 1.0)], O, R, **good)
+    with pytest.raises(ModelError, match="initial belief"):
+        SparsePOMDP.create("m", ["a", "b"], ["go"], ["o"], [(0, 0, 1, 1.0), (0, 1, 1, 1.0)], O, R, discount=0.9,
+                           initial_belief=[0.5, 0.2])
