@@ -221,8 +221,9 @@ class ScenarioConfig:
     human_models: tuple[tuple[str, str, tuple[str, ...] | None], ...] = ()  # (type, POMDPX file, terminal|None)
     strict: bool = False
     period_s: float = 0.05
-    # one plant step per tick: the arm follows its executor's path as closely as at 10 ms (palm
-    # within 8.6 mm against 7.8 mm; benchmarks/bench_diagram.py) and no task rule reads the plant
+    # one plant step per tick: the arm follows its executor's path about as closely as at 10 ms
+    # (palm 7 mm off on average either way, 59 mm against 42 mm at worst over a 40-task run:
+    # benchmarks/bench_diagram.py), and no task rule reads the plant (the same task logs)
     time_step_s: float = 0.05
 
     def __post_init__(self):

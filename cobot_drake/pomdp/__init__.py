@@ -1,5 +1,6 @@
-"""Discrete POMDP engine: models, POMDPX I/O, Bayes filter, value iteration, DESPOT, POMCP and an
-HSVI-style offline solver. Pure Python + numpy (no pydrake)."""
+"""Discrete POMDP engine: models (dense, and sparse for the offline solver), POMDPX I/O, Bayes
+filter, value iteration, DESPOT, POMCP and an HSVI-style offline solver. Pure Python + numpy, with
+numba-compiled kernels (no pydrake)."""
 
 from .belief import ImpossibleObservation, Recovery, update
 from .despot import DESPOT, DESPOTConfig
@@ -11,10 +12,11 @@ from .planners import PLANNERS, make_planner
 from .planning import ParticleBelief, PlanResult, SearchStats
 from .pomcp import POMCP, POMCPConfig
 from .pomdpx import POMDPXError, read_pomdpx, write_cassandra, write_pomdpx
+from .sparse import SparsePOMDP
 
 __all__ = [
     "AlphaVectorPolicy", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
     "OfflineSolution", "PLANNERS", "POMCP", "POMCPConfig", "POMDP", "POMDPXError", "ParticleBelief", "PlanResult",
-    "Recovery", "SearchStats", "evaluate", "make_planner", "read_pomdpx", "solve", "update", "value_iteration",
+    "Recovery", "SearchStats", "SparsePOMDP", "evaluate", "make_planner", "read_pomdpx", "solve", "update", "value_iteration",
     "write_cassandra", "write_pomdpx",
 ]

@@ -206,34 +206,13 @@ def backup_lower(b, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, 
 
 
 # -- initial bounds of a sparse model ----------------------------------------------------------------
-@njit(cache=True)
 def qmdp(starts, states, probs, expected_reward, discount, terminal, tolerance, max_iterations):
-    """Q_MDP[a, s] by value iteration on the CSR transitions (the state revealed after each step)."""
+    """Q_MDP[a, s] on the CSR transitions: :func:`fast_informed_bound` with the next state observed
+    (an identity observation row per (a, s')), iterated from 0, which is value iteration."""
     A, S = expected_reward.shape
-    v = np.zeros(S)
-    q = np.zeros((A, S))
-    for _ in range(max_iterations):
-        for a in range(A):
-            row = a * S
-            for s in range(S):
-                if terminal[s]:
-                    q[a, s] = 0.0
-                    continue
-                f = 0.0
-                for j in range(starts[row + s], starts[row + s + 1]):
-                    f += probs[j] * v[states[j]]
-                q[a, s] = expected_reward[a, s] + discount * f
-        residual = 0.0
-        for s in range(S):
-            best = q[0, s]
-            for a in range(1, A):
-                if q[a, s] > best:
-                    best = q[a, s]
-            residual = max(residual, abs(best - v[s]))
-            v[s] = best
-        if residual < tolerance:
-            break
-    return q
+    identity = (np.arange(A * S + 1, dtype=np.int64), np.tile(np.arange(S, dtype=np.int64), A), np.ones(A * S))
+    return fast_informed_bound(starts, states, probs, *identity, S, expected_reward, discount, terminal,
+                               np.zeros((A, S)), tolerance, max_iterations)
 
 
 @njit(cache=True)
@@ -244,6 +223,7 @@ def fast_informed_bound(starts, states, probs, o_starts, o_obs, o_probs, Z, expe
     A, S = expected_reward.shape
     acc = np.zeros((Z, A))
     touched = np.zeros(Z, np.bool_)
+    seen = np.empty(Z, np.int64)  # the observations touched in this row, in order
     new = np.empty((A, S))
     for _ in range(max_iterations):
         change = 0.0
@@ -253,25 +233,29 @@ def fast_informed_bound(starts, states, probs, o_starts, o_obs, o_probs, Z, expe
                 if terminal[s]:
                     new[a, s] = 0.0
                     continue
+                n_seen = 0
                 for j in range(starts[row + s], starts[row + s + 1]):
                     t, p = states[j], probs[j]
                     r = row + t
                     for k in range(o_starts[r], o_starts[r + 1]):
                         z = o_obs[k]
-                        touched[z] = True
+                        if not touched[z]:
+                            touched[z] = True
+                            seen[n_seen] = z
+                            n_seen += 1
                         w = p * o_probs[k]
                         for b in range(A):
                             acc[z, b] += w * q[b, t]
                 f = 0.0
-                for z in range(Z):
-                    if touched[z]:
-                        best = acc[z, 0]
-                        for b in range(1, A):
-                            if acc[z, b] > best:
-                                best = acc[z, b]
-                        f += best
-                        touched[z] = False
-                        acc[z, :] = 0.0
+                for m in range(n_seen):
+                    z = seen[m]
+                    best = acc[z, 0]
+                    for b in range(1, A):
+                        if acc[z, b] > best:
+                            best = acc[z, b]
+                    f += best
+                    touched[z] = False
+                    acc[z, :] = 0.0
                 new[a, s] = expected_reward[a, s] + discount * f
                 change = max(change, abs(new[a, s] - q[a, s]))
         q[:, :] = new

@@ -67,8 +67,25 @@ def _as_names(names: Sequence[str], kind: str, model: str) -> tuple[str, ...]:
     return names
 
 
+class ModelSizes:
+    """``n_states``, ``n_actions`` and ``n_observations`` of a model with ``states``, ``actions``
+    and ``observations`` name tuples (dense and sparse models alike)."""
+
+    @property
+    def n_states(self) -> int:
+        return len(self.states)
+
+    @property
+    def n_actions(self) -> int:
+        return len(self.actions)
+
+    @property
+    def n_observations(self) -> int:
+        return len(self.observations)
+
+
 @dataclass(frozen=True, eq=False)
-class POMDP:
+class POMDP(ModelSizes):
     """A finite POMDP with named states, actions and observations.
 
     Build it with :meth:`create`, which validates every table; the dataclass fields are
@@ -184,19 +201,7 @@ class POMDP:
             arr.setflags(write=False)
         return model
 
-    # --- sizes and names -------------------------------------------------------------
-    @property
-    def n_states(self) -> int:
-        return len(self.states)
-
-    @property
-    def n_actions(self) -> int:
-        return len(self.actions)
-
-    @property
-    def n_observations(self) -> int:
-        return len(self.observations)
-
+    # --- names -------------------------------------------------------------------------
     def state_index(self, name: str) -> int:
         return _index(self.states, name, "state", self.name)
 

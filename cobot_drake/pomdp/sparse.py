@@ -19,11 +19,11 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from .model import ROW_TOLERANCE, ModelError, _as_names, max_model_bytes
+from .model import ROW_TOLERANCE, ModelError, ModelSizes, _as_names, max_model_bytes
 
 
 @dataclass(frozen=True, eq=False)
-class SparsePOMDP:
+class SparsePOMDP(ModelSizes):
     name: str
     states: tuple[str, ...]
     actions: tuple[str, ...]
@@ -36,18 +36,6 @@ class SparsePOMDP:
     discount: float
     initial_belief: np.ndarray
     terminal: np.ndarray  # (S,) bool
-
-    @property
-    def n_states(self) -> int:
-        return len(self.states)
-
-    @property
-    def n_actions(self) -> int:
-        return len(self.actions)
-
-    @property
-    def n_observations(self) -> int:
-        return len(self.observations)
 
     @property
     def transitions(self):
