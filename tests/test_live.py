@@ -90,7 +90,13 @@ def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
     assert any("waiting for a browser" in x for x in lines) and any("the wait ran out" in x for x in lines), lines
     assert (tmp_path / "summary.json").is_file() and proc.poll() is None  # the run is over, the page still served
     proc.send_signal(signal.SIGINT)
-    assert proc.wait(timeout=30) == 0
+    try:
+        code = proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:  # say where it hung: its last words after Ctrl-C
+        proc.kill()
+        _, rest = proc.communicate(timeout=30)
+        raise AssertionError(f"no exit 30 s after Ctrl-C; stderr after the signal: {rest[-2000:]!r}") from None
+    assert code == 0
 
 
 def test_meshcat_host_beyond_localhost_warns(tmp_path):

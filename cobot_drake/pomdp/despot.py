@@ -10,6 +10,10 @@ in root units (weighted by |Φ_b|/K and discounted by γ^depth), as in the upstr
 Bounds are pluggable (:class:`LowerBound`, :class:`UpperBound`); the defaults are the best
 blind (fixed-action) policy for the lower bound and the MDP value for the upper bound.
 λ > 0 adds the paper's regularisation: each policy-tree node costs λ.
+
+With the default bounds the search runs compiled (:mod:`._despot_kernel`) on a tree of flat
+arrays; the node objects below are the plain Python search, which other bounds use and which
+``compiled=False`` selects. Both build the same tree, number for number.
 """
 
 from __future__ import annotations
