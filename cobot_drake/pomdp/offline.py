@@ -168,6 +168,9 @@ class _Bounds:
             self.corners = fast_informed_bound(model).max(axis=0)
         self._alphas = _Columns(blind)
         self.alpha_actions = np.arange(model.n_actions)
+        # writeable copies of the tables the kernels read: numba compiles once per array type, and
+        # a dense model's tables are read-only (another type, compiled inside the time limit)
+        self.O, self.reward, self.terminal = (np.array(x) for x in (model.O, model.expected_reward, model.terminal))
         self._set_points(np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
 
     @property
@@ -222,7 +225,7 @@ class _Bounds:
 
     def successors(self, b, a):
         """P(o|b,a), the observations with P > 0 and their next beliefs (rows)."""
-        return _kernel.successors(b, a, *self.csr, self.m.O)
+        return _kernel.successors(b, a, *self.csr, self.O)
 
     def q_upper(self, b):
         """Q_U(b, a) for every action, with each action's (P(o), live o, next beliefs, their U)."""
@@ -241,7 +244,7 @@ class _Bounds:
     def backup_lower(self, b):
         m = self.m
         alpha, action, value = _kernel.backup_lower(b, self._alphas.store, self._alphas.n, *self.csr, *self.obs_csr,
-                                                    m.n_observations, m.expected_reward, m.discount, m.terminal)
+                                                    m.n_observations, self.reward, m.discount, self.terminal)
         if value > self.lower(b) + 1e-12:
             self._alphas.append(alpha)
             self.alpha_actions = np.append(self.alpha_actions, action)
@@ -309,7 +312,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     """
     _kernel.warm_up()  # compiling is not solving: before the clock starts
     start = time.perf_counter()
-    b0 = model.initial_belief if initial_belief is None else as_distribution(model, initial_belief)
+    b0 = np.array(model.initial_belief if initial_belief is None else as_distribution(model, initial_belief))
     bounds = _Bounds(model)
     history = []
     trials = 0
@@ -390,7 +393,7 @@ class AlphaVectorPolicy:
 
     def plan(self, belief) -> PlanResult:
         t0 = time.perf_counter()
-        b = as_distribution(self.model, belief)
+        b = np.array(as_distribution(self.model, belief))  # writeable, the kernels' compiled type
         sol = self.solution
         values = sol.alphas @ b
         action = int(sol.alpha_actions[int(np.argmax(values))])

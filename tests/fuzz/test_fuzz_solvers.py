@@ -5,6 +5,7 @@ returns a valid action within its budget, without an exception."""
 import time
 
 import numpy as np
+import pytest
 from hypothesis import given, strategies as st
 
 from cobot_drake.pomdp.belief import ImpossibleObservation, Recovery, update
@@ -68,8 +69,16 @@ PLANNERS = {"despot": {"scenarios": 30, "budget_ms": 1e3 * BUDGET_S}, "despot_tr
             "pomcp": {"budget_ms": 1e3 * BUDGET_S}, "offline": {"solve_time_s": BUDGET_S}}
 
 
+@pytest.fixture(scope="module")
+def compiled_kernels():
+    """The offline solver's kernels compiled (numba) once, as a solve does before its clock starts:
+    the budget below is the solve's, not the one-time compilation's."""
+    from cobot_drake.pomdp import _offline_kernel
+    _offline_kernel.warm_up()
+
+
 @given(model=random_pomdps(max_states=5), kind=st.sampled_from(sorted(PLANNERS)), seed=st.integers(0, 2 ** 32 - 1))
-def test_planners_return_a_valid_action_within_budget(model, kind, seed):
+def test_planners_return_a_valid_action_within_budget(compiled_kernels, model, kind, seed):
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
     planner = make_planner(kind.split("_")[0], model, rng, **PLANNERS[kind])
