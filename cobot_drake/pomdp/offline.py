@@ -15,44 +15,34 @@ make a policy (:class:`AlphaVectorPolicy`) usable as a planner.
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
-from .mdp import blind_policy_values, value_iteration
+from .mdp import blind_policy_values
 from .model import POMDP
 from .planning import PlanResult, SearchStats, as_distribution
 from .sparse import SparsePOMDP
 from . import _offline_kernel as _kernel
 
 
-FIB_MAX_ENTRIES = 20_000_000  # S*S*Z per action above which the corners fall back to QMDP
+def _rows(model):
+    """A model's transition and observation rows, sparse (CSR over (a, s)), as the kernels read them."""
+    transitions = model.transitions if isinstance(model, SparsePOMDP) else _kernel.transitions_csr(model.T)
+    return transitions, _kernel.observations_csr(model.O)
 
 
-def fast_informed_bound(model: POMDP, tolerance: float = 1e-9, max_iterations: int = 20_000) -> np.ndarray:
-    """FIB Q-values Q[a, s] (Hauskrecht 2000): an upper bound at least as tight as QMDP.
-
-    Models too large for the dense (S, S, Z) tensor get the QMDP values instead (still an upper bound).
-    """
-    A, S = model.n_actions, model.n_states
-    q = value_iteration(model, raise_on_cap=False).q.T.copy()  # QMDP start, (A, S)
-    if S * S * model.n_observations > FIB_MAX_ENTRIES:
-        return q
-    # TO[a, s, o, s'] would be large; loop over actions and observations instead.
-    for _ in range(max_iterations):
-        new = np.empty_like(q)
-        for a in range(A):
-            # for each o: max_a' Σ_s' T[a,s,s'] O[a,s',o] Q[a',s']  -> (S, Z) per a'
-            weighted = model.T[a][:, :, None] * model.O[a][None, :, :]  # (S, S', Z)
-            inner = np.einsum("stz,bt->szb", weighted, q)  # (S, Z, A')
-            new[a] = model.expected_reward[a] + model.discount * inner.max(axis=2).sum(axis=1)
-        new[:, model.terminal] = 0.0
-        if np.max(np.abs(new - q)) < tolerance:
-            return new
-        q = new
-    return q
+def fast_informed_bound(model, tolerance: float = 1e-9, max_iterations: int = 20_000) -> np.ndarray:
+    """FIB Q-values Q[a, s] (Hauskrecht 2000): an upper bound at least as tight as QMDP, iterated
+    from QMDP on the model's sparse rows (compiled: :func:`._offline_kernel.fast_informed_bound`)."""
+    (transitions, observations), args = _rows(model), (np.array(model.expected_reward), model.discount,
+                                                         np.array(model.terminal))
+    q = _kernel.qmdp(*transitions, *args, tolerance, 100_000)
+    return _kernel.fast_informed_bound(*transitions, *observations, model.n_observations, *args, q, tolerance,
+                                       max_iterations)
 
 
 @dataclass
@@ -83,13 +73,23 @@ class OfflineSolution:
     def lower(self, belief: np.ndarray) -> float:
         return float(np.max(self.alphas @ belief))
 
-    def upper(self, belief: np.ndarray) -> float:
+    @functools.cached_property
+    def _sawtooth_data(self):
+        """The points' supports with 1/p, their drops below the corners, and an all-true mask."""
         starts, states, probs = self.point_rows
-        drop = self.point_values - np.add.reduceat(probs * self.corner_values[states], starts[:-1]) \
-            if len(self.point_values) else self.point_values
-        support = (starts, states, 1.0 / probs)
-        return float(_kernel.sawtooth(np.ascontiguousarray(belief, dtype=float)[None, :], self.corner_values, *support,
-                                      drop, np.ones(len(drop), dtype=bool))[0])
+        drop = _drops(self.point_rows, self.point_values, self.corner_values)
+        return (starts, states, 1.0 / probs), drop, np.ones(len(drop), dtype=bool)
+
+    def upper(self, belief: np.ndarray) -> float:
+        support, drop, keep = self._sawtooth_data
+        return float(_kernel.sawtooth(np.array(belief, dtype=float)[None, :], self.corner_values, *support, drop,
+                                      keep)[0])
+
+
+def _drops(rows, values, corners) -> np.ndarray:
+    """v_i − p_i·V_c for every point p_i (CSR ``rows``) of value v_i: how far each lies below the corners."""
+    starts, states, probs = rows
+    return values - np.add.reduceat(probs * corners[states], starts[:-1]) if len(values) else np.zeros(0)
 
 
 def _dense_rows(rows, n_columns: int) -> np.ndarray:
@@ -97,26 +97,6 @@ def _dense_rows(rows, n_columns: int) -> np.ndarray:
     out = np.zeros((len(starts) - 1, n_columns))
     out[np.repeat(np.arange(len(starts) - 1), np.diff(starts)), cols] = vals
     return out
-
-
-def _sawtooth(beliefs: np.ndarray, corners: np.ndarray, points: np.ndarray, values: np.ndarray,
-              inverse: np.ndarray | None = None) -> np.ndarray:
-    """Sawtooth upper bound at each row of ``beliefs`` (Hauskrecht 2000).
-
-    U(b) = b·V_c + min_i c_i(b) (v_i − b_i·V_c) with c_i(b) = min over the support of b_i of b(s)/b_i(s).
-    ``inverse`` may hold 1/points (inf off the support) precomputed.
-    """
-    base = beliefs @ corners
-    if len(points) == 0:
-        return base
-    if inverse is None:
-        with np.errstate(divide="ignore"):
-            inverse = np.where(points > 0, 1.0 / np.where(points > 0, points, 1.0), np.inf)
-    with np.errstate(invalid="ignore"):
-        # 0 * inf = nan off the support of b_i where b is 0; fmin skips NaN, so those never count
-        c = np.fmin.reduce(beliefs[:, None, :] * inverse[None, :, :], axis=2)
-    drop = values - points @ corners  # (n_points,) <= 0 for useful points
-    return np.minimum(base, base + (c * drop[None, :]).min(axis=1))
 
 
 class _Columns:
@@ -153,19 +133,9 @@ class _Bounds:
 
     def __init__(self, model):
         self.m = model
-        if isinstance(model, SparsePOMDP):
-            self.csr = model.transitions
-            self.obs_csr = _kernel.observations_csr(model.O)
-            blind = _sparse_blind_values(model)
-            q = _kernel.qmdp(*self.csr, model.expected_reward, model.discount, model.terminal, 1e-9, 100_000)
-            self.corners = _kernel.fast_informed_bound(*self.csr, *self.obs_csr, model.n_observations,
-                                                       model.expected_reward, model.discount, model.terminal, q,
-                                                       1e-9, 20_000).max(axis=0)
-        else:
-            self.csr = _kernel.transitions_csr(model.T)  # sparse T_a rows, for b·T_a and T_a·v
-            self.obs_csr = _kernel.observations_csr(model.O)  # sparse O(· | a, s') rows
-            blind = blind_policy_values(model)
-            self.corners = fast_informed_bound(model).max(axis=0)
+        self.csr, self.obs_csr = _rows(model)  # sparse T_a rows (b·T_a, T_a·v) and O(· | a, s') rows
+        blind = _sparse_blind_values(model) if isinstance(model, SparsePOMDP) else blind_policy_values(model)
+        self.corners = fast_informed_bound(model).max(axis=0)
         self._alphas = _Columns(blind)
         self.alpha_actions = np.arange(model.n_actions)
         # writeable copies of the tables the kernels read: numba compiles once per array type, and
@@ -186,12 +156,8 @@ class _Bounds:
         self.keep = np.ones(len(values), dtype=bool)
 
     def _update_drops(self):
-        """v_i − p_i·V_c for every point (after the corners change)."""
-        if len(self.point_values):
-            dots = np.add.reduceat(self.point_probs * self.corners[self.point_states], self.point_starts[:-1])
-        else:
-            dots = np.zeros(0)
-        self.drop = self.point_values - dots
+        """Every point's drop below the corners (after the corners change)."""
+        self.drop = _drops(self.point_rows, self.point_values, self.corners)
 
     @property
     def point_rows(self):
@@ -209,8 +175,7 @@ class _Bounds:
         self.point_states = np.concatenate([self.point_states, live])
         self.point_probs = np.concatenate([self.point_probs, b[live]])
         self.point_values = np.append(self.point_values, value)
-        starts, states, inverse = self.support
-        self.support = (self.point_starts, self.point_states, np.concatenate([inverse, 1.0 / b[live]]))
+        self.support = (self.point_starts, self.point_states, np.concatenate([self.support[2], 1.0 / b[live]]))
         self.drop = np.append(self.drop, value - b[live] @ self.corners[live])
         self.keep = np.append(self.keep, True)
 
@@ -357,9 +322,9 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         # Each trial stops where the gap is below a fraction of the root gap (times γ^-depth), taken in
         # turn from ``trial_gap``: a shallow trial (0.9), which tightens the upper bound, then a deeper
         # one (0.5), which carries rewards far off into the lower bound. At 60 s against SARSOP
-        # (benchmarks/bench_offline.py) 0.5 alone left Tag's gap at 1.56x SARSOP's and the Hallway-class
-        # lower bound 6.6 % short; (0.9, 0.5) gave 1.49x and 0.6 %. (0.9, 0.9, 0.5) lost on Tag's lower
-        # bound (4.2 % short).
+        # (benchmarks/bench_offline.py; Tag then still on QMDP corners) 0.5 alone left Tag's gap at
+        # 1.56x SARSOP's and the Hallway-class lower bound 6.6 % short; (0.9, 0.5) gave 1.49x and
+        # 0.6 %. (0.9, 0.9, 0.5) lost on Tag's lower bound (4.2 % short).
         fractions = trial_gap if isinstance(trial_gap, tuple) else (trial_gap,)
         eps = max(target(lb), fractions[trials % len(fractions)] * (ub - lb))
         explore(eps)
@@ -388,8 +353,7 @@ class AlphaVectorPolicy:
         self.solution = solution
         self.model = solution.model
         self.plan_depth = plan_depth
-        self._csr = self.model.transitions if isinstance(self.model, SparsePOMDP) else \
-            _kernel.transitions_csr(self.model.T)
+        self._csr = _rows(self.model)[0]
 
     def plan(self, belief) -> PlanResult:
         t0 = time.perf_counter()

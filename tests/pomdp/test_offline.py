@@ -63,10 +63,23 @@ def test_tag_loads_and_solves_within_a_time_limit(tmp_path):
     assert -20.0 <= s.lower_bound <= s.upper_bound <= 10.0
 
 
+def _dense_sawtooth(beliefs, corners, points, values):
+    """The sawtooth bound (Hauskrecht 2000) by its dense formula, as a reference:
+    U(b) = b·V_c + min(0, min_i c_i(b) (v_i − p_i·V_c)), c_i(b) = min over the support of p_i of b(s)/p_i(s)."""
+    base = beliefs @ corners
+    if len(points) == 0:
+        return base
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inverse = np.where(points > 0, 1.0 / np.where(points > 0, points, 1.0), np.inf)
+        # 0 * inf = nan off the support of p_i where b is 0; fmin skips NaN, so those never count
+        c = np.fmin.reduce(beliefs[:, None, :] * inverse[None, :, :], axis=2)
+    drop = values - points @ corners
+    return np.minimum(base, base + (c * drop[None, :]).min(axis=1))
+
+
 def test_compiled_sawtooth_is_the_dense_one():
     """The support-wise compiled sawtooth gives the dense formula's bound, points set aside skipped."""
     from cobot_drake.pomdp import _offline_kernel as kernel
-    from cobot_drake.pomdp.offline import _sawtooth
     rng = np.random.default_rng(0)
     S = 40
     for _ in range(20):
@@ -80,7 +93,7 @@ def test_compiled_sawtooth_is_the_dense_one():
         beliefs /= beliefs.sum(axis=1, keepdims=True)
         keep = rng.random(25) < 0.7
         got = kernel.sawtooth(beliefs, corners, *kernel.supports(points), values - points @ corners, keep)
-        want = _sawtooth(beliefs, corners, points[keep], values[keep])
+        want = _dense_sawtooth(beliefs, corners, points[keep], values[keep])
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
         assert np.all(got <= beliefs @ corners + 1e-12)
 
