@@ -24,9 +24,10 @@ import numpy as np
 from cobot_drake.collab.robot_models import load_proactive_model
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, read_pomdpx
 
+from anchors import anchor  # benchmarks/anchors.py
+
 REPO = Path(__file__).resolve().parents[1]
 REFERENCE = REPO.parent / "shared" / "reference" / "hri2018" / "proactive_robot_pomdp.pomdpx"
-ANCHORS = REPO.parent / "shared" / "anchors"
 
 
 def run(model, K, depth, trials, beliefs, compiled):
@@ -80,14 +81,8 @@ def main(argv=None) -> int:
             base, _, a = run(model, K, args.depth, args.trials, beliefs, compiled=False)
             fast, ms, b = run(model, K, args.depth, args.trials, beliefs, compiled=True)
             print(f"| {name} | {K} | {base:.0f} | {fast:.0f} | {fast / base:.1f}x | {ms:.1f} | {a == b} |", flush=True)
-    out = REPO / ".anchors"  # the anchors' build folder (gitignored); built on first use
-    binary = out / "despot_pomdpx"
-    if REFERENCE.is_file() and (ANCHORS / "build.sh").is_file():
-        if not binary.is_file():
-            built = subprocess.run(["bash", str(ANCHORS / "build.sh"), str(out)], capture_output=True, text=True)
-            if built.returncode != 0:
-                print(f"C++ DESPOT: not built ({built.stderr.strip()[-300:]})")
-                return 0
+    binary = anchor("despot_pomdpx") if REFERENCE.is_file() else None
+    if binary is not None:
         reference = models["reference (11 states, 12 observations)"]
         print("\n| reference model, 20 searches of 0.5 s | K | ours (compiled) trials/s | C++ despot_pomdpx trials/s "
               "| C++ / ours |")
@@ -100,7 +95,7 @@ def main(argv=None) -> int:
             else:
                 print(f"| depth {args.depth} | {K} | {ours:.0f} | {rate:.0f} ({info}) | {rate / ours:.2f} |", flush=True)
     else:
-        print("C++ DESPOT: skipped (../shared/anchors or the reference model is absent)")
+        print("C++ DESPOT: skipped (no despot_pomdpx, or the reference model is absent)")
     return 0
 
 

@@ -23,19 +23,7 @@ from cobot_drake.pomdp.model import ModelError
 from cobot_drake.pomdp.offline import solve
 from cobot_drake.pomdp.problems import hallway, rock_sample, rock_sample_pomdpx, tag_pomdpx, tag_terminal_states
 
-REPO = Path(__file__).resolve().parents[1]
-ANCHORS = REPO.parent / "shared" / "anchors"
-BUILD = REPO / ".anchors"  # gitignored; built on first use
-
-
-def pomdpsol() -> Path | None:
-    binary = BUILD / "pomdpsol"
-    if not binary.is_file() and (ANCHORS / "build.sh").is_file():
-        built = subprocess.run(["bash", str(ANCHORS / "build.sh"), str(BUILD)], capture_output=True, text=True)
-        if built.returncode != 0:
-            print(f"SARSOP: not built ({built.stderr.strip()[-300:]})")
-    return binary if binary.is_file() else None
-
+from anchors import anchor  # benchmarks/anchors.py
 
 def sarsop(binary: Path, model: Path, seconds: float, out: Path):
     """(lower, upper, wall s) from pomdpsol's last table row."""
@@ -79,7 +67,7 @@ def main(argv=None) -> int:
     p.add_argument("--models", nargs="+", default=["tag", "hallway", "rocksample78"],
                    choices=["tag", "hallway", "rocksample78"])
     args = p.parse_args(argv)
-    binary = pomdpsol()
+    binary = anchor("pomdpsol")
     if binary is None:
         print("SARSOP: skipped (../shared/anchors is absent); ours alone:")
     print(f"time limit {args.seconds:g} s each, the same POMDPX file for both\n")
