@@ -12,12 +12,25 @@ import numpy as np
 from numba import njit
 
 
+def row_starts(rows: np.ndarray, n_rows: int) -> np.ndarray:
+    """CSR row starts (n_rows + 1) for entries whose row indices ``rows`` are sorted."""
+    starts = np.zeros(n_rows + 1, np.int64)
+    np.add.at(starts, rows + 1, 1)
+    return np.cumsum(starts)
+
+
+def csr_rows(table: np.ndarray):
+    """The positive entries of ``table`` as CSR rows over all its leading axes (row r = the flat
+    index of the leading indices): (row starts, columns, values)."""
+    flat = table.reshape(-1, table.shape[-1])
+    rows, cols = np.nonzero(flat > 0)
+    return row_starts(rows, len(flat)), cols.astype(np.int64), flat[rows, cols]
+
+
 def supports(points: np.ndarray):
     """The points' supports as CSR rows: (row starts, states, 1 / p_i(s))."""
-    rows, cols = np.nonzero(points > 0)
-    starts = np.zeros(len(points) + 1, np.int64)
-    np.add.at(starts, rows + 1, 1)
-    return np.cumsum(starts), cols.astype(np.int64), 1.0 / points[rows, cols]
+    starts, states, probs = csr_rows(points)
+    return starts, states, 1.0 / probs
 
 
 @njit(cache=True)
@@ -51,12 +64,8 @@ def sawtooth(beliefs, corners, starts, states, inverse, drop, keep):
 
 # -- belief steps and lower-bound backups on the beliefs' supports ---------------------------------
 def transitions_csr(T: np.ndarray):
-    """Every action's T_a as CSR rows over (a, s): (row starts (A, S + 1), next states, probabilities)."""
-    A, S, _ = T.shape
-    a, s, nxt = np.nonzero(T > 0)
-    starts = np.zeros(A * S + 1, np.int64)
-    np.add.at(starts, a * S + s + 1, 1)
-    return np.cumsum(starts), nxt.astype(np.int64), T[a, s, nxt]
+    """Every action's T_a as CSR rows over (a, s): (row starts (A·S + 1), next states, probabilities)."""
+    return csr_rows(T)
 
 
 @njit(cache=True)
@@ -139,7 +148,7 @@ def undominated(alphas, n, tolerance):
 
 def observations_csr(O: np.ndarray):
     """Every (a, s')'s observations with P > 0, as CSR rows: (row starts, observations, probabilities)."""
-    return transitions_csr(O)
+    return csr_rows(O)
 
 
 @njit(cache=True)

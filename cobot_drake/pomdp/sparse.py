@@ -19,6 +19,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from ._offline_kernel import row_starts, step_distribution
 from .model import ROW_TOLERANCE, ModelError, ModelSizes, _as_names, max_model_bytes
 
 
@@ -88,8 +89,6 @@ class SparsePOMDP(ModelSizes):
         if len(off):
             k = int(off[0])
             raise ModelError(f"model '{name}': T[{actions[k // S]}, {states[k % S]}] sums to {sums[k]:.6g}, not 1")
-        starts = np.zeros(A * S + 1, np.int64)
-        np.add.at(starts, row + 1, 1)
         O = np.array(O, dtype=float)
         if O.shape != (A, S, Z):
             raise ModelError(f"model '{name}': O has shape {O.shape}, expected {(A, S, Z)}")
@@ -107,10 +106,9 @@ class SparsePOMDP(ModelSizes):
         b0 = np.array(initial_belief, dtype=float).reshape(-1)
         if b0.shape != (S,) or (b0 < 0).any() or abs(b0.sum() - 1.0) > ROW_TOLERANCE:
             raise ModelError(f"model '{name}': the initial belief must be {S} probabilities summing to 1")
-        return cls(name, states, actions, observations, np.cumsum(starts), nxt.astype(np.int64), p, O, R,
+        return cls(name, states, actions, observations, row_starts(row, A * S), nxt.astype(np.int64), p, O, R,
                    float(discount), b0 / b0.sum(), terminal)
 
     def step(self, belief: np.ndarray, a: int) -> np.ndarray:
         """b·T_a, the next-state distribution."""
-        from ._offline_kernel import step_distribution
         return step_distribution(np.ascontiguousarray(belief, dtype=float), a, *self.transitions, self.n_states)
