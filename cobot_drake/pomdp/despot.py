@@ -186,7 +186,7 @@ class DESPOT:
         q.upper = q.step_reward + upper
 
     def _default_bounds(self) -> bool:
-        """Whether the bounds are the defaults, the only ones the compiled expansion computes (a
+        """Whether the bounds are the defaults, the only ones the compiled search computes (a
         caller may swap them after construction)."""
         return type(self.lower_bound) is BlindPolicyLowerBound and type(self.upper_bound) is MDPUpperBound
 
@@ -225,6 +225,11 @@ class DESPOT:
     def _weu(self, v, root_gap):
         return (v.upper - v.lower) - self.config.xi * (len(v.states) / self.K) * root_gap
 
+    def _note_expansion_cost(self, seconds: float) -> None:
+        """The running estimate of one expansion's wall time, weighted toward the slow ones: no
+        expansion starts that would end past the deadline at this cost."""
+        self._expand_cost = max(0.9 * self._expand_cost, seconds)
+
     def _trial(self, root, deadline):
         v = root
         root_gap = root.upper - root.lower
@@ -235,8 +240,7 @@ class DESPOT:
                 if deadline is not None and t0 + self._expand_cost > deadline:
                     break  # an expansion started now would overrun the budget
                 self._expand_numpy(v)
-                # running estimate of one expansion's wall time, weighted toward the slow ones
-                self._expand_cost = max(0.9 * self._expand_cost, time.perf_counter() - t0)
+                self._note_expansion_cost(time.perf_counter() - t0)
             q = max(v.children, key=lambda qn: qn.upper)
             path.append((v, q))
             v = max(q.children.values(), key=lambda c: self._weu(c, root_gap))
@@ -288,8 +292,7 @@ class DESPOT:
             if done:
                 trial_cost = elapsed / done
             if expansions:
-                # running estimate of one expansion's wall time, weighted toward the slow ones
-                self._expand_cost = max(0.9 * self._expand_cost, elapsed / expansions)
+                self._note_expansion_cost(elapsed / expansions)
             if done < batch and t.has_room(*self._room) and (deadline is None or expansions < allowed):
                 break  # the root's gap has closed
         return trials
