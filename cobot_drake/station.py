@@ -18,8 +18,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import PdControllerGains
@@ -29,7 +27,6 @@ from pydrake.systems.primitives import ConstantValueSource
 from pydrake.common.value import AbstractValue
 
 from .cell import make_cell
-from .collab import arm_motion
 from .collab.arm_motion import ArmPoses
 from .collab.messages import Decision, Recognized
 from .collab.task import ExecutorProcess, HumanProcess, Product, RecognizerProcess
@@ -106,8 +103,6 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
     plant.Finalize()
     for idx in plant.GetJointActuatorIndices(arm):  # after Finalize (see DRAKE-NOTES)
         plant.get_joint_actuator(idx).set_controller_gains(PdControllerGains(p=600.0, d=40.0))
-    # the arm starts where the executor first wants it (home, fingers open), not swinging there
-    plant.SetDefaultPositions(arm, np.concatenate([arm_motion.HOME, [arm_motion.FINGER_OPEN] * 2]))
 
     p = cfg.period_s
     scheduler = builder.AddNamedSystem("task_scheduler", TaskScheduler(cell.rules, p))
@@ -119,6 +114,8 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
                                                   cell.person, p, palm, illustration=illustration))
     executor = builder.AddNamedSystem("robot_executor",
                                       RobotExecutor(ExecutorProcess(timing, ArmPoses.from_layout(layout)), p))
+    # the arm starts where the executor first wants it, not swinging there
+    plant.SetDefaultPositions(arm, executor.initial_joint_positions())
     systems = {"task_scheduler": scheduler, "human_simulator": human_sim, "scene": scene, "robot_executor": executor}
     connect = lambda a, out, b, inp: builder.Connect(a.GetOutputPort(out), b.GetInputPort(inp))  # noqa: E731
 

@@ -27,6 +27,15 @@ class RobotExecutor(LeafSystem):
         abstract_output(self, "executed_actions", (), lambda s: s.executed)
         state_vector_output(self, "arm_desired_state", 16, self._desired)
 
+    def joint_positions(self, state, t: float) -> np.ndarray:
+        """The arm's 8 joint positions (6 arm joints, both fingers) that ``state`` wants at ``t``."""
+        q, finger = self.process.positions(state, t)
+        return np.concatenate([q, [finger, finger]])
+
+    def initial_joint_positions(self) -> np.ndarray:
+        """Where the executor first wants the arm: the plant's default pose, so the run starts still."""
+        return self.joint_positions(self.process.new_state(), 0.0)
+
     def _desired(self, context, output):
-        q, finger = self.process.positions(context.get_abstract_state(0).get_value(), context.get_time())
-        output.SetFromVector(np.concatenate([q, [finger, finger], np.zeros(8)]))
+        q = self.joint_positions(context.get_abstract_state(0).get_value(), context.get_time())
+        output.SetFromVector(np.concatenate([q, np.zeros(8)]))
