@@ -24,17 +24,13 @@ import numpy as np
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
-from pydrake.math import RigidTransform  # noqa: E402
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig  # noqa: E402
-from pydrake.multibody.tree import PdControllerGains  # noqa: E402
 from pydrake.systems.analysis import Simulator  # noqa: E402
 from pydrake.systems.framework import DiagramBuilder  # noqa: E402
 from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink  # noqa: E402
 
 from cobot_drake.cell import make_cell  # noqa: E402
-from cobot_drake.resources import make_parser  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
-from cobot_drake.station import build_station  # noqa: E402
+from cobot_drake.station import add_cell_plant, build_station  # noqa: E402
 
 
 def run_diagram(cfg: ScenarioConfig):
@@ -70,17 +66,8 @@ def run_diagram(cfg: ScenarioConfig):
 def plant_alone(cfg: ScenarioConfig, simulated_s: float) -> float:
     """Wall seconds of the station's plant alone (same models, contact settings and gains), held
     at its home pose, for ``simulated_s``: the part of a run no Python system can shorten."""
-    layout = make_cell(cfg).layout
     builder = DiagramBuilder()
-    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=cfg.time_step_s,
-                                                      discrete_contact_approximation="lagged"), builder)
-    parser = make_parser(plant)
-    parser.AddModels(url="package://cobot_drake/cell.sdf")
-    arm, = parser.AddModels(url="package://cobot_drake/arm.sdf")
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", arm), RigidTransform(layout.arm_base))
-    plant.Finalize()
-    for idx in plant.GetJointActuatorIndices(arm):
-        plant.get_joint_actuator(idx).set_controller_gains(PdControllerGains(p=600.0, d=40.0))
+    plant, _, arm = add_cell_plant(builder, cfg.time_step_s, make_cell(cfg).layout)
     source = builder.AddSystem(ConstantVectorSource(np.zeros(2 * plant.num_positions(arm))))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(arm))
     sim = Simulator(builder.Build())

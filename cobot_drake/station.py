@@ -78,6 +78,21 @@ class Station:
         return self.logger.tasks
 
 
+def add_cell_plant(builder, time_step_s: float, layout):
+    """The cell's finalized plant (conveyor cell welded, the arm on its base with PD-controlled
+    actuators) and scene graph, added to ``builder``: (plant, scene_graph, arm model instance)."""
+    plant, scene_graph = AddMultibodyPlant(
+        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="lagged"), builder)
+    parser = make_parser(plant)
+    parser.AddModels(url="package://cobot_drake/cell.sdf")
+    arm, = parser.AddModels(url="package://cobot_drake/arm.sdf")
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", arm), RigidTransform(layout.arm_base))
+    plant.Finalize()
+    for idx in plant.GetJointActuatorIndices(arm):  # after Finalize (see DRAKE-NOTES)
+        plant.get_joint_actuator(idx).set_controller_gains(PdControllerGains(p=600.0, d=40.0))
+    return plant, scene_graph, arm
+
+
 def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, illustration=None) -> Station:
     """The cell's Diagram for scenario ``cfg``: the plant, the scene and the named systems.
 
@@ -94,15 +109,7 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
     layout, timing = cell.layout, cell.timing
 
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=cfg.time_step_s, discrete_contact_approximation="lagged"), builder)
-    parser = make_parser(plant)
-    parser.AddModels(url="package://cobot_drake/cell.sdf")
-    arm, = parser.AddModels(url="package://cobot_drake/arm.sdf")
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", arm), RigidTransform(layout.arm_base))
-    plant.Finalize()
-    for idx in plant.GetJointActuatorIndices(arm):  # after Finalize (see DRAKE-NOTES)
-        plant.get_joint_actuator(idx).set_controller_gains(PdControllerGains(p=600.0, d=40.0))
+    plant, scene_graph, arm = add_cell_plant(builder, cfg.time_step_s, layout)
 
     p = cfg.period_s
     scheduler = builder.AddNamedSystem("task_scheduler", TaskScheduler(cell.rules, p))
