@@ -142,8 +142,7 @@ class POMDP(ModelSizes):
             fully_observable = True
         observations = _as_names(observations, "observation", name)
         Z = len(observations)
-        if not (0.0 < float(discount) <= 1.0):
-            raise ModelError(f"model '{name}': discount must be in (0, 1], got {discount!r}")
+        _check_discount(name, discount)
 
         T = _table(name, "T", T, (A, S, S))
         O = _table(name, "O", O, (A, S, Z))
@@ -169,12 +168,7 @@ class POMDP(ModelSizes):
         _check_rows(name, "O", O, actions, states, normalize, row_kind="next state")
         b0 = _check_distribution(name, "initial belief", b0, normalize)
 
-        unknown = [t for t in terminal_states if t not in states]
-        if unknown:
-            raise ModelError(f"model '{name}': unknown terminal state(s) {unknown}; states are {list(states)}")
-        terminal = np.zeros(S, dtype=bool)
-        for t in terminal_states:
-            terminal[states.index(t)] = True
+        terminal = _terminal_mask(name, states, terminal_states)
         if terminal.any():
             T = T.copy()
             R = R.copy()
@@ -259,6 +253,23 @@ def _index(names: tuple[str, ...], name: str, kind: str, model: str) -> int:
         return names.index(name)
     except ValueError:
         raise ModelError(f"model '{model}': unknown {kind} '{name}'; known: {list(names)}") from None
+
+
+def _check_discount(model: str, discount) -> float:
+    if not (0.0 < float(discount) <= 1.0):
+        raise ModelError(f"model '{model}': discount must be in (0, 1], got {discount!r}")
+    return float(discount)
+
+
+def _terminal_mask(model: str, states: tuple[str, ...], terminal_states) -> np.ndarray:
+    """The terminal states named in ``terminal_states`` as a mask over ``states``."""
+    unknown = [t for t in terminal_states if t not in states]
+    if unknown:
+        raise ModelError(f"model '{model}': unknown terminal state(s) {unknown}; states are {list(states)}")
+    terminal = np.zeros(len(states), dtype=bool)
+    for t in terminal_states:
+        terminal[states.index(t)] = True
+    return terminal
 
 
 def _table(model: str, table: str, value, shape) -> np.ndarray:

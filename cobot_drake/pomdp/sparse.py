@@ -20,7 +20,8 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from ._offline_kernel import row_starts, step_distribution
-from .model import ROW_TOLERANCE, ModelError, ModelSizes, _as_names, max_model_bytes
+from .model import (ROW_TOLERANCE, ModelError, ModelSizes, _as_names, _check_discount, _check_distribution,
+                    _check_rows, _table, _terminal_mask, max_model_bytes)
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,14 +56,8 @@ class SparsePOMDP(ModelSizes):
         if A * S * (Z + 2) * 8 > max_model_bytes():
             raise ModelError(f"model '{name}': O and R for {S} states x {A} actions x {Z} observations are over the "
                              f"limit of {max_model_bytes() / 2 ** 20:,.0f} MiB (COBOT_DRAKE_MAX_MODEL_MIB)")
-        if not 0.0 < discount <= 1.0:
-            raise ModelError(f"model '{name}': discount must be in (0, 1], got {discount}")
-        index = {s: i for i, s in enumerate(states)}
-        terminal = np.zeros(S, dtype=bool)
-        for t in terminal_states:
-            if t not in index:
-                raise ModelError(f"model '{name}': terminal state {t!r} is not a state")
-            terminal[index[t]] = True
+        discount = _check_discount(name, discount)
+        terminal = _terminal_mask(name, states, terminal_states)
         entries = np.array([r for r in rows if not terminal[int(r[1])]], dtype=float).reshape(-1, 4)
         a, s, nxt, p = entries[:, 0].astype(np.int64), entries[:, 1].astype(np.int64), entries[:, 2].astype(np.int64), entries[:, 3]
         for what, v, n in (("action", a, A), ("state", s, S), ("next state", nxt, S)):
@@ -89,25 +84,20 @@ class SparsePOMDP(ModelSizes):
         if len(off):
             k = int(off[0])
             raise ModelError(f"model '{name}': T[{actions[k // S]}, {states[k % S]}] sums to {sums[k]:.6g}, not 1")
-        O = np.array(O, dtype=float)
-        if O.shape != (A, S, Z):
-            raise ModelError(f"model '{name}': O has shape {O.shape}, expected {(A, S, Z)}")
+        O = _table(name, "O", O, (A, S, Z))
         O[:, terminal] = 0.0
         O[:, terminal, 0] = 1.0
-        o_sums = O.sum(axis=2)
-        if (O < 0).any() or not np.all(np.isfinite(O)) or np.any(np.abs(o_sums - 1.0) > ROW_TOLERANCE):
-            bad = np.argwhere(~(np.abs(o_sums - 1.0) <= ROW_TOLERANCE))
-            where = f"O[{actions[bad[0][0]]}, {states[bad[0][1]]}]" if len(bad) else "O"
-            raise ModelError(f"model '{name}': {where} is not a probability row")
+        _check_rows(name, "O", O, actions, states, False, row_kind="next state")
         R = np.array(R, dtype=float)
         if R.shape != (A, S) or not np.all(np.isfinite(R)):
             raise ModelError(f"model '{name}': R must be a finite (A, S) table, got shape {R.shape}")
         R[:, terminal] = 0.0
         b0 = np.array(initial_belief, dtype=float).reshape(-1)
-        if b0.shape != (S,) or (b0 < 0).any() or abs(b0.sum() - 1.0) > ROW_TOLERANCE:
-            raise ModelError(f"model '{name}': the initial belief must be {S} probabilities summing to 1")
+        if b0.shape != (S,):
+            raise ModelError(f"model '{name}': initial belief has {b0.size} entries, expected {S}")
+        b0 = _check_distribution(name, "initial belief", b0, False)
         return cls(name, states, actions, observations, row_starts(row, A * S), nxt.astype(np.int64), p, O, R,
-                   float(discount), b0 / b0.sum(), terminal)
+                   discount, b0, terminal)
 
     def step(self, belief: np.ndarray, a: int) -> np.ndarray:
         """b·T_a, the next-state distribution."""
