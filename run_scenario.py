@@ -41,8 +41,10 @@ from cobot_drake import scenario as schema  # noqa: E402
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
 RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "reactions", "har_noise_m",
-              "trust_probability", "t_max_s", "models_dir", "human_models", "strict", "human", "operator_fallback")
-EXPERIMENT_FIELDS = RUN_FIELDS[3:-2]  # all but robot, tasks and seed, which the experiment sets, and the operator
+              "trust_probability", "t_max_s", "step_lengths", "models_dir", "human_models", "strict", "human",
+              "operator_fallback")
+# all but robot, tasks and seed, which the experiment sets, and the operator's fields
+EXPERIMENT_FIELDS = tuple(f for f in RUN_FIELDS if f not in ("robot", "tasks", "seed", "human", "operator_fallback"))
 
 
 class UsageError(Exception):

@@ -13,7 +13,10 @@ the logs give with ours. Each row is (name, ours, authors, tolerance, pass), wri
   no spread and a mean of 20 tasks whose times vary by about their own size is that uncertain;
 * a mean count of attempts per task (80 logged tasks): ±0.25;
 * a median step duration: ours within the logged inter-quartile range (±25 % where the logs give
-  no range).
+  no range);
+* AUTHORS-LOGS §6 (the human of the reactive runs, step by step): a median or quartile of n logged
+  values within two of its standard errors, 2 · c · σ / √n with σ = IQR / 1.349 (the normal
+  approximation; c = 1.2533 for a median, 1.3626 for a quartile); a share within its Wilson interval.
 
 This calibrates only the human side (types, schedule, timing, reactions): the robots are never
 fitted to it.
@@ -56,6 +59,28 @@ REFUSED_BY_STATE = {"reactive": {("FailedToGrasp",): (24, 40), ("Evaluating",): 
                                  ("NoAttention", "RobotIsWarned", "Recovery"): (2, 13)},
                     "proactive": {("Evaluating",): (6, 32), ("FailedToGrasp",): (0, 14),
                                   ("Tired", "NoAttention", "Recovery"): (0, 10)}}
+
+
+# AUTHORS-LOGS §6, from the 5 reactive runs (200 tasks, 50 per block of ten)
+FIRST_ATTEMPT_MEDIAN_BY_BIN = (6.7, 8.8, 9.2, 10.3)
+FIRST_ATTEMPT_IQR = (4.9, 12.0)  # tasks 1-10, the only block whose spread is logged
+ATTEMPT_BEFORE_15S_BY_BIN = ((44, 50), (38, 50), (27, 50), (22, 50))
+# her attempts that succeeded, the reactive runs and the human-alone runs pooled (one human for every condition)
+ATTEMPT_SUCCESS_POOLED_BY_BIN = ((47 + 17, 49 + 27), (29 + 14, 53 + 28), (13 + 10, 37 + 26), (6 + 5, 38 + 17))
+IN_FLIGHT_TAKEOVER_HER_SUCCESS = (3, 27)  # first take-overs decided during her grasp that ended in her success
+STEP_GAP_BY_BIN = ((5.2, 4.3, 6.4), (5.9, 4.3, 7.8), (6.3, 4.8, 8.2), (6.0, 4.6, 8.1))  # median, q1, q3
+STEP_GAPS_PER_BIN = 150  # about 50 tasks of 4 steps, each step but the last followed by another
+WALKED_AWAY_TASKS = (9, 200)
+WALKED_AWAY_NOT_TIRED = (0, 9)  # walks away begun in a state other than Tired or Recovery
+WALKED_AWAY_BEFORE_15S = (1, 9)
+TRIED_AGAIN_AFTER_REFUSAL = (2, 47)
+GESTURE_DELAY_RANGE = (5.1, 5.8)  # the stop gesture's start after the take-over, when it is her first row
+GESTURE_DELAY_TAIL = 9.5  # the longest
+LEAD_IN_BEFORE_GESTURE = (10, 47)  # refusals whose first row after the grasp was idle or lookAround
+MOOD_MIX = {(1, 10): {"normal": (45, 50), "stubborn": (5, 50)},
+            (31, 40): {"stubborn": (23, 50), "tired": (19, 50), "distracted": (8, 50)}}
+# the calibration's pass count before the world's second pass (event order, perception delay, drawn steps)
+BASELINE = {"commit": "ffa3fdc", "reactions": "logged", "passed": 46, "total": 54}
 
 
 def _row(name, ours, authors, low, high, tolerance, n_ours=None):
@@ -133,6 +158,116 @@ def step_rows(tasks) -> list[dict]:
     return rows
 
 
+def _quantile_tolerance(iqr: float, n: int, median: bool) -> float:
+    """Two standard errors of a sample median or quartile of n values (normal approximation)."""
+    return 2.0 * (1.2533 if median else 1.3626) * (iqr / 1.349) / np.sqrt(n)
+
+
+def _attempt_outcomes(t) -> list[bool]:
+    """Her grasp attempts in task ``t`` that resolved: True where the lift landed, False where it failed
+    (an attempt cut short by the task's end or taken over by the arm's lift is left out)."""
+    steps, out = t.human_steps, []
+    for i, (_, action, _, _) in enumerate(steps):
+        if action != "graspAttempt":
+            continue
+        if i + 1 < len(steps):
+            if steps[i + 1][0] == "FailedToGrasp":
+                out.append(False)
+        elif t.who == "human":
+            out.append(True)
+    return out
+
+
+def _first_attempt_s(t) -> float | None:
+    return next((start for _, action, start, _ in t.human_steps if action == "graspAttempt"), None)
+
+
+def _refusals(t):
+    """For each refused take-over: (its decision time, the first row after it, the first stop gesture's start)."""
+    out = []
+    for time, refused, _ in t.takeovers:
+        if not refused:
+            continue
+        after = [(a, start) for _, a, start, _ in t.human_steps if start > time + 1e-9]
+        gesture = next((start for a, start in after if a == "warnRobot"), None)
+        out.append((time, after[0][0] if after else None, gesture))
+    return out
+
+
+def world_rows(reactive, alone) -> list[dict]:
+    """AUTHORS-LOGS §6: the human of the reactive runs, step by step (``reactive``: those task logs;
+    ``alone``: the human-alone logs, pooled with them for her attempts' success)."""
+    rows = []
+    q_iqr = FIRST_ATTEMPT_IQR[1] - FIRST_ATTEMPT_IQR[0]
+    for (a, b), theirs, (k, n) in zip(BINS, FIRST_ATTEMPT_MEDIAN_BY_BIN, ATTEMPT_BEFORE_15S_BY_BIN):
+        firsts = [f for t in reactive if a <= t.index <= b and (f := _first_attempt_s(t)) is not None]
+        tol = _quantile_tolerance(q_iqr, k, median=True)
+        rows.append(_row(f"world: her first grasp attempt, median s, tasks {a}-{b}",
+                         float(np.median(firsts)) if firsts else None, theirs, theirs - tol, theirs + tol,
+                         f"±2 s.e. of a median of {k} (IQR {q_iqr:.1f} s)", len(firsts)))
+    for (a, b), (k, n) in zip(BINS, ATTEMPT_BEFORE_15S_BY_BIN):
+        sel = [t for t in reactive if a <= t.index <= b]
+        early = sum((f := _first_attempt_s(t)) is not None and f < 15.0 for t in sel)
+        rows.append(_share_row(f"world: tasks with an attempt before 15 s, tasks {a}-{b}", early, len(sel), k, n))
+    for (a, b), (k, n) in zip(BINS, ATTEMPT_SUCCESS_POOLED_BY_BIN):
+        outcomes = [o for t in list(reactive) + list(alone) if a <= t.index <= b for o in _attempt_outcomes(t)]
+        rows.append(_share_row(f"world: her attempts that succeeded (reactive and alone pooled), tasks {a}-{b}",
+                               sum(outcomes), len(outcomes), k, n))
+    in_flight = []
+    for t in reactive:
+        if t.takeovers:
+            time = t.takeovers[0][0]
+            if any(a == "graspAttempt" and start <= time < start + dur for _, a, start, dur in t.human_steps):
+                in_flight.append(t.who == "human")
+    rows.append(_share_row("world: first take-overs during her grasp that end in her success", sum(in_flight),
+                           len(in_flight), *IN_FLIGHT_TAKEOVER_HER_SUCCESS))
+    for (a, b), (median, q1, q3) in zip(BINS, STEP_GAP_BY_BIN):
+        gaps = [t.human_steps[i + 1][2] - t.human_steps[i][2] for t in reactive if a <= t.index <= b
+                for i in range(len(t.human_steps) - 1)]
+        n = STEP_GAPS_PER_BIN
+        ours = np.percentile(gaps, [25, 50, 75]) if gaps else (None, None, None)
+        tol = _quantile_tolerance(q3 - q1, n, median=True)
+        rows.append(_row(f"world: gap to her next step, median s, tasks {a}-{b}",
+                         None if ours[1] is None else float(ours[1]), median, median - tol, median + tol,
+                         f"±2 s.e. of a median of about {n} steps", len(gaps)))
+        tol = _quantile_tolerance(q3 - q1, n, median=False)
+        for name, value, theirs in (("first", ours[0], q1), ("third", ours[2], q3)):
+            rows.append(_row(f"world: gap to her next step, {name} quartile s, tasks {a}-{b}",
+                             None if value is None else float(value), theirs, theirs - tol, theirs + tol,
+                             f"±2 s.e. of a quartile of about {n} steps", len(gaps)))
+    # the first walk-away row of each task (she stays away once gone): her state and when it began
+    walks = [w for t in reactive if (w := next(((s, start) for s, a, start, _ in t.human_steps if a == "walkAway"),
+                                                None)) is not None]
+    rows.append(_share_row("world: tasks in which she walks away", len(walks), len(reactive), *WALKED_AWAY_TASKS))
+    rows.append(_share_row("world: walks away begun neither Tired nor in Recovery",
+                           sum(s not in ("Tired", "Recovery") for s, _ in walks), len(walks), *WALKED_AWAY_NOT_TIRED))
+    rows.append(_share_row("world: walks away begun before 15 s", sum(start < 15.0 for _, start in walks), len(walks),
+                           *WALKED_AWAY_BEFORE_15S))
+    refused_tasks = [(t, r) for t in reactive if (r := _refusals(t))]
+    again = [any(a == "graspAttempt" and start > (r[0][2] if r[0][2] is not None else r[0][0])
+                 for _, a, start, _ in t.human_steps) for t, r in refused_tasks]
+    rows.append(_share_row("world: she tries again after a refusal", sum(again), len(again),
+                           *TRIED_AGAIN_AFTER_REFUSAL))
+    refusals = [x for _, r in refused_tasks for x in r[:1]]
+    direct = [g - time for time, first, g in refusals if first == "warnRobot" and g is not None]
+    low, high = GESTURE_DELAY_RANGE
+    rows.append(_row("world: stop gesture after the take-over, median s, when it is her first row",
+                     float(np.median(direct)) if direct else None, (low + high) / 2, low, high,
+                     f"within the logged {low}-{high} s", len(direct)))
+    rows.append(_row("world: stop gesture after the take-over, 90th percentile s, when it is her first row",
+                     float(np.percentile(direct, 90)) if direct else None, GESTURE_DELAY_TAIL, low, GESTURE_DELAY_TAIL,
+                     f"at most the logged tail, {GESTURE_DELAY_TAIL} s", len(direct)))
+    answered = [first for _, first, _ in refusals if first is not None]
+    rows.append(_share_row("world: refusals whose first row after the grasp is idle or lookAround",
+                           sum(f in ("idle", "lookAround") for f in answered), len(answered), *LEAD_IN_BEFORE_GESTURE))
+    for (a, b), mix in MOOD_MIX.items():
+        sel = [t for t in reactive if a <= t.index <= b]
+        for ty, (k, n) in mix.items():
+            rows.append(_share_row(f"world: her type {ty} (theirs: {TYPE_OF_AUTHORS[ty]}), tasks {a}-{b}",
+                                   sum(t.human_type == ty for t in sel), len(sel), k, n))
+    return rows
+
+
 def refusal_rows(tasks, robot: str) -> list[dict]:
     rows = []
     takeovers = [(time, refused, state) for t in tasks for time, refused, state in t.takeovers]
@@ -154,14 +289,19 @@ def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, pr
     out.mkdir(parents=True, exist_ok=True)
     alone = [t for run in _runs(base, "none", scenarios, jobs, cluster, progress) for t in run]
     rows = human_rows(alone)
-    everyone = list(alone)
+    everyone, by_robot = list(alone), {}
     for robot in ("reactive", "proactive"):
-        tasks = [t for run in _runs(base, robot, scenarios, jobs, cluster, progress) for t in run]
+        tasks = by_robot[robot] = [t for run in _runs(base, robot, scenarios, jobs, cluster, progress) for t in run]
         everyone += tasks
         rows += refusal_rows(tasks, robot)
     rows += step_rows(everyone)
+    rows += world_rows(by_robot["reactive"], alone)
+    world = [r for r in rows if r["name"].startswith("world:")]
     report = {"reactions": base.reactions, "scenarios": scenarios, "rows": rows,
-              "passed": sum(r["pass"] for r in rows), "total": len(rows)}
+              "passed": sum(r["pass"] for r in rows), "total": len(rows),
+              "world_passed": sum(r["pass"] for r in world), "world_total": len(world),
+              "older_passed": sum(r["pass"] for r in rows if r not in world), "older_total": len(rows) - len(world),
+              "baseline": BASELINE}
     (out / "calibration.json").write_text(json.dumps(report, indent=2) + "\n")
     (out / "calibration.md").write_text(calibration_markdown(report))
     return report
@@ -191,8 +331,12 @@ def _fmt(v, share: bool):
 
 def calibration_markdown(report: dict) -> str:
     lines = [f"# Calibration of the simulated human (reactions: {report['reactions']}, {report['scenarios']} scenarios "
-             f"× 40 tasks)", "", f"{report['passed']} of {report['total']} rows pass. Authors: AUTHORS-LOGS §3–§4 "
-             "(their logged runs); ours: the plant-free runner, the diagram's world.", "",
+             f"× 40 tasks)", "", f"{report['passed']} of {report['total']} rows pass: {report['older_passed']} of "
+             f"{report['older_total']} rows from AUTHORS-LOGS §3–§5 (at {report['baseline']['commit']}, under "
+             f"reactions {report['baseline']['reactions']}: {report['baseline']['passed']} of "
+             f"{report['baseline']['total']}), and {report['world_passed']} of {report['world_total']} rows "
+             "from §6 (`world:`, the human of the reactive runs step by step). Authors: their logged runs; "
+             "ours: the plant-free runner, the diagram's world.", "",
              "| row | ours | authors | accepted range | tolerance | n (ours) | pass |", "|---|---|---|---|---|---|---|"]
     for r in report["rows"]:
         share = "%" in r["tolerance"] and "Wilson" in r["tolerance"]

@@ -50,6 +50,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     timing = load_timing(model_file("timing.yaml", models))
     if cfg.t_max_s is not None:
         timing = replace(timing, t_max=cfg.t_max_s)
+    timing = replace(timing, drawn=timing.drawn and cfg.step_lengths == "drawn")
     layout = load_layout(model_file("layout.yaml", models))
     rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed)
     rng_human, rng_har, rng_planner, rng_person = (np.random.default_rng(s)

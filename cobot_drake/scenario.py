@@ -179,6 +179,8 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
           "or our earlier variant", ("authors", "ours")),
     Field("reactions", "name", "how the simulated human answers the robot: a reaction model, the file "
           "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the authors' logs)"),
+    Field("step_lengths", "choice", "her step lengths: drawn from the log-normals fitted to the logged lengths "
+          "(models/timing.yaml), or fixed at their medians", ("drawn", "fixed")),
     Field("human", "choice", "who plays the worker: the simulated types, or a person at the Meshcat panel "
           "(needs --meshcat)", ("simulated", "operator")),
     Field("operator_fallback", "choice", "what an operator human does in a step nobody picked for: idle, or her "
@@ -212,6 +214,7 @@ class ScenarioConfig:
     robot_model: str | None = None  # None: models/proactive_robot.yaml
     reactive_rules: str = "authors"
     reactions: str = "paper"  # models/reactions_<name>.yaml
+    step_lengths: str = "drawn"  # drawn | fixed (the medians of models/timing.yaml)
     human: str = "simulated"  # simulated | operator (a person picks her gestures)
     operator_fallback: str = "idle"
     har_noise_m: float | None = None  # None: the calibrated default

@@ -134,7 +134,8 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
         builder.Connect(no_recognition.get_output_port(), executor.GetInputPort("recognized"))
     else:
         har = builder.AddNamedSystem("activity_recognizer",
-                                     ActivityRecognizer(RecognizerProcess(cell.recognizer), cell.rng_har))
+                                     ActivityRecognizer(RecognizerProcess(cell.recognizer, timing.perception_delay),
+                                                        cell.rng_har))
         reward_fn = cell.robot.reward
         planner = builder.AddNamedSystem("robot_planner", RobotPlanner(cell.robot, p))
         systems.update(activity_recognizer=har, robot_planner=planner)

@@ -18,7 +18,7 @@ action_costs:
   lookAround: [-0.5, "a normal worker keeps looking at the product"]
   walkAway: [-3.0, "leaving the line is not what a fresh worker does"]
   warnRobot: [-5.0, "nobody gestures stop unprompted; warnings come from the reaction rules"]
-  idle: [0.45, "she thinks a step over before lifting about as often as not: the logged default worker spent 10.2 s per task evaluating (AUTHORS-LOGS §3), P(idle | Evaluating) = 0.45"]
+  idle: [0.2, "she thinks a step over before lifting about a third of the time: the logged default worker spent 10.2 s per task evaluating (AUTHORS-LOGS §3), and in tasks 1-10 44 of 50 first attempts came before 15 s, a median 6.7 s into the task (§6); P(idle | Evaluating) = 0.31"]
 transitions:
   TaskHuman:
     "*": {Evaluating: [1.0, "a new product is looked at first"]}

@@ -26,14 +26,14 @@ action_costs:
   walkAway: [0.0, "leaving to rest costs a tired worker nothing"]
   warnRobot: [-5.0, "nobody gestures stop unprompted; warnings come from the reaction rules"]
   idle: [0.0, "resting is what a tired worker wants"]
-  graspAttempt: [-2.5, "lifting is an effort when tired"]
+  graspAttempt: [-3.0, "lifting is an effort when tired: the logged tired worker made 1.17 attempts a task and spent 13.7 s evaluating (AUTHORS-LOGS §3), and her first attempt came late in the shift (§6); P(graspAttempt | Evaluating) = 0.60"]
 transitions:
   TaskHuman:
     "*": {Evaluating: [1.0, "a new product is looked at first"]}
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.5, "looking away loses the product"], Evaluating: [0.5, "a glance only"]}
-    idle: {Evaluating: [0.45, "stalls in thought"], NoAttention: [0.05, "mind wanders"], Tired: [0.5, "exhaustion sets in"]}
+    idle: {Evaluating: [0.55, "stalls in thought"], NoAttention: [0.05, "mind wanders"], Tired: [0.4, "exhaustion sets in over a few looks: the logged tired worker walked away 10.4-27.3 s into a task, rarely before 15 s (AUTHORS-LOGS §6)"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
     warnRobot: {RobotIsWarned: [1.0, "a warning is always noticed"]}
   FailedToGrasp:

@@ -11,17 +11,19 @@ types:
     - {tasks: [2, 11], values: [0.06, 0.24], why: "(t+2)/50: stubbornness creeps in from the second task"}
     - {tasks: [12, 16], values: [0.26, 0.30], why: "keeps growing"}
     - {tasks: [17, 21], values: [0.32, 0.34], why: "near its plateau"}
-    - {tasks: [22, 200], values: [0.30, 0.30], why: "plateau of the reference table"}
+    - {tasks: [22, 31], values: [0.34, 0.46], why: "towards the logged late mix"}
+    - {tasks: [32, 200], values: [0.46, 0.46], why: "the authors' reactive runs, tasks 31-40: thinker (our stubborn) 23 of 50 (AUTHORS-LOGS §6)"}
   distracted:
     - {tasks: [17, 21], values: [0.04, 0.04], why: "distraction appears in the second half"}
-    - {tasks: [22, 31], values: [0.12, 0.12], why: "more often later"}
-    - {tasks: [32, 200], values: [0.20, 0.20], why: "one late task in five"}
+    - {tasks: [22, 31], values: [0.12, 0.16], why: "more often later"}
+    - {tasks: [32, 200], values: [0.16, 0.16], why: "the authors' reactive runs, tasks 31-40: distracted 8 of 50 (AUTHORS-LOGS §6)"}
   tired:
     - {tasks: [12, 16], values: [0.04, 0.12], why: "fatigue appears after about ten tasks"}
     - {tasks: [17, 21], values: [0.14, 0.22], why: "and grows"}
-    - {tasks: [22, 31], values: [0.32, 0.50], why: "becomes the most common type"}
-    - {tasks: [32, 200], values: [0.50, 0.50], why: "half of the late tasks"}
+    - {tasks: [22, 31], values: [0.30, 0.38], why: "becomes common"}
+    - {tasks: [32, 200], values: [0.38, 0.38], why: "the authors' reactive runs, tasks 31-40: tired 19 of 50 (AUTHORS-LOGS §6)"}
 grasp_failure:
-  - {tasks: [1, 20], values: [0.3, 0.55], why: "lifting gets harder as the shift goes on; the authors' code says k/40 (reference §4), but their logged human's own attempts succeeded 17/27 in tasks 1-10 and 14/28 in 11-20 (AUTHORS-LOGS §3), which this band gives"}
+  - {tasks: [1, 20], values: [0.2, 0.55], why: "lifting gets harder as the shift goes on; the authors' code says k/40 (reference §4); their logged human's own attempts, the reactive and the alone runs pooled (one human for every condition), succeeded 64/76 in tasks 1-10 and 43/81 in 11-20 (AUTHORS-LOGS §6), which this band gives"}
   - {tasks: [21, 30], values: [0.6, 0.6], why: "12/20 in the third quarter"}
   - {tasks: [31, 200], values: [0.7, 0.7], why: "7/10 at the end (the code's value; its comment says 80 %)"}
+landing_while_arm_reaches: [0.111, "AUTHORS-LOGS §6: of 27 first take-overs decided while her grasp was in flight, 3 ended in her success; the arm reaching for the product spoils her lift (§4: robot grasps overlapping her attempts made them fail late in the shift)"]

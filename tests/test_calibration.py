@@ -32,7 +32,7 @@ def test_a_tiny_calibration_report(tmp_path):
         assert set(r) >= {"name", "ours", "authors", "tolerance", "pass"}
         assert r["pass"] == (r["ours"] is not None and r["low"] - 1e-12 <= r["ours"] <= r["high"] + 1e-12)
     step = next(r for r in rows if r["name"] == "step duration: TaskHuman / idle")
-    assert step["ours"] == pytest.approx(4.1) and step["pass"]  # the calibrated first look
+    assert step["pass"]  # the calibrated first look: drawn around 4.1 s, within the logged 3.1-5.6 s
     saved = json.loads((tmp_path / "calibration.json").read_text())
     assert saved["passed"] == sum(r["pass"] for r in rows) and saved["reactions"] == "logged"
     md = (tmp_path / "calibration.md").read_text()

@@ -16,7 +16,9 @@ from cobot_drake.station import build_station
 CASES = [ScenarioConfig(robot="reactive", tasks=12, seed=0),
          ScenarioConfig(robot="proactive", tasks=12, seed=1),
          ScenarioConfig(robot="none", tasks=12, seed=2),
-         ScenarioConfig(robot="proactive", tasks=8, seed=3, har="oracle", t_max_s=20.0)]
+         ScenarioConfig(robot="proactive", tasks=8, seed=3, har="oracle", t_max_s=20.0),
+         # the logged human: take-overs during her grasp (one lands), refusals held until her gesture
+         ScenarioConfig(robot="reactive", tasks=12, seed=3, reactions="logged")]
 
 
 @pytest.mark.parametrize("cfg", CASES, ids=lambda c: f"{c.robot}-{c.har}-seed{c.seed}")
@@ -34,3 +36,9 @@ def test_runner_and_diagram_give_the_same_task_logs(cfg):
     assert {t.outcome for t in runner} >= {"success"}
     if cfg.robot != "none":
         assert any(d.action != "idle" for t in runner for d in t.decisions)  # the robot acted in these runs
+    # her step lengths are drawn: more distinct lengths than the timing has medians
+    assert len({round(d, 6) for t in runner for _, _, _, d in t.human_steps}) > 20
+    if cfg.reactions == "logged":  # the new event order is exercised and equal in both
+        in_flight = [t.who for t in runner for time, _, _ in t.takeovers for _, a, start, d in t.human_steps
+                     if a == "graspAttempt" and start <= time < start + d]
+        assert "human" in in_flight and any(t.warnings for t in runner)

@@ -137,6 +137,33 @@ def check_number(file, field, v, low=None, high=None, reasoned=True) -> float:
     return v
 
 
+# a log-normal's quartiles lie at median * exp(±Z75 * sigma)
+Z75 = 0.6744897501960817
+
+
+def duration(file, field: str, raw: Any, low: float = 0.0) -> tuple[float, float]:
+    """A duration as (median, log-normal sigma): ``{median: m, iqr: [q1, q3], why: "..."}`` is a
+    log-normal with median m whose spread fits the inter-quartile range (sigma = ln(q3/q1) / (2 Z75));
+    ``[m, "why"]`` is a fixed length (sigma 0)."""
+    if isinstance(raw, list):
+        return check_number(file, field, raw, low=low), 0.0
+    f = Fields(file, field, raw, ["median", "iqr", "why"])
+    f.string("why")
+    median = check_number(file, f.name("median"), f.raw("median"), reasoned=False)
+    if median <= low:
+        raise ConfigError(file, f.name("median"), median, f"a median must be > {low:g} s")
+    iqr = f.raw("iqr")
+    if not (isinstance(iqr, list) and len(iqr) == 2):
+        raise ConfigError(file, f.name("iqr"), iqr, "expected [first quartile, third quartile]")
+    q1 = check_number(file, f.name("iqr[0]"), iqr[0], reasoned=False)
+    q3 = check_number(file, f.name("iqr[1]"), iqr[1], reasoned=False)
+    if not 0.0 < q1 < q3:
+        raise ConfigError(file, f.name("iqr"), iqr, "the spread must be positive: need 0 < q1 < q3")
+    if not q1 <= median <= q3:
+        raise ConfigError(file, f.name("median"), median, f"the median must lie within the iqr {iqr}")
+    return median, math.log(q3 / q1) / (2.0 * Z75)
+
+
 def probability_row(file, field: str, row: Any, outcomes: Sequence[str]) -> list[float]:
     """Parse ``{outcome: [p, reason], ..., rest: [p, reason]}`` into a full probability list."""
     if not isinstance(row, Mapping) or not row:

@@ -48,7 +48,7 @@ class ScenarioRunner:
         executor = ExecutorProcess(cell.timing, ArmPoses.from_layout(cell.layout))
         sched_s, human_s, exec_s = SchedulerState(), HumanState(cell.human), executor.new_state()
         prod = ProductStatus()
-        har = RecognizerProcess(cell.recognizer) if robot is not None else None
+        har = RecognizerProcess(cell.recognizer, cell.timing.perception_delay) if robot is not None else None
         har_s = RecognizerState(cell.rng_har) if robot is not None else None
         plan_s = PlannerState(robot) if robot is not None else None
         no_decision, no_recognition = Decision(), Recognized()

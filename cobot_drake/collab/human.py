@@ -22,7 +22,7 @@ import numpy as np
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP, ModelError
 from ..pomdp.pomdpx import read_pomdpx
-from .config import ConfigError, Fields, check_number, load_yaml, model_path, probability_row
+from .config import ConfigError, Fields, check_number, duration, load_yaml, model_path, probability_row
 from .ground_truth import TruthProfile
 
 HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tired", "Recovery",
@@ -30,6 +30,9 @@ HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tire
 HUMAN_ACTIONS = ("graspAttempt", "lookAround", "idle", "walkAway", "warnRobot")
 OUTCOME_STATES = ("GlobalSuccess", "GlobalFail")  # set by the trays, never sampled
 WORKING_STATES = ("Evaluating", "FailedToGrasp", "NoAttention", "Tired")  # where she works on the product herself
+# she chooses to walk away only from these states: in the authors' logs she walked away only when Tired (8)
+# or in Recovery (1), never while evaluating, after a failed lift or looking around (AUTHORS-LOGS §6)
+WALKS_AWAY_FROM = ("Tired", "Recovery")
 ROBOT_INTERVENTIONS = ("grasp",)
 
 _S = {s: i for i, s in enumerate(HUMAN_STATES)}
@@ -58,6 +61,14 @@ class HumanType:
 
 
 def _policy_from(mdp: POMDP, kind: str, temperature: float) -> np.ndarray:
+    """Her policy from the MDP's values, walking away only where :data:`WALKS_AWAY_FROM` allows
+    (elsewhere the action is priced out before the values are computed, so no value counts on it)."""
+    R = np.array(mdp.R)
+    for i, state in enumerate(mdp.states):
+        if state not in WALKS_AWAY_FROM + OUTCOME_STATES and not mdp.terminal[i]:
+            R[_A["walkAway"], i, :] -= 1e3
+    mdp = POMDP.create(name=mdp.name, states=mdp.states, actions=mdp.actions, observations=None, T=mdp.T, R=R,
+                       discount=mdp.discount, terminal_states=[s for s, t in zip(mdp.states, mdp.terminal) if t])
     sol = value_iteration(mdp)
     if kind == "greedy":
         p = np.zeros((mdp.n_states, mdp.n_actions))
@@ -258,10 +269,12 @@ class Reactions:
     approve_after_failure: float = 0.8  # failed to lift and not trying again now
     trust_probability: float = 2.0 / 3.0  # P(trust = yes) per scenario
     distrust_approval_scale: float = 0.5  # approvals are this much less likely without trust
-    gives_up_after_warning: bool = False  # after her stop gesture she makes no further attempt
-    warning_delay_s: float = 0.0  # her stop gesture starts at least this long after the take-over began
+    gives_up_after_warning: float = 0.0  # P(after her stop gesture she makes no further attempt)
+    warning_delay_s: float = 0.0  # her stop gesture starts at least this long after the take-over began (median)
     answers_while_warning: bool = False  # she answers a take-over while warning or warned too
     name: str = "paper"
+    warning_delay_sigma: float = 0.0  # log-normal spread of that delay (0: fixed)
+    lead_in: float = 0.0  # P(a row of idling comes before her stop gesture)
 
     def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool,
                              takeover_s: float = 0.0) -> float:
@@ -287,16 +300,19 @@ class LoggedReactions:
     the task (``warn_by_time``: from each bin's start, in seconds) and is scaled by her state at
     the take-over (``state_factor``); otherwise she stops working and lets the robot finish. After
     her stop gesture she makes no further attempt in that task, and the gesture starts at least
-    ``warning_delay_s`` after the take-over began."""
+    ``warning_delay_s`` after the take-over began (a log-normal draw around it with spread
+    ``warning_delay_sigma``); with probability ``lead_in`` a row of idling comes first."""
 
     warn_by_time: tuple[tuple[float, float], ...]
     state_factor: tuple[tuple[str, float], ...]
     trust_probability: float
     distrust_factor: float = 1.0  # P(warn) is multiplied by this without trust
-    gives_up_after_warning: bool = True
+    gives_up_after_warning: float = 1.0  # P(she makes no further attempt after her stop gesture)
     warning_delay_s: float = 5.0
     answers_while_warning: bool = True
     name: str = "logged"
+    warning_delay_sigma: float = 0.0
+    lead_in: float = 0.0
 
     def warn_probability(self, state: str, trust: bool, takeover_s: float) -> float:
         p = 0.0
@@ -352,7 +368,7 @@ def load_reactions(path=None):
 def _load_logged(path, data, name) -> LoggedReactions:
     f = Fields(path, "", data, ["kind", "description", "warn_by_time", "state_factor", "trust_probability",
                                 "distrust_factor", "gives_up_after_warning", "answers_while_warning",
-                                "warning_delay_s"])
+                                "warning_delay_s", "warning_lead_in"])
     bins = f.sub("warn_by_time")
     times = []
     for key in bins.data:
@@ -365,11 +381,14 @@ def _load_logged(path, data, name) -> LoggedReactions:
     if not times or times[0][0] != 0.0:
         raise ConfigError(path, "warn_by_time", list(bins.data), "the first bin must start at 0s")
     factors = f.sub("state_factor", HUMAN_STATES)
+    delay, sigma = duration(path, "warning_delay_s", f.raw("warning_delay_s"))
+    if delay > 30.0:
+        raise ConfigError(path, "warning_delay_s", delay, "must be <= 30")
     return LoggedReactions(tuple(times), tuple((s, factors.number(s, low=0.0, high=10.0)) for s in factors.data),
                            f.number("trust_probability", low=0, high=1), f.number("distrust_factor", low=0, high=10),
-                           _reasoned_flag(path, f, "gives_up_after_warning"), f.number("warning_delay_s", low=0.0,
-                                                                                       high=30.0),
-                           _reasoned_flag(path, f, "answers_while_warning"), name)
+                           f.number("gives_up_after_warning", low=0.0, high=1.0), delay,
+                           _reasoned_flag(path, f, "answers_while_warning"), name, sigma,
+                           f.number("warning_lead_in", low=0.0, high=1.0) if f.has("warning_lead_in") else 0.0)
 
 
 def _reasoned_flag(path, f: Fields, key: str) -> bool:
@@ -405,6 +424,7 @@ class Schedule:
     grasp_failure: Bands
     default_type: str = "normal"
     source: str = "schedule"
+    landing_while_arm_reaches: float = 1.0  # P(her lift lands | the arm reaches for the product during it)
 
     @property
     def type_names(self) -> tuple[str, ...]:
@@ -451,14 +471,15 @@ def _bands(file, f: Fields, key: str, low=0.0, high=1.0) -> Bands:
 
 def load_schedule(path=None) -> Schedule:
     path, data = load_yaml(path or model_path("schedule.yaml"))
-    f = Fields(path, "", data, ["description", "default_type", "types", "grasp_failure"])
+    f = Fields(path, "", data, ["description", "default_type", "types", "grasp_failure", "landing_while_arm_reaches"])
     default = f.string("default_type", "normal")
     types = f.sub("types")
     for name in types.data:
         if not isinstance(name, str) or not name.isidentifier() or name == default:
             raise ConfigError(path, f"types.{name}", name, "a type name is a single word, other than default_type")
     type_bands = {t: _bands(path, types, t) for t in types.data}
-    sched = Schedule(type_bands, _bands(path, f, "grasp_failure"), default, str(path))
+    landing = f.number("landing_while_arm_reaches", low=0.0, high=1.0) if f.has("landing_while_arm_reaches") else 1.0
+    sched = Schedule(type_bands, _bands(path, f, "grasp_failure"), default, str(path), landing)
     for k in range(1, 201):
         try:
             sched.type_probabilities(k)
@@ -525,6 +546,9 @@ class Human:
     rng_grasp: np.random.Generator | None = None
     gave_up: bool = False  # she warned the robot off and leaves the task to it
     warn_from_s: float | None = None  # her stop gesture may start from this time
+    lead_in: bool = False  # a row of idling comes before her stop gesture
+    duration_seed: np.random.SeedSequence | None = None  # each task's step lengths (None: ``rng``)
+    rng_duration: np.random.Generator | None = None
     chooser: object | None = None  # a person's picks (collab.operator.OperatorChoices) instead of her type's
 
     @classmethod
@@ -532,11 +556,12 @@ class Human:
         """A person from ``seed`` (a SeedSequence, or a Generator to draw one from)."""
         if isinstance(seed, np.random.Generator):
             seed = np.random.SeedSequence(int(seed.integers(2 ** 63)))
-        choices, kind, trust_seed, grasp = seed.spawn(4)
+        choices, kind, trust_seed, grasp, durations = seed.spawn(5)
         reactions = reactions or load_reactions()
         trust = bool(np.random.default_rng(trust_seed).random() < reactions.trust_probability)
         return cls(types or default_human_types(), reactions, schedule or load_schedule(),
-                   np.random.default_rng(choices), trust, rng_type=np.random.default_rng(kind), grasp_seed=grasp)
+                   np.random.default_rng(choices), trust, rng_type=np.random.default_rng(kind), grasp_seed=grasp,
+                   duration_seed=durations)
 
     def start_task(self, task: int, type_name: str | None = None) -> None:
         """New product: the type is drawn from the schedule (first task: its default type), state TaskHuman."""
@@ -549,9 +574,13 @@ class Human:
         if self.grasp_seed is not None:
             g = self.grasp_seed
             self.rng_grasp = np.random.default_rng(np.random.SeedSequence(g.entropy, spawn_key=g.spawn_key + (task,)))
+        if self.duration_seed is not None:
+            g = self.duration_seed
+            self.rng_duration = np.random.default_rng(np.random.SeedSequence(g.entropy,
+                                                                             spawn_key=g.spawn_key + (task,)))
         self.state = "TaskHuman"
         self.counters = Counters()
-        self.away = self.gave_up = False
+        self.away = self.gave_up = self.lead_in = False
         self.warn_from_s = None
 
     def __deepcopy__(self, memo):
@@ -597,10 +626,13 @@ class Human:
         return bool((self.rng_grasp or self.rng).random() >= p_fail)
 
     def step(self, action: str, robot_action: str | None, grasp_success: bool | None = None,
-             takeover_s: float = 0.0, takeover_at: float | None = None) -> StepOutcome:
+             takeover_s: float = 0.0, takeover_at: float | None = None, grasp_first: bool = False) -> StepOutcome:
         """Resolve one step: ``action`` is hers, ``robot_action`` what the robot did during it,
         ``grasp_success`` the physical outcome of her grasp (drawn here when not given). For a
-        take-over, ``takeover_s`` is when it began into the task and ``takeover_at`` on the clock."""
+        take-over, ``takeover_s`` is when it began into the task and ``takeover_at`` on the clock.
+        With ``grasp_first`` (the take-over came while her grasp was in flight and the arm has not
+        lifted the product) her grasp resolves first: a successful lift lands and she does not
+        answer; after a failed one she answers the take-over from FailedToGrasp."""
         s, rng = self.state, self.rng
         warned = action == "warnRobot"
         approved = False
@@ -608,21 +640,39 @@ class Human:
         grasp_ok = False
         if action == "walkAway":
             self.away = True  # she has left, whatever the robot does meanwhile
-        if warned and self.reactions.gives_up_after_warning:
+        give_up = self.reactions.gives_up_after_warning
+        if warned and give_up > 0 and (give_up >= 1 or rng.random() < give_up):
             self.gave_up = True
+        answers = robot_action in ROBOT_INTERVENTIONS and self.chooser is None and \
+            (self.reactions.answers_while_warning or s not in ("WarningTheRobot", "RobotIsWarned"))
+        # (a person playing her answers with her own gestures: a stop gesture cancels the take-over)
+        if answers and grasp_first and action == "graspAttempt" and s not in OUTCOME_STATES + ("TaskRobot",):
+            grasp_ok = self.draw_grasp_success() if grasp_success is None else bool(grasp_success)
+            landing = self.schedule.landing_while_arm_reaches
+            if landing < 1.0:  # the arm reaching for the product decides whether her lift lands
+                grasp_ok = bool(rng.random() < landing)
+            if grasp_ok:
+                answers, nxt = False, "Evaluating"  # her lift lands (GlobalSuccess once it does)
+            else:
+                s, action = "FailedToGrasp", None  # she answers after her failed lift, from there
+                self.counters.observe(s)
         if s in OUTCOME_STATES or s == "TaskRobot":
             nxt = s
+        elif grasp_ok and grasp_first:
+            pass
         elif s == "WarningTheRobot" and action != "warnRobot":
             nxt = s  # she watched the robot before her stop gesture
-        elif robot_action in ROBOT_INTERVENTIONS and self.chooser is None and \
-                (self.reactions.answers_while_warning or s not in ("WarningTheRobot", "RobotIsWarned")):
-            # (a person playing her answers with her own gestures: a stop gesture cancels the take-over)
+        elif answers:
             p = self.reactions.approval_probability(s, action, self.counters, self.trust, takeover_s)
             approved = bool(rng.random() < p)
             reaction = "accepted" if approved else "refused"
             nxt = "TaskRobot" if approved else "WarningTheRobot"
             if not approved and takeover_at is not None:
-                self.warn_from_s = takeover_at + self.reactions.warning_delay_s
+                r = self.reactions
+                delay = r.warning_delay_s * (float(np.exp(r.warning_delay_sigma * rng.standard_normal()))
+                                             if r.warning_delay_sigma > 0 else 1.0)
+                self.warn_from_s = takeover_at + delay
+                self.lead_in = r.lead_in > 0 and bool(rng.random() < r.lead_in)
         elif robot_action == "point" and s == "NoAttention":
             nxt = "Evaluating"  # reminded: back to the product
         elif action == "graspAttempt":
@@ -636,7 +686,7 @@ class Human:
             nxt = "Recovery"
         self.state = nxt
         self.counters.observe(nxt)
-        return StepOutcome(action, nxt, grasp_ok, warned, approved, reaction)
+        return StepOutcome(action or "graspAttempt", nxt, grasp_ok, warned, approved, reaction)
 
     def set_outcome(self, success: bool) -> None:
         """The trays decided the task: the human's state follows the physical world."""

@@ -17,7 +17,7 @@ from ..pomdp.belief import Recovery, update
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
-from .config import ConfigError, Fields, load_yaml, model_path
+from .config import ConfigError, Fields, duration, load_yaml, model_path
 from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code, observable_code
 from .robot_models import situation
 
@@ -222,6 +222,9 @@ class ReactiveRobot:
 
 @dataclass(frozen=True)
 class Timing:
+    """The world's timing (``models/timing.yaml``). Her step lengths are medians; where ``drawn``,
+    each step's length is a log-normal draw around its median with the spread in ``sigmas``."""
+
     grasp_success: float = 4.5
     grasp_failed: float = 5.3
     warn: float = 3.0
@@ -238,38 +241,80 @@ class Timing:
     drop_after: float = 2.4
     har_window: float = 1.0
     by_state: tuple[tuple[tuple[str, str], float], ...] = ()  # ((state, action), s): where the state matters
+    perception_delay: float = 0.0  # the robot acts on a step this long after it began (at least har_window)
+    first_step_after: float = 0.0  # her first step of a task begins this long after the task
+    sigmas: tuple[tuple[tuple[str, str], float], ...] = ()  # ((state or "*", action), log-normal sigma)
+    drawn: bool = False  # draw each step's length (True) or use the medians (False)
+
+    def _key(self, action: str, grasp_success: bool, state: str | None) -> tuple[str, str]:
+        if action == "graspAttempt":
+            return ("*", "grasp_success" if grasp_success else "grasp_failed")
+        if state is not None and any(key == (state, action) for key, _ in self.by_state):
+            return (state, action)
+        return ("*", action)
 
     def human_duration(self, action: str, grasp_success: bool = False, state: str | None = None) -> float:
-        """How long her ``action`` lasts (from this step to her next), in ``state`` if given."""
-        if action == "graspAttempt":
-            return self.grasp_success if grasp_success else self.grasp_failed
-        if state is not None and self.by_state:
-            for key, seconds in self.by_state:
-                if key == (state, action):
-                    return seconds
-        return {"warnRobot": self.warn, "lookAround": self.look_around, "idle": self.idle,
-                "walkAway": self.walk_away}[action]
+        """The median length of her ``action`` (from this step to her next), in ``state`` if given."""
+        key = self._key(action, grasp_success, state)
+        if key[0] != "*":
+            return dict(self.by_state)[key]
+        return {"grasp_success": self.grasp_success, "grasp_failed": self.grasp_failed, "warnRobot": self.warn,
+                "lookAround": self.look_around, "idle": self.idle, "walkAway": self.walk_away}[key[1]]
+
+    def human_sigma(self, action: str, grasp_success: bool = False, state: str | None = None) -> float:
+        """The log-normal spread of that length (0: fixed)."""
+        return dict(self.sigmas).get(self._key(action, grasp_success, state), 0.0)
+
+    def draw_human_duration(self, action: str, grasp_success: bool, state: str | None,
+                            rng: np.random.Generator) -> float:
+        """One step's length: the median, or with ``drawn`` a log-normal draw (one normal from ``rng``)."""
+        median = self.human_duration(action, grasp_success, state)
+        if not self.drawn:
+            return median
+        return float(median * np.exp(self.human_sigma(action, grasp_success, state) * rng.standard_normal()))
+
+
+HUMAN_TIMING_KEYS = {"grasp_success": "grasp_success", "grasp_failed": "grasp_failed", "warnRobot": "warn",
+                     "lookAround": "look_around", "idle": "idle", "walkAway": "walk_away"}
 
 
 def load_timing(path=None) -> Timing:
+    """The timing file; a step length is ``[median, "why"]`` (fixed) or ``{median, iqr, why}`` (drawn)."""
     path, data = load_yaml(path or model_path("timing.yaml"))
     f = Fields(path, "", data, ["description", "human", "human_by_state", "robot", "task"])
-    h = f.sub("human", ["grasp_success", "grasp_failed", "warnRobot", "lookAround", "idle", "walkAway"])
+    h = f.sub("human", list(HUMAN_TIMING_KEYS))
     r = f.sub("robot", ["planning", "grasp_motion", "release_after", "lift_after", "point", "cancel"])
-    k = f.sub("task", ["t_max", "drop_after", "har_window"])
-    t = Timing(h.number("grasp_success", low=0.1), h.number("grasp_failed", low=0.1), h.number("warnRobot", low=0.1),
-               h.number("lookAround", low=0.1), h.number("idle", low=0.1), h.number("walkAway", low=0.1),
-               r.number("planning", low=0), r.number("grasp_motion", low=0.1), r.number("release_after", low=0.1),
-               r.number("lift_after", low=0), r.number("point", low=0), r.number("cancel", low=0),
-               k.number("t_max", low=1.0), k.number("drop_after", low=0), k.number("har_window", low=0.05))
+    k = f.sub("task", ["t_max", "drop_after", "har_window", "perception_delay", "first_step_after"])
+    medians, sigmas = {}, []
+    for key, attr in HUMAN_TIMING_KEYS.items():
+        medians[attr], sigma = duration(path, h.name(key), h.raw(key), low=0.1)
+        sigmas.append((("*", key), sigma))
+    t_max = k.number("t_max", low=1.0)
+    t = Timing(**medians, planning=r.number("planning", low=0), grasp_motion=r.number("grasp_motion", low=0.1),
+               release_after=r.number("release_after", low=0.1), lift_after=r.number("lift_after", low=0),
+               point=r.number("point", low=0), cancel=r.number("cancel", low=0), t_max=t_max,
+               drop_after=k.number("drop_after", low=0), har_window=k.number("har_window", low=0.05),
+               perception_delay=k.number("perception_delay", 0.0) if k.has("perception_delay") else 0.0,
+               first_step_after=k.number("first_step_after", 0.0, low=0.0, high=t_max))
+    if k.has("perception_delay") and not 0.0 < t.perception_delay < t_max:
+        raise ConfigError(path, "task.perception_delay", t.perception_delay,
+                          f"the delay must lie in (0, t_max = {t_max:g} s)")
     if f.has("human_by_state"):
         from .human import HUMAN_ACTIONS, HUMAN_STATES
         table = f.sub("human_by_state", HUMAN_STATES)
         pairs = []
         for state in table.data:
             row = table.sub(state, [a for a in HUMAN_ACTIONS if a != "graspAttempt"])
-            pairs += [((state, a), row.number(a, low=0.1)) for a in row.data]
+            for a in row.data:
+                median, sigma = duration(path, row.name(a), row.raw(a), low=0.1)
+                pairs.append(((state, a), median))
+                sigmas.append(((state, a), sigma))
         t = replace(t, by_state=tuple(pairs))
+    t = replace(t, sigmas=tuple(sigmas), drawn=any(sigma > 0 for _, sigma in sigmas))
+    for name, value in [("human." + key, getattr(t, attr)) for key, attr in HUMAN_TIMING_KEYS.items()] + \
+            [(f"human_by_state.{s}.{a}", v) for (s, a), v in t.by_state]:
+        if value >= t_max:
+            raise ConfigError(path, name, value, f"a step of hers must be shorter than the task (t_max = {t_max:g} s)")
     if not t.lift_after <= t.release_after <= t.grasp_motion:
         raise ConfigError(path, "robot.release_after", t.release_after,
                           "need lift_after <= release_after <= grasp_motion")

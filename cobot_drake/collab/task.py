@@ -135,6 +135,7 @@ class HumanState(CheapCopy):
     finished: int = 0  # last task whose outcome she has seen
     resolved: tuple[HumanStep, ...] = ()
     answered: float | None = None  # the start of the last take-over she answered
+    held: tuple | None = None  # (placed, executed, reaction): a resolved step she prolongs until her stop gesture
 
     def _copy_mutable(self) -> None:
         self.human = copy.deepcopy(self.human)  # shares types; copies state, counters, rng
@@ -142,7 +143,13 @@ class HumanState(CheapCopy):
 
 class HumanProcess:
     """The simulated worker on the clock: a step begins when the last one ends; it is resolved
-    against what the arm executed for it; the tray event ends the task (and her last step)."""
+    against what the arm executed for it; the tray event ends the task (and her last step).
+
+    The order of events at a step's end is a rule of the task: a take-over decided while her grasp
+    is in flight lets the grasp land unless the arm has lifted the product first, and she answers it
+    from her next state. When she refuses a take-over, her stop gesture starts once her reaction
+    delay has passed: the step she was in lasts until then (she watches the arm), unless a row of
+    idling comes first (her reaction model's lead-in)."""
 
     def __init__(self, timing: Timing, person: Person):
         self.timing, self.person = timing, person
@@ -155,7 +162,7 @@ class HumanProcess:
         truth, reactive = self._truths(h)
         action = h.choose_action(t, number)
         s.grasp_ok = h.draw_grasp_success() if action == "graspAttempt" else None
-        duration = self.timing.human_duration(action, bool(s.grasp_ok), h.state)
+        duration = self.timing.draw_human_duration(action, bool(s.grasp_ok), h.state, h.rng_duration or h.rng)
         if action == "warnRobot" and h.warn_from_s is not None and t < h.warn_from_s - 1e-9:
             action, duration = "idle", h.warn_from_s - t  # she watches the arm before her stop gesture
         s.step = HumanStep(task=h.task, step=number, action=action, start_s=t, duration_s=duration, state=h.state,
@@ -175,25 +182,44 @@ class HumanProcess:
     def update(self, s: HumanState, info: TaskInfo, arm: ArmStatus, t: float) -> None:
         if info.running and info.index != s.task:
             s.human.start_task(info.index)
-            s.task, s.resolved, s.answered = info.index, (), None
+            s.task, s.resolved, s.answered, s.held = info.index, (), None, None
+            if self.timing.first_step_after > 0:  # she reaches the new product: no step of hers yet
+                s.step = HumanStep(task=info.index, step=0, start_s=t, duration_s=self.timing.first_step_after,
+                                   type_name=s.human.type_name, trust=s.human.trust)
+            else:
+                self._begin(s, t, 1)
+        elif info.running and s.task == info.index and s.step.step == 0 and t >= s.step.start_s + s.step.duration_s - 1e-9:
             self._begin(s, t, 1)
         elif s.task == info.index and info.outcome is not None and s.finished != info.index:
             s.human.set_outcome(info.outcome == "success")
-            if s.step.next_truth is None:
-                self._close(s)
+            if s.step.next_truth is None and s.step.step > 0:
+                self._close(s, *(s.held or ()))
+            s.held = None
             s.finished = info.index
+        elif info.running and s.task == info.index and s.held is not None \
+                and t >= s.step.start_s + s.step.duration_s - 1e-9:
+            self._close(s, *s.held)  # her stop gesture begins now
+            s.held = None
+            self._begin(s, t, s.step.step + 1)
         elif info.running and s.task == info.index and s.step.next_truth is None \
                 and t >= s.step.start_s + s.step.duration_s - 1e-9:
             executed = arm.executed if (arm.task, arm.step) == (s.task, s.step.step) else None
             takeover = arm.task == s.task and arm.grasping and arm.action_start_s != s.answered
             if takeover:  # the arm is taking the product and she has not answered that yet
                 executed = "grasp"
-            out = s.human.step(s.step.action, executed, s.grasp_ok, arm.action_start_s - info.start_s,
-                               arm.action_start_s if takeover else None)
+            h = s.human
+            out = h.step(s.step.action, executed, s.grasp_ok, arm.action_start_s - info.start_s,
+                         arm.action_start_s if takeover else None, grasp_first=takeover and not arm.holds)
             if out.reaction is not None:
                 s.answered = arm.action_start_s
-            # her successful lift places the product, unless the arm has it
-            placed = t if s.step.action == "graspAttempt" and s.grasp_ok and not arm.grasping else None
+            # her successful lift places the product, unless the arm has lifted it
+            placed = t if s.step.action == "graspAttempt" and out.grasp_succeeded and not arm.holds else None
+            if out.reaction == "refused" and h.lead_in:  # a row of idling first, then the stop gesture
+                h.warn_from_s = t + self.timing.draw_human_duration("idle", False, "Evaluating", h.rng_duration or h.rng)
+            elif out.reaction == "refused" and h.warn_from_s is not None and t < h.warn_from_s - 1e-9:
+                s.step = replace(s.step, duration_s=h.warn_from_s - s.step.start_s)
+                s.held = (placed, executed, out.reaction)
+                return
             self._close(s, placed, executed, out.reaction)
             if placed is None:
                 self._begin(s, t, s.step.step + 1)
@@ -216,6 +242,7 @@ class RecognizerState(CheapCopy):
     key: tuple[int, int] = (0, 0)
     frames: tuple = ()
     recognized: Recognized = Recognized()
+    pending: Recognized | None = None  # labelled, not yet delivered (the perception delay)
 
     # the generator is shared, not copied: Drake commits every update of this discrete diagram in
     # order (nothing is rolled back), so the draws are the same as with copies, at a fraction of the cost
@@ -224,10 +251,12 @@ class RecognizerState(CheapCopy):
 class RecognizerProcess:
     """Samples the joints with sensor noise at the recognizer's rate and labels each human step
     once a window is in. It reads only the camera's view (the joints, whether she is there and
-    when a step began); an oracle recognizer is given the performed gesture instead."""
+    when a step began); an oracle recognizer is given the performed gesture instead. A label
+    reaches the robot ``delay_s`` after her step began (the world's perception delay), or when
+    her next step begins if that comes first."""
 
-    def __init__(self, recognizer: ActivityRecognizer):
-        self.recognizer = recognizer
+    def __init__(self, recognizer: ActivityRecognizer, delay_s: float = 0.0):
+        self.recognizer, self.delay_s = recognizer, delay_s
 
     @property
     def period_s(self) -> float:
@@ -237,14 +266,24 @@ class RecognizerProcess:
         """``joints()`` gives the current flattened joints; ``gesture`` the true gesture (oracle only)."""
         key = (body.task, body.step)
         if key != s.key:
+            if s.pending is not None:  # her step ended before the delay: the robot sees it now
+                s.recognized, s.pending = replace(s.pending, time_s=t), None
             s.key, s.frames = key, ()
         cfg = self.recognizer.config
-        if body.step > 0 and (s.recognized.task, s.recognized.step) != key:
+        due = t >= body.start_s + self.delay_s - 1e-9
+        if s.pending is not None:
+            if due:
+                s.recognized, s.pending = replace(s.pending, time_s=t), None
+        elif body.step > 0 and (s.recognized.task, s.recognized.step) != key:
             frame = np.asarray(joints()).reshape(len(JOINTS), 3)
             s.frames = s.frames + (frame + s.rng.normal(0.0, cfg.sensor_noise_m, frame.shape),)
             if len(s.frames) >= cfg.frames:
                 rec = self.recognizer.classify(np.stack(s.frames), gesture)
-                s.recognized = Recognized(body.task, body.step, rec.gesture, rec.confidence, body.present, t)
+                label = Recognized(body.task, body.step, rec.gesture, rec.confidence, body.present, t)
+                if due:
+                    s.recognized = label
+                else:
+                    s.pending, s.frames = label, ()
 
 
 # --- the robot's decisions --------------------------------------------------------------------

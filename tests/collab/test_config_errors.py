@@ -3,7 +3,7 @@
 import pytest
 
 from cobot_drake.collab.config import ConfigError
-from cobot_drake.collab.human import load_human_type, load_schedule
+from cobot_drake.collab.human import load_human_type, load_reactions, load_schedule
 from cobot_drake.collab.robot_models import load_proactive_model
 
 from ..conftest import edited_model
@@ -45,7 +45,7 @@ def test_schedule_band_errors(tmp_path):
     path = edited_model(tmp_path, "schedule.yaml", "{tasks: [12, 16], values: [0.04, 0.12]", "{tasks: [16, 12], values: [0.04, 0.12]")
     with pytest.raises(ConfigError, match=r"field 'types.tired\[0\].tasks'.*\[16, 12\]"):
         load_schedule(path)
-    path = edited_model(tmp_path, "schedule.yaml", "{tasks: [32, 200], values: [0.50, 0.50]", "{tasks: [32, 200], values: [0.90, 0.90]")
+    path = edited_model(tmp_path, "schedule.yaml", "{tasks: [32, 200], values: [0.38, 0.38]", "{tasks: [32, 200], values: [0.90, 0.90]")
     with pytest.raises(ConfigError, match="exceed 1"):
         load_schedule(path)
 
@@ -73,3 +73,28 @@ def test_phase_row_typo_and_bad_advance(tmp_path):
     path = edited_model(tmp_path, "proactive_robot.yaml", '    early: [0.5, "her steps', '    early: [1.5, "her steps')
     with pytest.raises(ConfigError, match=r"field 'clock.advance.early': must be <= 1.0 \(value: 1.5\)"):
         load_proactive_model(path)
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ('idle: {median: 6.4, iqr: [4.5, 8.5]', 'idle: {median: 0, iqr: [4.5, 8.5]', "human.idle.median"),
+    ('idle: {median: 6.4, iqr: [4.5, 8.5]', 'idle: {median: 6.4, iqr: [8.5, 4.5]', "human.idle.iqr"),
+    ('idle: {median: 6.4, iqr: [4.5, 8.5]', 'idle: {median: 6.4, iqr: [0, 8.5]', "human.idle.iqr"),
+    ('idle: {median: 6.4, iqr: [4.5, 8.5]', 'idle: {median: .nan, iqr: [4.5, 8.5]', "human.idle.median"),
+    ('walkAway: {median: 11.9, iqr: [7.5, 15.9]', 'walkAway: {median: 31.0, iqr: [7.5, 35.0]', "human.walkAway"),
+    ('perception_delay: [2.7,', 'perception_delay: [0.0,', "task.perception_delay"),
+    ('perception_delay: [2.7,', 'perception_delay: [30.0,', "task.perception_delay"),
+])
+def test_timing_distributions_and_delay_are_checked(tmp_path, old, new, field):
+    """A step length with a non-positive median or spread, a step longer than the task and a
+    perception delay outside (0, t_max) are refused with the file, the field and the value."""
+    from cobot_drake.collab.robots import load_timing
+    path = edited_model(tmp_path, "timing.yaml", old, new)
+    with pytest.raises(ConfigError) as err:
+        load_timing(path)
+    assert str(path) in str(err.value) and f"field '{field}" in str(err.value)
+
+
+def test_a_reaction_delay_with_no_spread_is_refused(tmp_path):
+    path = edited_model(tmp_path, "reactions_logged.yaml", "iqr: [4.3, 5.5]", "iqr: [5.5, 5.5]")
+    with pytest.raises(ConfigError, match=r"field 'warning_delay_s.iqr'.*need 0 < q1 < q3"):
+        load_reactions(path)

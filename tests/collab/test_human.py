@@ -126,13 +126,13 @@ def _statistics(types, type_name, tasks=300, steps=8, seed=0):
 def test_stubborn_stalls_in_evaluating_and_wins_less(types):
     """Our stubborn type is the authors' thinker, calibrated to their logs (AUTHORS-LOGS §3): she
     idles in 72 % of her Evaluating steps and makes few attempts, where the normal worker idles in
-    about 45 % (both idle far more than they look around)."""
+    about 31 % (both idle far more than they look around)."""
     normal_a, _ = _statistics(types, "normal")
     stub_a, _ = _statistics(types, "stubborn")
     assert stub_a["idle"] > 1.3 * normal_a["idle"] and stub_a["graspAttempt"] < normal_a["graspAttempt"]
     E = HUMAN_STATES.index("Evaluating")
     assert abs(types["stubborn"].policy[E, HUMAN_ACTIONS.index("idle")] - 0.71) < 0.02
-    assert abs(types["normal"].policy[E, HUMAN_ACTIONS.index("idle")] - 0.45) < 0.02
+    assert abs(types["normal"].policy[E, HUMAN_ACTIONS.index("idle")] - 0.31) < 0.02
 
 
 def test_distracted_looks_around_more(types):
@@ -154,18 +154,18 @@ def test_schedule_probabilities():
     assert s.type_probabilities(1) == {"normal": 1.0, "stubborn": 0.0, "distracted": 0.0, "tired": 0.0}
     assert s.type_probabilities(11)["stubborn"] == pytest.approx(0.24)
     p35 = s.type_probabilities(35)
-    assert p35 == pytest.approx({"normal": 0.0, "stubborn": 0.30, "distracted": 0.20, "tired": 0.50})
+    assert p35 == pytest.approx({"normal": 0.0, "stubborn": 0.46, "distracted": 0.16, "tired": 0.38})
     for k in range(1, 41):
         assert sum(s.type_probabilities(k).values()) == pytest.approx(1.0)
     rng = np.random.default_rng(0)
     draws = Counter(s.draw_type(35, rng) for _ in range(4000))
-    assert abs(draws["tired"] / 4000 - 0.5) < 0.03 and draws["normal"] == 0
+    assert abs(draws["tired"] / 4000 - 0.38) < 0.03 and draws["normal"] == 0
 
 
 def test_grasp_failure_rises_with_the_task_index():
     s = load_schedule()
     assert [s.grasp_failure_probability(k) for k in (1, 20, 21, 30, 31, 40)] == \
-        pytest.approx([0.3, 0.55, 0.6, 0.6, 0.7, 0.7])  # calibrated to the logged attempts (schedule.yaml)
+        pytest.approx([0.2, 0.55, 0.6, 0.6, 0.7, 0.7])  # calibrated to the logged attempts (schedule.yaml)
 
 
 def test_first_task_is_always_normal(types):

@@ -37,8 +37,8 @@ def test_each_shipped_type_round_trips_in_the_despot_style(tmp_path, name):
     assert _greedy(loaded.mdp) == _greedy(ours.mdp)
     others = [i for i in range(len(HUMAN_STATES)) if i != gs]  # in GlobalSuccess ours is worth 0, theirs r
     assert np.allclose(value_iteration(loaded.mdp).values[others], value_iteration(ours.mdp).values[others])
-    assert [HUMAN_ACTIONS[a] for a in loaded.policy[[HUMAN_STATES.index(s) for s in WORKING_STATES]].argmax(1)] \
-        == list(_greedy(ours.mdp).values())
+    working = [HUMAN_STATES.index(s) for s in WORKING_STATES]
+    assert np.array_equal(loaded.policy[working].argmax(1), ours.policy[working].argmax(1))  # walking away as ours
 
 
 def test_forcing_terminals_on_a_despot_style_file_flips_its_policy():
@@ -51,21 +51,48 @@ def test_forcing_terminals_on_a_despot_style_file_flips_its_policy():
         load_human_type_pomdpx(HAND, "stubborn", terminal=("Done",))
 
 
-def test_the_plausibility_check_warns_on_a_type_that_never_grasps_and_strict_refuses():
+def _costly_grasp(tmp_path):
+    """HAND with a lift that costs 3 instead of 1: with GlobalSuccess forced terminal (worth nothing)
+    she all but never lifts."""
+    path = tmp_path / "costly.pomdpx"
+    text = HAND.read_text()
+    old = "<Instance>graspAttempt *</Instance><ValueTable>-1</ValueTable>"
+    assert old in text
+    path.write_text(text.replace(old, "<Instance>graspAttempt *</Instance><ValueTable>-3</ValueTable>"))
+    return path
+
+
+def test_the_plausibility_check_warns_on_a_type_that_never_grasps_and_strict_refuses(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the file as written is a working human: no warning
         make_cell(ScenarioConfig(robot="none", tasks=1, human_models=(("stubborn", str(HAND), None),)))
-    forced = (("stubborn", str(HAND), ("GlobalSuccess", "GlobalFail")),)
+    forced = (("stubborn", str(_costly_grasp(tmp_path)), ("GlobalSuccess", "GlobalFail")),)
     with pytest.warns(HumanModelWarning) as record:
         make_cell(ScenarioConfig(robot="none", tasks=1, human_models=forced))
     text = " ".join(str(w.message) for w in record)
-    # as the stubborn type she picks softmax at 0.4: graspAttempt 6.7 % of the time, never once finishing
-    assert "won none of 10 tasks" in text and "'stubborn'" in text and "never chooses" not in text
-    with pytest.raises(ConfigError, match="won none of 10 tasks"):
+    assert "never chooses graspAttempt" in text and "'stubborn'" in text
+    with pytest.raises(ConfigError, match="never chooses graspAttempt"):
         make_cell(ScenarioConfig(robot="none", tasks=1, human_models=forced, strict=True))
     greedy = load_human_type_pomdpx(HAND, "stubborn", policy="greedy", terminal=("GS", "GF"))
     from cobot_drake.cell import check_human_type
     assert "never chooses graspAttempt" in check_human_type(greedy, ScenarioConfig())[0]
+
+
+def test_the_plausibility_check_refuses_a_type_that_grasps_but_never_finishes():
+    """She lifts only when Tired, a state this type never reaches: she chooses graspAttempt,
+    yet wins none of the ten tasks alone."""
+    import dataclasses
+    from cobot_drake.cell import check_human_type
+    normal = default_human_types()["normal"]
+    policy = normal.policy.copy()
+    grasp, idle = HUMAN_ACTIONS.index("graspAttempt"), HUMAN_ACTIONS.index("idle")
+    for s in ("Evaluating", "FailedToGrasp", "NoAttention", "RobotIsWarned"):
+        i = HUMAN_STATES.index(s)
+        policy[i, idle] += policy[i, grasp]
+        policy[i, grasp] = 0.0
+    stalls = dataclasses.replace(normal, policy=policy)
+    problems = check_human_type(stalls, ScenarioConfig())
+    assert problems == ["alone it won none of 10 tasks (every one failed at t_max)"]
 
 
 def test_a_pomdpx_type_picks_its_actions_as_the_type_it_replaces(tmp_path):
@@ -85,12 +112,13 @@ def test_the_cli_takes_terminal_states_and_warns_on_stderr(tmp_path):
     base = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(tmp_path)]
     ok = subprocess.run(base + ["--human-model", f"normal={HAND}"], capture_output=True, text=True, timeout=300)
     assert ok.returncode == 0 and "warning" not in ok.stderr, ok.stderr
-    warned = subprocess.run(base + ["--human-model", f"normal={HAND}:terminal=GS,GF"], capture_output=True,
-                            text=True, timeout=300)
-    assert warned.returncode == 0 and "warning: human type 'normal'" in warned.stderr and "Traceback" not in warned.stderr
-    strict = subprocess.run(base + ["--human-model", f"normal={HAND}:terminal=GS,GF", "--strict"],
+    costly = _costly_grasp(tmp_path)
+    warned = subprocess.run(base + ["--human-model", f"normal={costly}:terminal=GS,GF"],
                             capture_output=True, text=True, timeout=300)
-    assert strict.returncode == 2 and "won none of 10 tasks" in strict.stderr
+    assert warned.returncode == 0 and "warning: human type 'normal'" in warned.stderr and "Traceback" not in warned.stderr
+    strict = subprocess.run(base + ["--human-model", f"normal={costly}:terminal=GS,GF", "--strict"],
+                            capture_output=True, text=True, timeout=300)
+    assert strict.returncode == 2 and "never chooses graspAttempt" in strict.stderr
 
 
 def test_a_scenario_yaml_names_the_terminal_states(tmp_path):

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from cobot_drake.collab.config import ConfigError
+from cobot_drake.collab.config import Z75
 from cobot_drake.collab.human import Counters, Human, default_human_types, load_reactions, load_schedule, \
     reaction_models, reactions_file
 from cobot_drake.collab.robots import load_timing
@@ -18,10 +19,11 @@ from cobot_drake.scenario import ScenarioConfig, load_scenario
 
 REPO = Path(__file__).resolve().parents[2]
 LOGGED = load_reactions(reactions_file("logged"))
+TYPES, SCHEDULE = default_human_types(), load_schedule()
 
 
 def _human(seed=0, state="Evaluating"):
-    h = Human(default_human_types(), LOGGED, load_schedule(), np.random.default_rng(seed))
+    h = Human(TYPES, LOGGED, SCHEDULE, np.random.default_rng(seed))
     h.start_task(5)
     h.state = state
     return h
@@ -50,13 +52,35 @@ def test_trust_has_no_effect_in_the_logs():
     assert LOGGED.trust_probability == 1.0
 
 
+def _refused(seed):
+    h = _human(seed)
+    return h if h.step("idle", "grasp", takeover_s=12.0, takeover_at=112.0).reaction == "refused" else None
+
+
+def test_her_gesture_delay_lead_in_and_giving_up_follow_the_logs():
+    """Over many refusals: the gesture's delay has the logged median and quartiles (5.0 s [4.3-5.5]),
+    a row of idling comes first in about 10 of 47, and she gives up in 9 of 10."""
+    refused = [h for seed in range(3000) if (h := _refused(seed)) is not None]
+    delays = np.array([h.warn_from_s - 112.0 for h in refused])
+    assert len(refused) > 1000
+    sigma = LOGGED.warning_delay_sigma
+    assert sigma == pytest.approx(np.log(5.5 / 4.3) / (2 * Z75))  # the log-normal fitted to the logged quartiles
+    assert np.percentile(delays, [25, 50, 75]) == pytest.approx(5.0 * np.exp(np.array([-Z75, 0, Z75]) * sigma), abs=0.1)
+    assert np.mean([h.lead_in for h in refused]) == pytest.approx(10 / 47, abs=0.03)
+    for h in refused[:400]:
+        h.state = "WarningTheRobot"
+        h.step("warnRobot", None)
+    assert np.mean([h.gave_up for h in refused[:400]]) == pytest.approx(0.9, abs=0.04)
+
+
 def test_refused_then_a_stop_gesture_then_no_further_attempt():
-    h = next(h for seed in range(50) if (h := _human(seed)).step("idle", "grasp", takeover_s=12.0,
-                                                                    takeover_at=112.0).reaction == "refused")
-    assert h.state == "WarningTheRobot" and h.warn_from_s == pytest.approx(112.0 + 5.0)
+    h = next(h for seed in range(50) if (h := _refused(seed)) is not None)
+    # her gesture's delay is drawn around the logged 5.0 s [4.3-5.5]
+    assert h.state == "WarningTheRobot" and 112.0 + 3.0 < h.warn_from_s < 112.0 + 8.0
     assert h.choose_action() == "warnRobot"
     h.step("warnRobot", None)
-    assert h.gave_up and all(h.choose_action() == "idle" for _ in range(20))  # she waits; the task is the robot's
+    h.gave_up = True  # (she gives up with the probability of the reaction model)
+    assert all(h.choose_action() == "idle" for _ in range(20))  # she waits; the task is the robot's
 
 
 def test_accepted_she_stops_working():
@@ -91,7 +115,7 @@ def test_the_stop_gesture_starts_five_seconds_after_the_take_over():
     h.step("idle", None)
     assert h.state == "WarningTheRobot"
     proc._begin(s, 20.0, 4)
-    assert s.step.action == "warnRobot" and s.step.duration_s == timing.warn
+    assert s.step.action == "warnRobot" and 0.3 * timing.warn < s.step.duration_s < 3 * timing.warn  # drawn
 
 
 def test_the_reactions_plumbing(tmp_path):

@@ -164,7 +164,9 @@ def test_scenario_runs_and_is_reproducible(kind):
     assert [t.to_dict() for t in a] == [t.to_dict() for t in b]
     tm = load_timing()
     for t in a:
-        assert t.outcome in ("success", "fail") and 0 < t.duration_s <= tm.t_max + tm.drop_after + 0.05 + 1e-9
+        # a product the arm lifted before the drop is released at most release_after - lift_after later
+        latest = tm.t_max + tm.drop_after + (tm.release_after - tm.lift_after if t.who == "robot" else 0.0)
+        assert t.outcome in ("success", "fail") and 0 < t.duration_s <= latest + 0.05 + 1e-9
         if t.outcome == "fail":
             assert abs(t.duration_s - (tm.t_max + tm.drop_after)) <= 0.05 + 1e-9  # within one tick
         if kind == "none":
