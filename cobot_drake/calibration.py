@@ -317,6 +317,13 @@ EXPLANATIONS = (
      "are re-grasps after she warned it off (its timeout rule fires again once the warning has been read). By then "
      "her steps last 6-9 s, as logged, so the product falls or the robot finishes before her next step, and she "
      "never answers. In the logs the late grasps were first take-overs of slower tasks."),
+    ("world: gap to her next step", "Her step lengths are drawn from the per-state lengths logged over all the "
+     "conditions, whose own rows pass (`step duration: …`). The reactive runs' gaps early in the shift are shorter and "
+     "tighter (4.3-6.4 s) than those pooled lengths give once her evaluating looks (6.4 s [4.5-8.5]) are in the mix. "
+     "One human serves every condition (AUTHORS-LOGS §6), so the difference is reported, not fitted away."),
+    ("world: walks away", "Nine logged walks. Our tired type reaches Tired after one look at the product and walks away "
+     "at her next step, about 11 s into the task. Walking only after a whole tired step was tried: walks became rarer "
+     "(0.8 % of tasks) and were cut short by the task's end, so it was not kept."),
     ("alone: seconds per task in", "The time a type spends in a state late in the shift follows from its MDP and "
      "the type mix (schedule.yaml); the logs give the mean over 20 tasks of unknown types, so a miss here is within "
      "what the type mix of 20 tasks can shift."),

@@ -23,17 +23,17 @@ rewards:
   TaskRobot: [2.0, "the robot finishing is acceptable but less satisfying than doing it"]
 action_costs:
   lookAround: [-0.5, "a normal worker keeps looking at the product"]
-  walkAway: [0.0, "leaving to rest costs a tired worker nothing"]
+  walkAway: [-1.5, "leaving the line costs even a tired worker something: the logged one walked away in few tasks, only once tired (AUTHORS-LOGS §6)"]
   warnRobot: [-5.0, "nobody gestures stop unprompted; warnings come from the reaction rules"]
-  idle: [0.0, "resting is what a tired worker wants"]
-  graspAttempt: [-3.0, "lifting is an effort when tired: the logged tired worker made 1.17 attempts a task and spent 13.7 s evaluating (AUTHORS-LOGS §3), and her first attempt came late in the shift (§6); P(graspAttempt | Evaluating) = 0.60"]
+  idle: [0.1, "resting is what a tired worker wants: her first attempt came late in the shift, a median 9-10 s into the task (AUTHORS-LOGS §6)"]
+  graspAttempt: [-3.0, "lifting is an effort when tired: the logged tired worker made 1.17 attempts a task and spent 13.7 s evaluating (AUTHORS-LOGS §3), and her first attempt came late in the shift (§6); P(graspAttempt | Evaluating) = 0.52"]
 transitions:
   TaskHuman:
     "*": {Evaluating: [1.0, "a new product is looked at first"]}
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.5, "looking away loses the product"], Evaluating: [0.5, "a glance only"]}
-    idle: {Evaluating: [0.55, "stalls in thought"], NoAttention: [0.05, "mind wanders"], Tired: [0.4, "exhaustion sets in over a few looks: the logged tired worker walked away 10.4-27.3 s into a task, rarely before 15 s (AUTHORS-LOGS §6)"]}
+    idle: {Evaluating: [0.70, "stalls in thought"], NoAttention: [0.05, "mind wanders"], Tired: [0.25, "exhaustion sets in over a few looks: the logged tired worker walked away 10.4-27.3 s into a task, rarely before 15 s (AUTHORS-LOGS §6)"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
     warnRobot: {RobotIsWarned: [1.0, "a warning is always noticed"]}
   FailedToGrasp:

@@ -21,7 +21,7 @@ state_factor:
   Recovery: [0.4, "AUTHORS-LOGS §4: with NoAttention and RobotIsWarned, 2/13"]
 trust_probability: [1.0, "AUTHORS-LOGS §1: trust was logged YES in every robot task"]
 distrust_factor: [1.0, "AUTHORS-LOGS §4: trust had no visible effect (R1 with trust NO 11/30 refused, R2-R5 45/109)"]
-gives_up_after_warning: [0.9, "AUTHORS-LOGS §6: after a refusal she tried again in 2 of 47 tasks (§4: 1 of 53), and no warned task was won by her (0/51); she needs time left for another attempt after her 9 s gesture, so one refusal in ten leaves her willing to try (fitted to that row)"]
+gives_up_after_warning: [0.6, "AUTHORS-LOGS §6: after a refusal she tried again in 2 of 47 tasks (§4: 1 of 53), and no warned task was won by her (0/51); most refusals leave her too little time for another attempt after her 9 s gesture, so 0.6 is what gives 2 of 47 in the calibration (fitted to that row)"]
 answers_while_warning:
   value: true
   why: "AUTHORS-LOGS §4: a re-grasp while she was warning was refused 9/17; after a warning (RobotIsWarned) 2/13 with NoAttention and Recovery"

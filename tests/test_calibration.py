@@ -28,6 +28,11 @@ def test_a_tiny_calibration_report(tmp_path):
     assert any(n.startswith("reactive: take-overs refused, begun at") for n in names)
     assert any(n.startswith("proactive: take-overs refused, her state") for n in names)
     assert any(n.startswith("step duration: TaskHuman / idle") for n in names)
+    for prefix in ("world: her first grasp attempt", "world: first take-overs during her grasp",
+                   "world: gap to her next step, first quartile", "world: she tries again after a refusal",
+                   "world: stop gesture after the take-over", "world: her type tired"):
+        assert any(n.startswith(prefix) for n in names), prefix
+    assert report["world_total"] == sum(n.startswith("world:") for n in names) and report["older_total"] == 54
     for r in rows:
         assert set(r) >= {"name", "ours", "authors", "tolerance", "pass"}
         assert r["pass"] == (r["ours"] is not None and r["low"] - 1e-12 <= r["ours"] <= r["high"] + 1e-12)

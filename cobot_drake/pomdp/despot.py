@@ -124,12 +124,13 @@ class DESPOT:
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
                  lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None,
-                 compiled: bool = True):
+                 compiled: bool = True, clock=time.perf_counter):
+        """``clock``: the wall clock the budget is kept on (seconds; a test gives its own)."""
         if config.budget_s is None and config.max_trials is None:
             raise ValueError("DESPOT needs a time budget, a trial cap, or both")
         if config.scenarios < 1 or config.depth < 1:
             raise ValueError(f"DESPOT needs scenarios >= 1 and depth >= 1, got {config.scenarios}, {config.depth}")
-        self.model, self.rng, self.config = model, rng, config
+        self.model, self.rng, self.config, self.clock = model, rng, config, clock
         self.K, self.depth = config.scenarios, config.depth
         self.lower_bound = lower_bound or BlindPolicyLowerBound(model)
         self.upper_bound = upper_bound or MDPUpperBound(model)
@@ -236,15 +237,15 @@ class DESPOT:
         path = []
         while v.depth < self.depth and self._weu(v, root_gap) > 0:
             if v.children is None:
-                t0 = time.perf_counter()
+                t0 = self.clock()
                 if deadline is not None and t0 + self._expand_cost > deadline:
                     break  # an expansion started now would overrun the budget
                 self._expand_numpy(v)
-                self._note_expansion_cost(time.perf_counter() - t0)
+                self._note_expansion_cost(self.clock() - t0)
             q = max(v.children, key=lambda qn: qn.upper)
             path.append((v, q))
             v = max(q.children.values(), key=lambda c: self._weu(c, root_gap))
-            if deadline is not None and time.perf_counter() > deadline:
+            if deadline is not None and self.clock() > deadline:
                 break
         path.append((v, None))
         self._backup(path)
@@ -277,7 +278,7 @@ class DESPOT:
             if deadline is None:
                 batch, allowed = cap - trials, np.iinfo(np.int64).max
             else:
-                left = deadline - time.perf_counter()
+                left = deadline - self.clock()
                 if left <= 0:
                     break
                 # the first call makes one expansion, to measure its cost
@@ -285,9 +286,9 @@ class DESPOT:
                 if allowed < 1:
                     break  # an expansion started now would overrun the budget
                 batch = min(cap - trials, max(1, int(0.25 * left / trial_cost)) if trial_cost > 0 else 1)
-            t0 = time.perf_counter()
+            t0 = self.clock()
             done, expansions = self._run_trials(self._streams, batch, allowed)
-            elapsed = time.perf_counter() - t0
+            elapsed = self.clock() - t0
             trials += done
             if done:
                 trial_cost = elapsed / done
@@ -317,7 +318,7 @@ class DESPOT:
 
     # -- public --------------------------------------------------------------------------
     def plan(self, belief) -> PlanResult:
-        start = time.perf_counter()
+        start = self.clock()
         cfg = self.config
         # reserve a little of the budget for what follows the search: choosing the branch and
         # freeing the tree (measured ~1.5 ms at K = 500 on this machine)
@@ -340,7 +341,7 @@ class DESPOT:
                 while root.upper - root.lower > 1e-9:
                     if cfg.max_trials is not None and trials >= cfg.max_trials:
                         break
-                    if deadline is not None and time.perf_counter() >= deadline:
+                    if deadline is not None and self.clock() >= deadline:
                         break
                     self._trial(root, deadline)
                     trials += 1
@@ -350,7 +351,7 @@ class DESPOT:
             if collecting:
                 gc.enable()
         stats = SearchStats(trials=trials, nodes=self._nodes, lower=lower, upper=upper,
-                            elapsed_s=time.perf_counter() - start)
+                            elapsed_s=self.clock() - start)
         return PlanResult(action=action, planned_actions=planned, stats=stats)
     @staticmethod
     def _best_branch(root):

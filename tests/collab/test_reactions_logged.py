@@ -59,7 +59,7 @@ def _refused(seed):
 
 def test_her_gesture_delay_lead_in_and_giving_up_follow_the_logs():
     """Over many refusals: the gesture's delay has the logged median and quartiles (5.0 s [4.3-5.5]),
-    a row of idling comes first in about 10 of 47, and she gives up in 9 of 10."""
+    a row of idling comes first in about 10 of 47, and she gives up with the reaction model's probability (0.6)."""
     refused = [h for seed in range(3000) if (h := _refused(seed)) is not None]
     delays = np.array([h.warn_from_s - 112.0 for h in refused])
     assert len(refused) > 1000
@@ -70,7 +70,7 @@ def test_her_gesture_delay_lead_in_and_giving_up_follow_the_logs():
     for h in refused[:400]:
         h.state = "WarningTheRobot"
         h.step("warnRobot", None)
-    assert np.mean([h.gave_up for h in refused[:400]]) == pytest.approx(0.9, abs=0.04)
+    assert np.mean([h.gave_up for h in refused[:400]]) == pytest.approx(LOGGED.gives_up_after_warning, abs=0.05)
 
 
 def test_refused_then_a_stop_gesture_then_no_further_attempt():

@@ -85,13 +85,43 @@ def test_the_tree_grows_between_trials_and_searches_stay_alike():
     assert len(fast._tree.vint) >= a.stats.nodes > 1
 
 
-def test_a_budgeted_compiled_search_keeps_its_budget():
+class TickingClock:
+    """A clock that moves ``tick`` seconds at every reading, whatever the machine is doing."""
+
+    def __init__(self, tick: float):
+        self.now, self.tick, self.reads = 0.0, tick, 0
+
+    def __call__(self) -> float:
+        self.now += self.tick
+        self.reads += 1
+        return self.now
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_a_budgeted_search_keeps_its_budget_on_its_clock(compiled):
+    """Budget-keeping on an injected clock (wall-time figures are benchmarks/bench_budget.py's):
+    the search reads the clock between trials and stops by the deadline, one reading late at most."""
     model = load_proactive_model()
-    planner = DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=500, depth=90, budget_s=0.05))
+    clock = TickingClock(0.001)
+    planner = DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=200, depth=90, budget_s=0.05),
+                     compiled=compiled, clock=clock)
     belief = np.full(model.n_states, 1 / model.n_states)
-    results = [planner.plan(belief) for _ in range(5)]
-    assert all(r.stats.trials > 1 for r in results)
-    assert max(r.stats.elapsed_s for r in results) < 0.05 + 0.02  # a little slack for a busy host
+    for _ in range(3):
+        result = planner.plan(belief)
+        assert result.stats.trials > 1
+        assert result.stats.elapsed_s <= 0.05 + 0.001 + 1e-12
+
+
+def test_no_expansion_starts_that_would_overrun_the_budget():
+    """Once one expansion is known to cost 40 ms, none starts with less than that left."""
+    model = load_proactive_model()
+    clock = TickingClock(0.02)  # every reading 20 ms on: an expansion costs two readings, 40 ms
+    planner = DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=200, depth=90, budget_s=0.1),
+                     compiled=False, clock=clock)
+    result = planner.plan(np.full(model.n_states, 1 / model.n_states))
+    # the expansion it could have started at 0.1 s would have ended past the deadline: it stopped
+    # instead, and only the two readings that notice the deadline and time the search follow it
+    assert result.stats.elapsed_s <= 0.1 + 2 * 0.02 + 1e-12 and result.stats.trials == 1
 
 
 def test_the_reference_model_searches_alike(proactive_reference):
