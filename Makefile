@@ -17,7 +17,7 @@ run: $(STAMP)
 	$(PY) run_scenario.py $(ARGS)
 
 test: $(STAMP)
-	$(PY) -m pytest -q $(ARGS)
+	$(PY) -m pytest -q -n 2 $(ARGS)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_planners.py $(ARGS)

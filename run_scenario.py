@@ -41,8 +41,8 @@ from cobot_drake import scenario as schema  # noqa: E402
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
 RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "reactions", "har_noise_m",
-              "trust_probability", "t_max_s", "step_lengths", "models_dir", "human_models", "strict", "human",
-              "operator_fallback")
+              "trust_probability", "t_max_s", "step_lengths", "proactive_model", "learning", "prior_weight", "hazards",
+              "last_chance", "pace", "models_dir", "human_models", "strict", "human", "operator_fallback")
 # all but robot, tasks and seed, which the experiment sets, and the operator's fields
 EXPERIMENT_FIELDS = tuple(f for f in RUN_FIELDS if f not in ("robot", "tasks", "seed", "human", "operator_fallback"))
 
@@ -182,6 +182,7 @@ def _experiment_parser():
     p.add_argument("--scenarios", type=int, default=5)
     p.add_argument("--tasks", type=int, default=40)
     p.add_argument("--out", type=Path, default=Path("out/experiment"))
+    _add_seed_argument(p)
     _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
     p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS),
@@ -192,6 +193,11 @@ def _experiment_parser():
                    help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
     schema.add_arguments(p, EXPERIMENT_FIELDS)
     return p
+
+
+def _add_seed_argument(p) -> None:
+    p.add_argument("--first-seed", type=int, default=0, metavar="N",
+                   help="scenario k runs on seed N + k (default 0), so a study can use seeds nobody tuned on")
 
 
 def _add_executor_arguments(p) -> None:
@@ -221,6 +227,7 @@ def ablation(argv) -> int:
     p.add_argument("--scenarios", type=int, default=3)
     p.add_argument("--tasks", type=int, default=20)
     p.add_argument("--out", type=Path, default=Path("out/ablation"))
+    _add_seed_argument(p)
     _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
     schema.add_arguments(p, ("reactions",))
@@ -229,7 +236,7 @@ def ablation(argv) -> int:
                        help=f"values of {axis.name}, comma-separated (conditions: {', '.join(axis.conditions)})")
     args = p.parse_args(argv)
     _check_counts(args, prog)
-    base = dataclasses.replace(_config(args, prog, ("reactions",)), tasks=args.tasks)
+    base = dataclasses.replace(_config(args, prog, ("reactions",)), tasks=args.tasks, seed=args.first_seed)
     axes = {}
     for name, axis in ABLATION_AXES.items():
         values = _floats(getattr(args, name), name)
@@ -249,7 +256,7 @@ def experiment(argv) -> int:
     prog = "run_scenario.py experiment"
     args = _experiment_parser().parse_args(argv)
     _check_counts(args, prog)
-    base = dataclasses.replace(_config(args, prog, EXPERIMENT_FIELDS), tasks=args.tasks)
+    base = dataclasses.replace(_config(args, prog, EXPERIMENT_FIELDS), tasks=args.tasks, seed=args.first_seed)
     try:
         conditions = conditions_from([c.strip() for c in args.conditions.split(",") if c.strip()]
                                      + (["proactive_offline"] if args.offline_robot else []))
@@ -259,6 +266,7 @@ def experiment(argv) -> int:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
     meta = args.out / "experiment.json"
     settings = {k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}
+    settings["first_seed"] = base.seed
     settings["conditions"] = list(conditions)
     settings["engine"] = args.engine
     start = time.perf_counter()
@@ -284,6 +292,7 @@ def calibrate(argv) -> int:
     p = _Parser(prog=prog, description="the simulated human against the authors' logs: calibration.md/.json")
     p.add_argument("--scenarios", type=int, default=30)
     p.add_argument("--out", type=Path, default=Path("out/calibration"))
+    _add_seed_argument(p)
     _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
     schema.add_arguments(p, EXPERIMENT_FIELDS)
@@ -291,7 +300,7 @@ def calibrate(argv) -> int:
     for name in ("scenarios", "jobs"):
         if getattr(args, name) < 1:
             raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
-    base = _config(args, prog, EXPERIMENT_FIELDS)
+    base = dataclasses.replace(_config(args, prog, EXPERIMENT_FIELDS), seed=args.first_seed)
     start = time.perf_counter()
     report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster)
     print((args.out / "calibration.md").read_text())

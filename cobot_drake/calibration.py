@@ -103,13 +103,13 @@ def _run(cfg, robot):
 def _runs(base: ScenarioConfig, robot: str, scenarios: int, jobs: int, cluster=None, progress=True):
     """The task logs of scenarios 0..n-1 with ``robot``, in scenario order, whatever the executor."""
     from .executor import make_executor
-    todo = [(dataclasses.replace(base, seed=k, tasks=40), robot) for k in range(scenarios)]
+    todo = [(dataclasses.replace(base, seed=base.seed + k, tasks=40), robot) for k in range(scenarios)]
     if jobs <= 1 and cluster is None:
         return [_run(*a) for a in todo]
     with make_executor(jobs, cluster) as executor:
         done = {item[0].seed: logs for item, logs in executor.imap_unordered(
             _run, todo, desc=f"calibration ({robot})", progress=progress)}
-    return [done[k] for k in range(scenarios)]
+    return [done[base.seed + k] for k in range(scenarios)]
 
 
 def human_rows(tasks) -> list[dict]:
@@ -321,6 +321,11 @@ EXPLANATIONS = (
      "conditions, whose own rows pass (`step duration: …`). The reactive runs' gaps early in the shift are shorter and "
      "tighter (4.3-6.4 s) than those pooled lengths give once her evaluating looks (6.4 s [4.5-8.5]) are in the mix. "
      "One human serves every condition (AUTHORS-LOGS §6), so the difference is reported, not fitted away."),
+    ("world: her first grasp attempt", "Her first attempt's timing follows from each type's MDP (its softmax "
+     "policy at 0.4 chooses in every state at once): the settings that bring the late blocks' first attempts later "
+     "moved the time-in-state and success rows out of range, so the late blocks stay about 1-3 s early."),
+    ("world: tasks with an attempt before 15 s", "In tasks 1-10 the normal worker idles first about a third of the "
+     "time (P(idle | Evaluating) = 0.31); fewer idle looks would miss the logged 12.8 s a task in Evaluating."),
     ("world: walks away", "Nine logged walks. Our tired type reaches Tired after one look at the product and walks away "
      "at her next step, about 11 s into the task. Walking only after a whole tired step was tried: walks became rarer "
      "(0.8 % of tasks) and were cut short by the task's end, so it was not kept."),

@@ -50,7 +50,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     timing = load_timing(model_file("timing.yaml", models))
     if cfg.t_max_s is not None:
         timing = replace(timing, t_max=cfg.t_max_s)
-    timing = replace(timing, drawn=timing.drawn and cfg.step_lengths == "drawn")
+    timing = replace(timing.scaled(cfg.pace), drawn=timing.drawn and cfg.step_lengths == "drawn")
     layout = load_layout(model_file("layout.yaml", models))
     rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed)
     rng_human, rng_har, rng_planner, rng_person = (np.random.default_rng(s)
@@ -76,25 +76,44 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     if cfg.robot != "none":
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
         recognizer = ActivityRecognizer(har, oracle=cfg.har == "oracle")
-        robot = make_robot(cfg, rng_planner, timing.t_max)
+        robot = make_robot(cfg, rng_planner, timing)
     return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
 
 
-def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, t_max_s: float):
-    """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner."""
+def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
+    """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner
+    (our timed model derived from ``timing``, our v2 model, or a POMDPX file), learning her answers
+    where ``cfg.learning`` says so (our models only)."""
+    from .collab.timed_model import AnswerLearner, Prior, load_timed_proactive_model
     from .pomdp.planners import make_planner
     models = cfg.models_dir
     rewards = model_file("robot_rewards.yaml", models)
     if cfg.robot == "reactive":
         path = model_file("reactive_robot.yaml", models)
         return ReactiveRobot(load_reactive_model(path, rewards), reactive_help_timeout(path), cfg.reactive_rules)
-    path = model_file("proactive_robot.yaml", models)
+    code, learner = None, None
     if cfg.robot_model is not None:
         model, code = load_pomdpx_robot(cfg.robot_model)
+        clock = load_proactive_clock(timing.t_max, model_file("proactive_robot.yaml", models))
+    elif cfg.proactive_model == "v2":
+        path = model_file("proactive_robot.yaml", models)
+        model, clock = load_proactive_model(path, rewards), load_proactive_clock(timing.t_max, path)
     else:
-        model, code = load_proactive_model(path, rewards), None
-    planner = make_planner(cfg.planner.kind, model, rng, **dict(cfg.planner.settings))
-    return ProactiveRobot(model, planner, observation_code=code, clock=load_proactive_clock(t_max_s, path))
+        model, clock, derived = load_timed_proactive_model(timing, model_file("proactive_timed.yaml", models), rewards,
+                                                     source=timing.source, hazards=cfg.hazards)
+    if cfg.robot_model is None and cfg.learning == "on":
+        learner = AnswerLearner(model, Prior(cfg.prior_weight))
+
+    def planner_for(m):
+        return make_planner(cfg.planner.kind, m, rng, **dict(cfg.planner.settings))
+    timed = cfg.robot_model is None and cfg.proactive_model == "timed"
+    robot = ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
+                           planner_for=planner_for, plan_while_waiting=timed)
+    if timed and cfg.last_chance == "on":
+        # it also decides at its last chance, four ticks early: the decision, the arm's start, its
+        # status and the product's place each take a tick before the lift counts
+        robot.last_chance_s = derived.last_chance_s - 4 * cfg.period_s
+    return robot
 
 
 class HumanModelWarning(UserWarning):

@@ -2,7 +2,7 @@
 
     table = run_experiment(ScenarioConfig(tasks=40), scenarios=5, out=Path("out/exp"), jobs=2)
 
-Scenario k uses seed k in every condition. Each (condition, scenario) run is a full Drake diagram
+Scenario k uses seed (first seed + k) in every condition. Each (condition, scenario) run is a full Drake diagram
 run in a worker process. Its folder is written to a temporary name and renamed when complete, so
 a rerun with the same output folder resumes, and Ctrl-C loses only the runs in flight.
 
@@ -47,8 +47,9 @@ class Condition:
     configure: Callable[[ScenarioConfig], ScenarioConfig]
     paper: str | None = None
 
-    def config(self, base: ScenarioConfig, seed: int) -> ScenarioConfig:
-        return dataclasses.replace(self.configure(base), seed=seed)
+    def config(self, base: ScenarioConfig, k: int) -> ScenarioConfig:
+        """Scenario ``k`` of this condition: seed ``base.seed + k`` (the study's first seed plus k)."""
+        return dataclasses.replace(self.configure(base), seed=base.seed + k)
 
     def robot(self, base: ScenarioConfig) -> str:
         return self.configure(base).robot
@@ -82,11 +83,21 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
                   cfg.planner, kind="offline", settings=()))),
     # the authors' own proactive POMDP (or any --robot-model) in the same world, with our planner
     Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive"),
+    # the designs not chosen, beside the chosen one (our timed model, learning her answers)
+    Condition("proactive_no_learning", "proactive, no learning",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="off")),
+    Condition("proactive_late_hazard", "proactive, late hazard only",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), hazards="late")),
+    Condition("proactive_no_last_chance", "proactive, no last-chance decision",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), last_chance="off")),
+    Condition("proactive_v2", "proactive v2 (typed clock)",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), proactive_model="v2", learning="off")),
 )}
 DEFAULT_CONDITIONS = ("proactive", "reactive", "human_alone")
 PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its order
 COLOURS = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray",
-           "proactive_offline": "tab:green", "authors_proactive": "tab:purple"}
+           "proactive_offline": "tab:green", "authors_proactive": "tab:purple", "proactive_no_learning": "tab:cyan",
+           "proactive_late_hazard": "tab:olive", "proactive_no_last_chance": "tab:pink", "proactive_v2": "tab:brown"}
 FIGURE_CONDITIONS = ("proactive", "reactive", "human_alone", "authors_proactive")
 
 
@@ -280,15 +291,20 @@ def aggregate(out: Path, scenarios: int, base_cfg: ScenarioConfig, conditions=DE
     table["_meta"] = {"scenarios": scenarios, "tasks": base_cfg.tasks, "har": base_cfg.har,
                       "reactions": base_cfg.reactions, "references": list(REFERENCES),
                       "ci": "Student-t 95 % interval over scenarios (half-width)",
-                      "seeds": f"scenario k uses seed k in every condition (0..{scenarios - 1})"}
+                      "seeds": f"scenario k uses seed {base_cfg.seed} + k in every condition "
+                               f"({base_cfg.seed}..{base_cfg.seed + scenarios - 1})"}
     write_atomic(out / "table1.json", json.dumps(table, indent=2) + "\n")
     write_atomic(out / "table1.md", table_markdown(table))
     write_per_task(out / "per_task.csv", runs)
     rows = read_per_task(out / "per_task.csv")
     claims = check_claims(rows, base_cfg.tasks)
     figures(rows, runs, out, base_cfg.tasks)
+    learned = learning_figure(runs, out, base_cfg.tasks)
     write_atomic(out / "report.md", report_markdown(table, claims, breakdown_markdown(runs, _type_order(base_cfg))
-                                                   + per_bin_markdown(rows, base_cfg.tasks)))
+                                                   + per_bin_markdown(rows, base_cfg.tasks)
+                                                   + (f"\n## What the robot learned of her answers\n\n"
+                                                      f"![the learned refusal chances]({LEARNING_FIGURE})\n"
+                                                      if learned else "")))
     return table
 
 
@@ -513,7 +529,7 @@ def report_markdown(table: dict, claims: list[dict], breakdown: str = "") -> str
     lines = ["# Reproducing Görür et al. (HRI 2018): Table 1 and Figures 6–7", "", table_markdown(table), "",
              "![Figure 6](fig6.png)", "", "![Figure 7](fig7.png)", "", "## The paper's claims, checked", "",
              "Paired sign-flip permutation tests on per-scenario means (common random numbers: scenario k has "
-             "seed k in every condition). With n scenarios the exact test cannot give p below 2/2^n "
+             "the same seed in every condition). With n scenarios the exact test cannot give p below 2/2^n "
              "(0.062 for the paper's 5): use `--scenarios 30` for significance.", "",
              "| claim | tasks | mean difference | p | verdict |", "|---|---|---|---|---|"]
     for c in claims:
@@ -605,6 +621,46 @@ def figures(rows, runs, out: Path, n_tasks: int) -> None:
     fig.tight_layout()
     save_figure(fig, out / "fig7.png", dpi=100)
     plt.close(fig)
+
+
+LEARNING_FIGURE = "fig_learning.png"
+
+
+def learning_figure(runs, out: Path, n_tasks: int, shown: int = 4) -> bool:
+    """The robot learning her answers: for the ``shown`` take-over situations most answered, the
+    posterior P(she refuses a take-over) at the end of each task, mean over scenarios, per learning
+    condition. Written as :data:`LEARNING_FIGURE`; False (and nothing written) without a learning run."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    learning = [c for c in runs if any(t.learned for _, tasks in runs[c] for t in tasks)]
+    if not learning:
+        (out / LEARNING_FIGURE).unlink(missing_ok=True)  # a figure of earlier runs would be stale
+        return False
+    fig, axes = plt.subplots(1, len(learning), figsize=(6 * len(learning), 4), squeeze=False)
+    for ax, cond in zip(axes[0], learning):
+        answered: dict[str, float] = {}
+        for _, tasks in runs[cond]:
+            for key, _, n in tasks[-1].learned:
+                if key.startswith("grasp:"):
+                    answered[key] = answered.get(key, 0.0) + n
+        for key in sorted(answered, key=answered.get, reverse=True)[:shown]:
+            m = np.full((len(runs[cond]), n_tasks), np.nan)
+            for i, (_, tasks) in enumerate(runs[cond]):
+                last = np.nan
+                for t in tasks:
+                    last = next((mean for k, mean, _ in t.learned if k == key), last)
+                    m[i, t.index - 1] = last
+            ax.plot(np.arange(1, n_tasks + 1), np.nanmean(m, axis=0), label=key.removeprefix("grasp:"))
+        ax.set_title(f"{CONDITIONS[cond].label}: P(she refuses a take-over), learned", fontsize=10)
+        ax.set_xlabel("task index")
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, title="the robot's estimate of her situation", title_fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, out / LEARNING_FIGURE, dpi=100)
+    plt.close(fig)
+    return True
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------

@@ -179,6 +179,19 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
           "or our earlier variant", ("authors", "ours")),
     Field("reactions", "name", "how the simulated human answers the robot: a reaction model, the file "
           "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the authors' logs)"),
+    Field("proactive_model", "choice", "our proactive robot's model: timed (its clock and paces derived from "
+          "models/timing.yaml, models/proactive_timed.yaml) or v2 (models/proactive_robot.yaml, its clock typed)",
+          ("timed", "v2")),
+    Field("learning", "choice", "whether our proactive robot learns her answers to its take-overs and reminders "
+          "across the tasks of a scenario", ("on", "off")),
+    Field("prior_weight", "number", "the weight, in observations, of the designed answers the robot starts from",
+          low=1e-6, high=1e6),
+    Field("hazards", "choice", "the timed model's hazard of losing the product: each phase's own (the chance that "
+          "the next decision comes after the last chance), or the late phase's only", ("phases", "late")),
+    Field("last_chance", "choice", "whether the timed robot also decides at its last chance to take over when her "
+          "step is still going on", ("on", "off")),
+    Field("pace", "number", "scales every step length of the human (the robot's model is derived from the same "
+          "scaled timing)", low=0.1, high=10.0),
     Field("step_lengths", "choice", "her step lengths: drawn from the log-normals fitted to the logged lengths "
           "(models/timing.yaml), or fixed at their medians", ("drawn", "fixed")),
     Field("human", "choice", "who plays the worker: the simulated types, or a person at the Meshcat panel "
@@ -214,6 +227,13 @@ class ScenarioConfig:
     robot_model: str | None = None  # None: models/proactive_robot.yaml
     reactive_rules: str = "authors"
     reactions: str = "paper"  # models/reactions_<name>.yaml
+    proactive_model: str = "timed"  # timed | v2
+    learning: str = "on"  # on | off: our proactive robot learns her answers
+    # two of her answers count as much as the designed rows: guesses from the task, written without data
+    prior_weight: float = 2.0
+    hazards: str = "phases"  # phases | late (the timed model)
+    last_chance: str = "on"  # on | off: the timed robot decides at its last chance too
+    pace: float = 1.0  # her step lengths, scaled
     step_lengths: str = "drawn"  # drawn | fixed (the medians of models/timing.yaml)
     human: str = "simulated"  # simulated | operator (a person picks her gestures)
     operator_fallback: str = "idle"

@@ -529,7 +529,9 @@ class Human:
     Her random numbers come from separate streams (:meth:`create`): the type of every task and
     her trust from their own, each task's grasp outcomes from a stream of that task, and her
     choices and reactions from the rest. So every condition of an experiment meets the same type
-    sequence, trust and (attempt by attempt) grasp outcomes, whatever the robot does."""
+    sequence, trust and (attempt by attempt) grasp outcomes, whatever the robot does; her step
+    lengths, choices and reactions come from streams of each task, so a task meets the same draws
+    whatever happened in the tasks before it."""
 
     types: dict[str, HumanType]
     reactions: Reactions
@@ -549,6 +551,7 @@ class Human:
     lead_in: bool = False  # a row of idling comes before her stop gesture
     duration_seed: np.random.SeedSequence | None = None  # each task's step lengths (None: ``rng``)
     rng_duration: np.random.Generator | None = None
+    choice_seed: np.random.SeedSequence | None = None  # each task's choices and reactions (None: one ``rng``)
     chooser: object | None = None  # a person's picks (collab.operator.OperatorChoices) instead of her type's
 
     @classmethod
@@ -561,7 +564,7 @@ class Human:
         trust = bool(np.random.default_rng(trust_seed).random() < reactions.trust_probability)
         return cls(types or default_human_types(), reactions, schedule or load_schedule(),
                    np.random.default_rng(choices), trust, rng_type=np.random.default_rng(kind), grasp_seed=grasp,
-                   duration_seed=durations)
+                   duration_seed=durations, choice_seed=choices)
 
     def start_task(self, task: int, type_name: str | None = None) -> None:
         """New product: the type is drawn from the schedule (first task: its default type), state TaskHuman."""
@@ -574,10 +577,10 @@ class Human:
         if self.grasp_seed is not None:
             g = self.grasp_seed
             self.rng_grasp = np.random.default_rng(np.random.SeedSequence(g.entropy, spawn_key=g.spawn_key + (task,)))
-        if self.duration_seed is not None:
-            g = self.duration_seed
-            self.rng_duration = np.random.default_rng(np.random.SeedSequence(g.entropy,
-                                                                             spawn_key=g.spawn_key + (task,)))
+        for seed, name in ((self.duration_seed, "rng_duration"), (self.choice_seed, "rng")):
+            if seed is not None:  # a stream of this task's own: what the robot did in earlier tasks moves nothing
+                setattr(self, name, np.random.default_rng(np.random.SeedSequence(seed.entropy,
+                                                                                 spawn_key=seed.spawn_key + (task,))))
         self.state = "TaskHuman"
         self.counters = Counters()
         self.away = self.gave_up = self.lead_in = False

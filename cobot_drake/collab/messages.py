@@ -75,6 +75,8 @@ class Decision:
     belief: tuple[float, ...] = ()
     planned: tuple[str, ...] = ()
     time_s: float = 0.0
+    learned: tuple = ()  # the robot's posterior of her answers when it decided (ProactiveRobot.learned)
+    serial: int = 0  # the decision's number in its task (a step can have a second, at the robot's last chance)
 
 
 @dataclass(frozen=True)
@@ -87,6 +89,7 @@ class ArmStatus:
     released_s: float | None = None  # the product went into the robot's green container
     busy_until_s: float = 0.0  # when the executed action is (or was) done
     action_start_s: float = 0.0  # when the executed action (for a grasp: the take-over) began
+    serial: int = 0  # the decision executed (Decision.serial)
 
     def done(self, now: float) -> bool:
         return now >= self.busy_until_s

@@ -76,6 +76,7 @@ class TaskLog:
     trust: bool = True
     takeovers: list[tuple[float, bool, str]] = field(default_factory=list)  # (start into the task, refused, her state)
     human_steps: list[tuple[str, str, float, float]] = field(default_factory=list)  # (state, action, start, duration)
+    learned: list = field(default_factory=list)  # [action:state, P(refused), answers counted] at the task's last decision
 
     @property
     def reward(self) -> float:

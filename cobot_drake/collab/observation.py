@@ -92,18 +92,21 @@ def reference_code(obs: Observation) -> int:
 
 @dataclass(frozen=True)
 class TaskClock:
-    """Phase of the task clock: early before ``middle_after_s``, late from ``late_after_s``."""
+    """Phase of the task clock: early before ``middle_after_s``, late from ``late_after_s``, or
+    from the late start that ``late_by_gesture`` gives for the step the robot sees her doing."""
 
     middle_after_s: float = 8.0
     late_after_s: float = 18.0
+    late_by_gesture: tuple[tuple[str, float], ...] = ()
 
     def __post_init__(self):
         if not 0.0 <= self.middle_after_s <= self.late_after_s:
             raise ValueError(f"need 0 <= middle_after_s <= late_after_s, got {self.middle_after_s}, "
                              f"{self.late_after_s}")
 
-    def phase(self, task_time_s: float) -> str:
-        if task_time_s >= self.late_after_s:
+    def phase(self, task_time_s: float, gesture: str | None = None) -> str:
+        late = dict(self.late_by_gesture).get(gesture, self.late_after_s) if self.late_by_gesture else self.late_after_s
+        if task_time_s >= late:
             return "late"
         return "middle" if task_time_s >= self.middle_after_s else "early"
 

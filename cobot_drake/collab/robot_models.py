@@ -104,19 +104,13 @@ def phased_states() -> tuple[str, ...]:
         + TERMINAL
 
 
-def _phased_transitions(path, f: Fields, advance: dict[str, float]) -> np.ndarray:
-    """T over :func:`phased_states` from per-situation rows; a row may be given per phase
+def situation_rows(path, f: Fields):
+    """Each (situation, phase, action) row of the file's 'transitions' over :data:`PROACTIVE_STATES`,
+    as (situation, phase, action index, where, raw row, row); a row may be given per phase
     (``idle@early``, ``*@late``). Lookup: ``a@phase``, ``a``, ``*@phase``, ``*``."""
-    situations, actions, states = PROACTIVE_STATES, PROACTIVE_ACTIONS, phased_states()
+    situations, actions = PROACTIVE_STATES, PROACTIVE_ACTIONS
     keys = [k for a in actions + ("*",) for k in (a,) + tuple(f"{a}{SITUATION_SEPARATOR}{p}" for p in PHASES)]
     trans = f.sub("transitions", situations)
-    next_phase = {"early": {"early": 1 - advance["early"], "middle": advance["early"]},
-                  "middle": {"middle": 1 - advance["middle"], "late": advance["middle"]}, "late": {"late": 1.0}}
-    index = {name: i for i, name in enumerate(states)}
-    gf = situations.index("GlobalFail")
-    T = np.zeros((len(actions), len(states), len(states)))
-    for t in TERMINAL:
-        T[:, index[t], index[t]] = 1.0
     for s in situations:
         if s in TERMINAL:
             continue
@@ -124,27 +118,53 @@ def _phased_transitions(path, f: Fields, advance: dict[str, float]) -> np.ndarra
             raise ConfigError(path, f"transitions.{s}", None, "missing")
         rows = trans.sub(s, keys)
         for p in PHASES:
-            i = index[f"{s}{SITUATION_SEPARATOR}{p}"]
             for k, a in enumerate(actions):
                 key = next((c for c in (f"{a}{SITUATION_SEPARATOR}{p}", a, f"*{SITUATION_SEPARATOR}{p}", "*")
                             if rows.has(c)), None)
                 if key is None:
                     raise ConfigError(path, f"transitions.{s}.{a}", None, "missing (and no '*' default row)")
                 where = f"transitions.{s}.{key}"
-                row = np.array(probability_row(path, where, rows.raw(key), situations))
-                if p != "late":  # the product falls only when the clock has run out
-                    if row[gf] >= 1.0:
-                        raise ConfigError(path, where, rows.raw(key), f"only GlobalFail, impossible in the {p} phase")
-                    row[gf] = 0.0
-                    row /= row.sum()
-                for j, nxt in enumerate(situations):
-                    if row[j] == 0.0:
-                        continue
-                    if nxt in TERMINAL:
-                        T[k, i, index[nxt]] += row[j]
-                    else:
-                        for q, pq in next_phase[p].items():
-                            T[k, i, index[f"{nxt}{SITUATION_SEPARATOR}{q}"]] += row[j] * pq
+                yield s, p, k, where, rows.raw(key), np.array(probability_row(path, where, rows.raw(key), situations))
+
+
+def phase_flow(advance: dict[str, float]) -> dict[str, dict[str, float]]:
+    """P(next phase | phase) for one of her steps, from P(the early / middle phase ends during one)."""
+    return {"early": {"early": 1 - advance["early"], "middle": advance["early"]},
+            "middle": {"middle": 1 - advance["middle"], "late": advance["middle"]}, "late": {"late": 1.0}}
+
+
+def spread_over_phases(T: np.ndarray, k: int, i: int, row: np.ndarray, flow: dict[str, float]) -> None:
+    """Add the situation row ``row`` (over :data:`PROACTIVE_STATES`) to T[k, i] over
+    :func:`phased_states`: each non-terminal next situation split by ``flow`` over the next phases."""
+    index = {name: j for j, name in enumerate(phased_states())}
+    for j, nxt in enumerate(PROACTIVE_STATES):
+        if row[j] == 0.0:
+            continue
+        if nxt in TERMINAL:
+            T[k, i, index[nxt]] += row[j]
+        else:
+            for q, pq in flow.items():
+                T[k, i, index[f"{nxt}{SITUATION_SEPARATOR}{q}"]] += row[j] * pq
+
+
+def _phased_transitions(path, f: Fields, advance: dict[str, float]) -> np.ndarray:
+    """T over :func:`phased_states` from per-situation rows (:func:`situation_rows`); a row's
+    GlobalFail mass applies in the late phase and is spread over its other outcomes before."""
+    states = phased_states()
+    next_phase = phase_flow(advance)
+    index = {name: i for i, name in enumerate(states)}
+    gf = PROACTIVE_STATES.index("GlobalFail")
+    T = np.zeros((len(PROACTIVE_ACTIONS), len(states), len(states)))
+    for t in TERMINAL:
+        T[:, index[t], index[t]] = 1.0
+    for s, p, k, where, raw, row in situation_rows(path, f):
+        i = index[f"{s}{SITUATION_SEPARATOR}{p}"]
+        if p != "late":  # the product falls only when the clock has run out
+            if row[gf] >= 1.0:
+                raise ConfigError(path, where, raw, f"only GlobalFail, impossible in the {p} phase")
+            row[gf] = 0.0
+            row /= row.sum()
+        spread_over_phases(T, k, i, row, next_phase[p])
     return T
 
 
@@ -156,8 +176,16 @@ def load_proactive_model(path=None, rewards_path=None) -> POMDP:
     advance = {p: adv.number(p, low=0.0, high=1.0) for p in ("early", "middle")}
     S, A = phased_states(), PROACTIVE_ACTIONS
     T = _phased_transitions(path, f, advance)
+    O, R = observation_and_rewards(path, f, rewards_path)
+    return _create(path, name=f.string("name", "proactive"), states=S, actions=A, observations=CONTEXT_OBSERVATIONS,
+                   T=T, O=O, R=R, discount=f.number("discount", low=0.0, high=0.999), terminal_states=TERMINAL)
+
+
+def observation_and_rewards(path, f: Fields, rewards_path=None) -> tuple[np.ndarray, np.ndarray]:
+    """O[a, s', o] from the file's factored 'observation' section (the phase observed exactly) and
+    R[a, s, s'] from the shared reward table, over :func:`phased_states`."""
+    S, A, sit = phased_states(), PROACTIVE_ACTIONS, PROACTIVE_STATES
     obs = f.sub("observation", ["gesture", "detected", "tray", "attempt"])
-    sit = PROACTIVE_STATES
     factors = [_factor(path, obs, "gesture", sit, GESTURES), _factor(path, obs, "detected", sit, DETECTION),
                _factor(path, obs, "tray", sit, TRAYS), _factor(path, obs, "attempt", sit, ATTEMPTS)]
     joint = factors[0]
@@ -176,8 +204,7 @@ def load_proactive_model(path=None, rewards_path=None) -> POMDP:
     O = np.broadcast_to(O, (len(A), len(S), len(CONTEXT_OBSERVATIONS)))
     R_sit = load_rewards(rewards_path or model_path("robot_rewards.yaml"), sit, A)
     R = reward_on_next_state(R_sit[:, [sit.index(situation(name)) for name in S]])
-    return _create(path, name=f.string("name", "proactive"), states=S, actions=A, observations=CONTEXT_OBSERVATIONS,
-                   T=T, O=O, R=R, discount=f.number("discount", low=0.0, high=0.999), terminal_states=TERMINAL)
+    return O, R
 
 
 def load_proactive_clock(t_max_s: float, path=None) -> TaskClock:

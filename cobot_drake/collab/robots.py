@@ -13,25 +13,37 @@ from typing import Callable
 
 import numpy as np
 
-from ..pomdp.belief import Recovery, update
+from ..pomdp.belief import Recovery, predict, update
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
 from .config import ConfigError, Fields, duration, load_yaml, model_path
 from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code, observable_code
-from .robot_models import situation
+from .robot_models import SITUATION_SEPARATOR, situation
 
 
 class ProactiveRobot:
     kind = "proactive"
 
     def __init__(self, model: POMDP, planner: Planner, recovery: Recovery | str = Recovery.LIKELIHOOD,
-                 observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None):
+                 observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None,
+                 learner=None, planner_for: Callable[[POMDP], Planner] | None = None, plan_while_waiting: bool = False):
         """By default an observation is coded with the robot's own context (its last attempt
         failed, the task phase of ``clock``) into :data:`.observation.CONTEXT_OBSERVATIONS`;
         ``observation_code`` replaces that, e.g. :func:`.observation.reference_code` runs the
-        authors' 12-symbol model."""
+        authors' 12-symbol model. With a ``learner`` (:class:`.timed_model.AnswerLearner`) the robot
+        counts her answers to its take-overs and reminders, and at each new task acts on the model
+        the learner rebuilds from them, with a planner from ``planner_for``. With ``plan_while_waiting``
+        the arm keeps a grasp planned where the model would idle: its model gives idle and planning
+        one row (planning leaves her as she was), so planning is never worse, and it makes the planned
+        take-over that model assumes the real one."""
+        self.plan_while_waiting = plan_while_waiting
+        self.last_chance_s: float | None = None  # set for a robot that decides at its last chance too
+        self._last_obs: Observation | None = None
         self.model, self.planner, self.recovery = model, planner, Recovery(recovery)
+        self.learner, self.planner_for = learner, planner_for
+        self._asked = None  # (action, belief when decided) of an action she has yet to answer
+        self._decided = None
         self.observation_code = observation_code
         self.clock = clock or TaskClock()
         if observation_code is None and tuple(model.observations) != CONTEXT_OBSERVATIONS:
@@ -51,25 +63,63 @@ class ProactiveRobot:
         return twin
 
     def reset(self) -> None:
+        if self.learner is not None:
+            if self._asked is not None and self._asked[0] == "grasp":
+                self.learner.answer(*self._asked, refused=False)  # no stop gesture all task: she let it run
+            self._asked = None
+            model = self.learner.model()
+            if model is not self.model:
+                self.model, self.planner = model, self.planner_for(model)
         self.belief = self.model.initial_belief.copy()
         self.last_action = self.model.action_index("idle")
         self.planned: tuple[str, ...] = ()
         self.previous_gesture: str | None = None  # None: no observation yet in this task
+        self._last_obs = None
 
     def code(self, obs: Observation, task_time_s: float) -> int:
         if self.observation_code is not None:
             return self.observation_code(obs)
         just_failed = self.previous_gesture == "graspAttempt" and obs.tray == "none"
-        return context_code(obs, just_failed, self.clock.phase(task_time_s))
+        return context_code(obs, just_failed, self.clock.phase(task_time_s, obs.gesture))
 
     def observe(self, obs: Observation, task_time_s: float) -> str:
         """Fold in one observation; returns the belief's most likely state. The task's first
         observation shows the human in the initial state, so it is not preceded by a transition."""
         first = self.previous_gesture is None
-        self.belief = update(self.model, self.belief, self.last_action, self.code(obs, task_time_s), self.recovery,
-                             transition=not first)
+        if self._asked is not None:  # her answer: a stop gesture, or for a reminder anything else
+            if obs.gesture == "warnRobot":
+                self.learner.answer(*self._asked, refused=True)
+                self._asked = None
+            elif self._asked[0] == "point":
+                self.learner.answer(*self._asked, refused=False)
+                self._asked = None
+        if self.plan_while_waiting and not first:  # a timed robot reads the phase off its clock
+            prior = self._at_phase(predict(self.model, self.belief, self.last_action),
+                                   self.clock.phase(task_time_s, obs.gesture))
+            self.belief = update(self.model, prior, self.last_action, self.code(obs, task_time_s), self.recovery,
+                                 transition=False)
+        else:
+            self.belief = update(self.model, self.belief, self.last_action, self.code(obs, task_time_s),
+                                 self.recovery, transition=not first)
         self.previous_gesture = obs.gesture
+        self._last_obs = obs
         return self.estimate
+
+    def observe_again(self, task_time_s: float) -> str:
+        """Time has passed within her step: nothing new is seen, so her situation stays as believed
+        and only the task phase moves to the clock's (a model without phases is left as it is)."""
+        self.belief = self._at_phase(self.belief, self.clock.phase(task_time_s, self.previous_gesture))
+        return self.estimate
+
+    def _at_phase(self, belief: np.ndarray, phase: str) -> np.ndarray:
+        """``belief`` with every situation's mass in ``phase``, the phase its clock shows (the
+        model's own phase flow is its forecast; a long step of hers can skip a phase)."""
+        index = {name: i for i, name in enumerate(self.model.states)}
+        moved = np.zeros_like(belief)
+        for i, name in enumerate(self.model.states):
+            sit, sep, _ = name.partition(SITUATION_SEPARATOR)
+            moved[index.get(f"{sit}{SITUATION_SEPARATOR}{phase}", i) if sep else i] += belief[i]
+        return moved
 
     @property
     def situation_belief(self) -> np.ndarray:
@@ -84,10 +134,23 @@ class ProactiveRobot:
     def decide(self) -> str:
         result = self.planner.plan(self.belief)
         self.planned = tuple(self.model.actions[a] for a in result.planned_actions)
-        return self.model.actions[result.action]
+        self._decided = self.belief.copy()
+        action = self.model.actions[result.action]
+        return "graspPlanning" if self.plan_while_waiting and action == "idle" else action
 
     def executed(self, action: str) -> None:
+        if self.learner is not None and self._decided is not None:
+            previous = self.model.actions[self.last_action]
+            if action == "point" or (action == "grasp" and previous != "grasp"):  # a new question to her
+                self._asked = (action, self._decided)
+            elif action == "cancel":
+                self._asked = None  # the robot withdrew: no answer to count
         self.last_action = self.model.action_index(action)
+
+    @property
+    def learned(self) -> tuple:
+        """The learner's posterior (:meth:`.timed_model.AnswerLearner.snapshot`), () without one."""
+        return self.learner.snapshot() if self.learner is not None else ()
 
     def reward(self, action: str, next_truth: str) -> float:
         """R(a, s') for the true next situation (rewards do not depend on the phase)."""
@@ -245,6 +308,14 @@ class Timing:
     first_step_after: float = 0.0  # her first step of a task begins this long after the task
     sigmas: tuple[tuple[tuple[str, str], float], ...] = ()  # ((state or "*", action), log-normal sigma)
     drawn: bool = False  # draw each step's length (True) or use the medians (False)
+    source: str = "timing"  # the file it was read from, for errors
+
+    def scaled(self, pace: float) -> "Timing":
+        """Her step lengths (the medians) times ``pace``; the robot's and the task's times unchanged."""
+        if pace == 1.0:
+            return self
+        human = {attr: getattr(self, attr) * pace for attr in HUMAN_TIMING_KEYS.values()}
+        return replace(self, **human, by_state=tuple((k, v * pace) for k, v in self.by_state))
 
     def _key(self, action: str, grasp_success: bool, state: str | None) -> tuple[str, str]:
         if action == "graspAttempt":
@@ -310,7 +381,7 @@ def load_timing(path=None) -> Timing:
                 pairs.append(((state, a), median))
                 sigmas.append(((state, a), sigma))
         t = replace(t, by_state=tuple(pairs))
-    t = replace(t, sigmas=tuple(sigmas), drawn=any(sigma > 0 for _, sigma in sigmas))
+    t = replace(t, sigmas=tuple(sigmas), drawn=any(sigma > 0 for _, sigma in sigmas), source=str(path))
     for name, value in [("human." + key, getattr(t, attr)) for key, attr in HUMAN_TIMING_KEYS.items()] + \
             [(f"human_by_state.{s}.{a}", v) for (s, a), v in t.by_state]:
         if value >= t_max:

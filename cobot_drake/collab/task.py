@@ -299,7 +299,9 @@ class PlannerState(CheapCopy):
 
 
 class PlannerProcess:
-    """Once per recognised human step: fold in the observation (gesture, detected, tray) and decide."""
+    """Once per recognised human step: fold in the observation (gesture, detected, tray) and decide.
+    A robot with a ``last_chance_s`` (the last moment into the task at which its take-over can still
+    land) also decides then if her step is still going on: on what it last saw, at the new time."""
 
     @staticmethod
     def update(s: PlannerState, info: TaskInfo, rec: Recognized, product: ProductStatus, arm: ArmStatus,
@@ -308,16 +310,27 @@ class PlannerProcess:
             s.robot.reset()
             s.task, s.decisions = info.index, ()
         fresh = (rec.task, rec.step) != (s.decision.task, s.decision.step)
+        last_chance = getattr(s.robot, "last_chance_s", None)
         if info.running and rec.task == info.index and rec.step > 0 and fresh:
-            if (arm.task, arm.step) == (s.decision.task, s.decision.step):
-                s.robot.executed(arm.executed)  # the action actually executed for the last decision
-            tray = product.tray if product.task == info.index else "none"
-            obs = Observation(rec.gesture, rec.detected, tray, rec.confidence)
-            estimate = s.robot.observe(obs, t - info.start_s)
-            action = s.robot.decide()
-            belief = tuple(float(x) for x in s.robot.situation_belief)
-            s.decision = Decision(info.index, rec.step, action, estimate, obs.name, belief, s.robot.planned, t)
-            s.decisions = s.decisions + (s.decision,)
+            obs = Observation(rec.gesture, rec.detected, product.tray if product.task == info.index else "none",
+                              rec.confidence)
+            PlannerProcess._decide(s, info, rec.step, obs, arm, t)
+        elif info.running and last_chance is not None and s.decision.task == info.index \
+                and t - info.start_s >= last_chance - 1e-9 and s.decision.time_s - info.start_s < last_chance - 1e-9:
+            PlannerProcess._decide(s, info, s.decision.step, None, arm, t)
+
+    @staticmethod
+    def _decide(s: PlannerState, info: TaskInfo, step: int, obs: Observation | None, arm: ArmStatus, t: float):
+        """Decide for ``step`` on ``obs`` (None: the last observation again, at time ``t``)."""
+        if (arm.task, arm.step, arm.serial) == (s.decision.task, s.decision.step, s.decision.serial):
+            s.robot.executed(arm.executed)  # the action actually executed for the last decision
+        estimate = s.robot.observe(obs, t - info.start_s) if obs is not None else s.robot.observe_again(t - info.start_s)
+        action = s.robot.decide()
+        belief = tuple(float(x) for x in s.robot.situation_belief)
+        name = obs.name if obs is not None else s.decision.observation
+        s.decision = Decision(info.index, step, action, estimate, name, belief, s.robot.planned, t,
+                              getattr(s.robot, "learned", ()), len(s.decisions) + 1)
+        s.decisions = s.decisions + (s.decision,)
 
 
 # --- the arm's execution ----------------------------------------------------------------------
@@ -357,7 +370,8 @@ class ExecutorProcess:
             s.task, s.executed = info.index, ()
             s.start_q, s.motion, s.motion_start = self.positions(s, t)[0], "cancel", t  # retreat home
             s.status = ArmStatus(task=info.index)
-        if info.running and d.task == info.index and d.step > 0 and d.step != s.status.step:
+        if info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
+                                                                                           s.status.serial):
             warned = (rec.task, rec.step) == (d.task, d.step) and rec.gesture == "warnRobot"
             was_grasping = s.arm.grasping
             executed = s.arm.start(d.action, t, warned)
@@ -373,7 +387,7 @@ class ExecutorProcess:
             s.executed = s.executed + ((d.step, executed),)
             start = s.arm.grasp_start if executed == "grasp" else t
             s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s,
-                                 s.arm.busy_until, start)
+                                 s.arm.busy_until, start, d.serial)
         if s.arm.grasping and info.running:
             released = s.status.released_s
             if released is None and t >= s.arm.release_time:
@@ -411,6 +425,8 @@ def task_log(finished: int, info: TaskInfo, product: ProductStatus, steps, decis
         log.decisions.append(LoggedDecision(d.time_s - info.start_s, s.state, s.truth, d.estimate, robot_kind,
                                             d.observation, action, reward_fn(action, nxt), s.action, own))
     log.takeovers = _takeovers(steps, decisions, executed, info.start_s)
+    if decisions:
+        log.learned = [list(x) for x in decisions[max(decisions)].learned]
     log.human_steps = [(s.state, s.action, s.start_s - info.start_s, min(s.start_s + s.duration_s, end) - s.start_s)
                        for s in steps]
     return log
