@@ -56,7 +56,7 @@ def main() -> int:
           f"{args.max_decision + 1} scripts, {time.perf_counter() - start:.0f} s")
     print("| robot | success | share of the ceiling's gain over the human alone |\n|---|---|---|")
     for name, success, share in rows:
-        print(f"| {name} | {100 * success:.1f} % | {'' if share is None else f'{100 * share:.0f} %'} |")
+        print(f"| {name} | {100 * success:.1f} % | {'' if share is None else f'{round(100 * share) + 0:d} %'} |")
     (args.study / "ceiling.json").write_text(json.dumps(
         {"scenarios": n, "first_seed": first, "ceiling": best, "alone": alone,
          "robots": {name: {"success": s, "share": sh} for name, s, sh in rows[2:]}}, indent=2) + "\n")

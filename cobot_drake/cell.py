@@ -101,8 +101,8 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
     else:
         model, clock, derived = load_timed_proactive_model(timing, model_file("proactive_timed.yaml", models), rewards,
                                                      source=timing.source, hazards=cfg.hazards)
-    if cfg.robot_model is None and cfg.learning == "on":
-        learner = AnswerLearner(model, Prior(cfg.prior_weight))
+    if cfg.robot_model is None and cfg.learning != "off":
+        learner = AnswerLearner(model, Prior(cfg.prior_weight), count_unseen=cfg.learning == "unseen-accepted")
 
     def planner_for(m):
         return make_planner(cfg.planner.kind, m, rng, **dict(cfg.planner.settings))

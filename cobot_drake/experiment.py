@@ -86,6 +86,8 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
     # the designs not chosen, beside the chosen one (our timed model, learning her answers)
     Condition("proactive_no_learning", "proactive, no learning",
               lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="off")),
+    Condition("proactive_unseen_accepted", "proactive, unseen answers accepted",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="unseen-accepted")),
     Condition("proactive_late_hazard", "proactive, late hazard only",
               lambda cfg: dataclasses.replace(_robot("proactive")(cfg), hazards="late")),
     Condition("proactive_no_last_chance", "proactive, no last-chance decision",
@@ -96,7 +98,7 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
 DEFAULT_CONDITIONS = ("proactive", "reactive", "human_alone")
 PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its order
 COLOURS = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray",
-           "proactive_offline": "tab:green", "authors_proactive": "tab:purple", "proactive_no_learning": "tab:cyan",
+           "proactive_offline": "tab:green", "authors_proactive": "tab:purple", "proactive_no_learning": "tab:cyan", "proactive_unseen_accepted": "tab:red",
            "proactive_late_hazard": "tab:olive", "proactive_no_last_chance": "tab:pink", "proactive_v2": "tab:brown"}
 FIGURE_CONDITIONS = ("proactive", "reactive", "human_alone", "authors_proactive")
 

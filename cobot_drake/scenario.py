@@ -183,7 +183,8 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
           "models/timing.yaml, models/proactive_timed.yaml) or v2 (models/proactive_robot.yaml, its clock typed)",
           ("timed", "v2")),
     Field("learning", "choice", "whether our proactive robot learns her answers to its take-overs and reminders "
-          "across the tasks of a scenario", ("on", "off")),
+          "across the tasks of a scenario (unseen-accepted: also counting a take-over the task's end cut short as "
+          "accepted)", ("on", "off", "unseen-accepted")),
     Field("prior_weight", "number", "the weight, in observations, of the designed answers the robot starts from",
           low=1e-6, high=1e6),
     Field("hazards", "choice", "the timed model's hazard of losing the product: each phase's own (the chance that "

@@ -62,10 +62,18 @@ class ProactiveRobot:
         twin.belief = self.belief.copy()
         return twin
 
+    def task_ended(self, robot_placed: bool) -> None:
+        """The trays showed the task's end; ``robot_placed``: in the robot's green container. A
+        take-over she never warned off is counted as accepted only if it placed the product (she
+        let it run); one the task's end cut short was never answered, and counts for nothing
+        (with ``learner.count_unseen`` it counts as accepted)."""
+        if self.learner is not None and self._asked is not None and self._asked[0] == "grasp":
+            if robot_placed or self.learner.count_unseen:
+                self.learner.answer(*self._asked, refused=False)
+        self._asked = None
+
     def reset(self) -> None:
         if self.learner is not None:
-            if self._asked is not None and self._asked[0] == "grasp":
-                self.learner.answer(*self._asked, refused=False)  # no stop gesture all task: she let it run
             self._asked = None
             model = self.learner.model()
             if model is not self.model:

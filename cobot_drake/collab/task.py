@@ -293,6 +293,7 @@ class PlannerState(CheapCopy):
     task: int = 0
     decision: Decision = Decision()
     decisions: tuple[Decision, ...] = ()
+    ended: int = 0  # the last task whose end the robot has seen
 
     def _copy_mutable(self) -> None:
         self.robot = copy.deepcopy(self.robot)  # copies belief / rule state; shares model and planner
@@ -309,6 +310,11 @@ class PlannerProcess:
         if info.running and info.index != s.task:
             s.robot.reset()
             s.task, s.decisions = info.index, ()
+        if info.outcome is not None and s.task == info.index and s.ended != info.index:
+            s.ended = info.index
+            if hasattr(s.robot, "task_ended"):  # the trays: who placed the product, if anyone
+                s.robot.task_ended(info.who == "robot")
+            return
         fresh = (rec.task, rec.step) != (s.decision.task, s.decision.step)
         last_chance = getattr(s.robot, "last_chance_s", None)
         if info.running and rec.task == info.index and rec.step > 0 and fresh:
@@ -373,9 +379,11 @@ class ExecutorProcess:
         if info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
                                                                                            s.status.serial):
             warned = (rec.task, rec.step) == (d.task, d.step) and rec.gesture == "warnRobot"
-            was_grasping = s.arm.grasping
+            was_grasping, was_planned = s.arm.grasping, s.arm.planned
             executed = s.arm.start(d.action, t, warned)
-            if executed != "idle" and not (executed == "grasp" and was_grasping):
+            # a grasp goes on, and a plan already made is kept: the arm has no new motion for either
+            if executed != "idle" and not (executed == "grasp" and was_grasping) \
+                    and not (executed == "graspPlanning" and was_planned):
                 s.start_q = self.positions(s, t)[0]
                 s.motion, s.motion_start = executed, t
                 if executed == "grasp":

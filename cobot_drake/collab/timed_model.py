@@ -206,8 +206,10 @@ class AnswerLearner:
     from the designed rows of ``base`` (the prior, of weight ``prior.weight``) and her answers,
     counted by the robot's belief over situations when it acted (soft counts)."""
 
-    def __init__(self, base: POMDP, prior: Prior = Prior()):
-        self.base, self.prior = base, prior
+    def __init__(self, base: POMDP, prior: Prior = Prior(), count_unseen: bool = False):
+        """``count_unseen``: count a take-over the task's end cut short, before she could answer, as
+        accepted (the design not chosen); by default it counts for nothing."""
+        self.base, self.prior, self.count_unseen = base, prior, count_unseen
         self.keys = [(a, s) for a in LEARNED_ACTIONS for s in base.states if not base.terminal[base.state_index(s)]]
         self.prior_mean = {k: answer_probability(base, *k) for k in self.keys}
         self.refused = dict.fromkeys(self.keys, 0.0)

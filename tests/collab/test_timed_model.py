@@ -104,15 +104,21 @@ def test_a_refused_take_over_is_learned_and_the_next_task_plans_on_it():
     assert robot.model is not before and robot.planner.model is robot.model
 
 
-def test_an_unanswered_take_over_counts_as_accepted_at_the_task_end():
+@pytest.mark.parametrize("placed, count_unseen, answers", [(True, False, 1.0), (False, False, 0.0),
+                                                           (False, True, 1.0)])
+def test_an_unwarned_take_over_counts_as_accepted_only_where_she_let_it_run(placed, count_unseen, answers):
+    """It placed the product: accepted. The task's end cut it short: never answered, not counted
+    (unless the learner counts unseen answers as accepted, the design not chosen)."""
     robot = _robot()
+    robot.learner.count_unseen = count_unseen
     robot.observe(Observation("idle", True, "none"), 24.0)
     robot.decide()
     robot.executed("grasp")
+    robot.task_ended(robot_placed=placed)
     robot.reset()
     counted = [x for x in robot.learned if x[0].startswith("grasp:")]
     # one answer, spread over her believed situations (the snapshot rounds, and leaves out terminal states)
-    assert sum(n for _, _, n in counted) == pytest.approx(1.0, abs=0.01)
+    assert sum(n for _, _, n in counted) == pytest.approx(answers, abs=0.01)
     assert not any(robot.learner.refused.values())
 
 

@@ -135,7 +135,9 @@ def test_a_recording_takes_at_most_50_kb_per_simulated_second():
     from cobot_drake.station import build_station
     from cobot_drake.view import RECORDING_FPS
     meshcat = Meshcat(MeshcatParams(host="localhost"))
-    station = build_station(ScenarioConfig(robot="proactive", tasks=1, seed=1), meshcat=meshcat)
+    # two tasks (37 s): a single short task (11 s for seed 1) leaves each task's own frames (the
+    # board's new labels) spread over too few seconds to measure the steady cost per second
+    station = build_station(ScenarioConfig(robot="proactive", tasks=2, seed=1), meshcat=meshcat)
     scene = len(meshcat.StaticHtml())  # the viewer and the scene, before any frame
     meshcat.StartRecording(frames_per_second=RECORDING_FPS)
     station.run()
