@@ -373,9 +373,13 @@ def _type_order(cfg: ScenarioConfig) -> tuple[str, ...]:
 
 # --- presentation -----------------------------------------------------------------------------
 def _cell(v, ci=None, pct=False):
+    """A mean and its 95 % t half-width; a share whose interval would pass 0 or 100 % shows the
+    interval clipped to them, in brackets, instead."""
     if v is None:
         return "–"
     if pct:
+        if ci is not None and (v - ci < 0.0 or v + ci > 1.0):
+            return f"{100 * v:.1f} % [{100 * max(0.0, v - ci):.1f}–{100 * min(1.0, v + ci):.1f}]"
         return f"{100 * v:.1f} %" + (f" ± {100 * ci:.1f}" if ci is not None else "")
     return f"{v:.2f}" + (f" ± {ci:.2f}" if ci is not None else "")
 
@@ -396,8 +400,9 @@ def table_markdown(table: dict) -> str:
         header.append(f"{CONDITIONS[c].label} (ours)")
         cols.append((c, None))
     lines = [f"Table 1, the paper's and the authors' logs' numbers beside ours ({meta['scenarios']} scenarios × "
-             f"{meta['tasks']} tasks, HAR {meta['har']}, reactions {meta.get('reactions', 'paper')}; ours: mean ± 95 % "
-             f"t-interval over scenarios).", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+             f"{meta['tasks']} tasks, HAR {meta['har']}, reactions {meta.get('reactions', 'paper')}; ours: mean ± the "
+             f"half-width of the 95 % Student-t interval over scenarios; for a share whose interval would pass 0 or "
+             f"100 %, that interval clipped to them, in brackets).", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for key, m in METRICS.items():
         cells = [_cell(m.references.get(column, {}).get(c), pct=m.percent) if column else
                  _cell(table[c][key], table[c]["ci95"][key], m.percent) for c, column in cols]
@@ -406,12 +411,13 @@ def table_markdown(table: dict) -> str:
 
 
 def _verdict(mean: float, expect: int, p: float, n: int) -> str:
+    if smallest_p(n) >= 0.05:  # no outcome of the test could reach significance
+        seen = "same direction" if mean != 0 and (mean > 0) == (expect > 0) else "not in its direction"
+        return f"cannot be tested with {n} scenarios (p ≥ {smallest_p(n):.3f}; run 6 or more): {seen}"
     if (mean > 0) != (expect > 0) or mean == 0:
         return "not supported"
     if p < 0.05:
         return "supported"
-    if p <= smallest_p(n) + 1e-12:
-        return f"supported as strongly as {n} scenarios allow (p ≥ {smallest_p(n):.3f}; run more scenarios)"
     return "same direction, not significant"
 
 

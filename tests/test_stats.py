@@ -38,3 +38,19 @@ def test_wilson_interval():
     assert low == pytest.approx(0.6396, abs=1e-4) and high == pytest.approx(0.9476, abs=1e-4)
     assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == 1.0
     assert wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def test_a_share_interval_stays_inside_0_and_100_percent():
+    from cobot_drake.experiment import _cell
+    assert _cell(0.8, 2.541, pct=True) == "80.0 % [0.0–100.0]"
+    assert _cell(0.95, 0.08, pct=True) == "95.0 % [87.0–100.0]"
+    assert _cell(0.7, 0.05, pct=True) == "70.0 % ± 5.0" and _cell(2.5, 9.0) == "2.50 ± 9.00"
+
+
+def test_a_claim_too_few_scenarios_cannot_test_says_so():
+    from cobot_drake.experiment import _verdict
+    text = _verdict(0.2, +1, 0.5, 2)
+    assert text.startswith("cannot be tested with 2 scenarios") and "supported" not in text
+    assert "not in its direction" in _verdict(-0.2, +1, 0.5, 5)  # 5 scenarios: p >= 0.062
+    assert _verdict(0.2, +1, 0.01, 30) == "supported" and _verdict(-0.2, +1, 0.01, 30) == "not supported"
+    assert _verdict(0.2, +1, 0.2, 30) == "same direction, not significant"
