@@ -46,7 +46,9 @@ class MeshcatDisplay(LeafSystem):
                 meshcat.SetTransform(lab.path, RigidTransform(FACING, along(lab.x, lab.z)))
                 self._visible(lab.path, lab.visible, None)
         for i, s in enumerate(self.states):
-            meshcat.SetObject(f"/cobot/belief/{s}", Box(BAR_WIDTH, BAR_DEPTH, 1.0), BAR_RGBA)
+            # the bar's height is the scale of its box, and its place the transform of the box's parent:
+            # a viewer applies a transform as the whole matrix, which would reset a scale set on the same path
+            meshcat.SetObject(f"/cobot/belief/{s}/bar", Box(BAR_WIDTH, BAR_DEPTH, 1.0), BAR_RGBA)
             meshcat.SetObject(f"/cobot/belief_base/{s}", Box(BAR_WIDTH + 0.02, BAR_DEPTH, 0.01), Rgba(0.3, 0.3, 0.3, 1))
             meshcat.SetTransform(f"/cobot/belief_base/{s}", RigidTransform(FACING, along(self.board.bar_x(i), 0.0)
                                                                            + BEHIND))
@@ -76,7 +78,7 @@ class MeshcatDisplay(LeafSystem):
             path = f"/cobot/belief/{s}"
             if abs(self._sent.get(path, -1.0) - h) > 2e-3:
                 self._sent[path] = h
-                self.meshcat.SetProperty(path, "scale", [1.0, 1.0, h], time_in_recording=t)
+                self.meshcat.SetProperty(f"{path}/bar", "scale", [1.0, 1.0, h], time_in_recording=t)
                 self.meshcat.SetTransform(path, RigidTransform(FACING, centre), time_in_recording=t)
         step = read(self, context, "ground_truth")
         truth = step.truth if step.truth in self.states else step.reactive_truth

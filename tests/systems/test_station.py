@@ -227,3 +227,26 @@ def test_a_scenario_yaml_chooses_pomcp(tmp_path):
     assert summary["robot"] == "proactive" and summary["tasks"] == 2
     steps = (tmp_path / "o" / "steps.csv").read_text().splitlines()
     assert len(steps) > 2  # the POMCP robot decided every observed step
+
+
+def test_the_live_bars_show_the_belief():
+    """Read the live scene after a few steps: each bar's box carries its belief as its height
+    (scale), and no transform is set on the box itself, which in the viewer would reset that scale
+    (a transform is the object's whole matrix); its place is its parent's transform."""
+    import msgpack
+    from pydrake.geometry import Meshcat, MeshcatParams
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    station = build_station(ScenarioConfig(robot="proactive", tasks=1, seed=1), meshcat=meshcat)
+    from pydrake.systems.analysis import Simulator
+    display = station.diagram.GetSubsystemByName("meshcat_display")
+    simulator = Simulator(station.diagram)
+    simulator.Initialize()
+    simulator.AdvanceTo(8.0)  # two decisions in
+    belief = display.GetInputPort("belief").Eval(display.GetMyContextFromRoot(simulator.get_context()))
+    assert belief.max() > belief.min()  # bars of different heights
+    for i, s in enumerate(display.states):
+        scale = msgpack.unpackb(meshcat._GetPackedProperty(f"/cobot/belief/{s}/bar", "scale"))["value"]
+        _, h = display.board.bar(i, belief[i])
+        assert scale[2] == pytest.approx(h, abs=2e-3), s
+        assert meshcat._GetPackedTransform(f"/cobot/belief/{s}/bar") == b""  # nothing resets the scale
+        assert meshcat._GetPackedTransform(f"/cobot/belief/{s}") != b""
