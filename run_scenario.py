@@ -104,6 +104,8 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
     from cobot_drake.live import serve_until_interrupted, wait_for_viewer
     from cobot_drake.station import build_station
     out.mkdir(parents=True, exist_ok=True)
+    if record is not None:  # every output path is checked before simulating
+        _check_writable(record)
     meshcat = None
     if cfg.human == "operator" and not meshcat_live:
         raise UsageError("run_scenario.py: --human operator needs --meshcat (the person plays at its control panel)")
@@ -122,7 +124,10 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
                   f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)
     from cobot_drake.executor import progress_bar
     progress = progress_bar(cfg.tasks, desc=cfg.robot, unit="task")
-    tasks_file = (out / "tasks.csv").open("w", newline="")
+    # the tasks as they finish go to tasks.csv.partial, which replaces tasks.csv once the run has
+    # ended: a run that fails or is interrupted leaves an earlier tasks.csv as it was
+    partial = out / "tasks.csv.partial"
+    tasks_file = partial.open("w", newline="")
     writer = csv.DictWriter(tasks_file, task_columns())
     writer.writeheader()
 
@@ -160,10 +165,21 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
         write_choices(out / "choices.csv", station.cell.human.chooser)
         header["choices"] = len(station.cell.human.chooser.log)
     summary = write_summary(out / "summary.json", header, logs, cfg.robot != "none")
+    partial.replace(out / "tasks.csv")
     print(json.dumps(summary), flush=True)
     if meshcat_live and wait:
         serve_until_interrupted()
     return summary
+
+
+def _check_writable(path: Path) -> None:
+    """That ``path`` can be written (its folder made if need be), or the OSError naming it."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    existed = path.exists()
+    with path.open("a"):
+        pass
+    if not existed:
+        path.unlink()
 
 
 def write_choices(path: Path, picks) -> None:
@@ -311,6 +327,7 @@ def calibrate(argv) -> int:
 
 def main(argv=None) -> int:
     warnings.showwarning = _show_warning  # one line on stderr, without the source line
+    single, args = False, None
     try:
         argv = sys.argv[1:] if argv is None else list(argv)
         if not argv:  # the main job: a short experiment
@@ -321,7 +338,7 @@ def main(argv=None) -> int:
             return ablation(argv[1:])
         if argv[0] == "calibrate":
             return calibrate(argv[1:])
-        args = _parser().parse_args(argv)
+        args, single = _parser().parse_args(argv), True
         if args.robot is None and not args.scenario:
             raise UsageError("run_scenario.py: give --robot (or --scenario), or use 'experiment'")
         cfg = _config(args, "run_scenario.py", RUN_FIELDS)
@@ -347,7 +364,11 @@ def main(argv=None) -> int:
         print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("\ninterrupted: finished tasks and runs are kept; rerun to resume", file=sys.stderr)
+        if single:
+            print(f"\ninterrupted: the tasks it finished are in {args.out / 'tasks.csv.partial'}; a rerun starts the "
+                  "run over", file=sys.stderr)
+        else:
+            print("\ninterrupted: finished runs are kept; rerun the same command to resume", file=sys.stderr)
         return 130
     return 0
 

@@ -250,3 +250,29 @@ def test_the_live_bars_show_the_belief():
         assert scale[2] == pytest.approx(h, abs=2e-3), s
         assert meshcat._GetPackedTransform(f"/cobot/belief/{s}/bar") == b""  # nothing resets the scale
         assert meshcat._GetPackedTransform(f"/cobot/belief/{s}") != b""
+
+
+def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_path):
+    """A bad model file is found while starting: the earlier run's tasks.csv is left as it was,
+    and nothing is written beside it."""
+    import shutil
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "tasks.csv").write_text("the earlier run's tasks\n")
+    models = tmp_path / "models"
+    shutil.copytree(REPO / "models", models)
+    (models / "timing.yaml").write_text((models / "timing.yaml").read_text().replace("t_max: [30.0,", "t_max: [-1,"))
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1",
+                           "--out", str(out), "--models-dir", str(models)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "timing.yaml" in proc.stderr and "t_max" in proc.stderr
+    assert (out / "tasks.csv").read_text() == "the earlier run's tasks\n"
+
+
+def test_a_record_path_that_cannot_be_written_is_refused_before_simulating(tmp_path):
+    record = Path("/proc/no-such-folder/replay.html")
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "40",
+                           "--out", str(tmp_path / "o"), "--record", str(record)], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 2 and "/proc/no-such-folder" in proc.stderr, proc.stderr
+    out = tmp_path / "o"
+    assert not (out / "tasks.csv.partial").exists() and not (out / "tasks.csv").exists()  # before the first task
