@@ -25,6 +25,7 @@ import csv
 import dataclasses
 import json
 import os
+import shutil
 import sys
 import time
 import warnings
@@ -201,6 +202,9 @@ def _experiment_parser():
     _add_seed_argument(p)
     _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
+    p.add_argument("--redo-changed", action="store_true",
+                   help="redo the runs in --out if a model file or the code changed since they were made "
+                        "(without it, such an --out is refused)")
     p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS),
                    help=f"comma-separated conditions, of: {', '.join(CONDITIONS)}")
     p.add_argument("--offline-robot", action="store_true",
@@ -281,15 +285,26 @@ def experiment(argv) -> int:
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
     meta = args.out / "experiment.json"
+    from cobot_drake.provenance import differences, provenance
     settings = {k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}
     settings["first_seed"] = base.seed
     settings["conditions"] = list(conditions)
     settings["engine"] = args.engine
     start = time.perf_counter()
+    record = provenance(base)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
-        if meta.is_file() and json.loads(meta.read_text()) != settings:
-            raise UsageError(f"{prog}: {args.out} holds runs with other settings ({meta}); choose another --out")
-        meta.write_text(json.dumps(settings, indent=2) + "\n")
+        if meta.is_file():
+            old = json.loads(meta.read_text())
+            if {k: v for k, v in old.items() if k != "provenance"} != settings:
+                raise UsageError(f"{prog}: {args.out} holds runs with other settings ({meta}); choose another --out")
+            changed = differences(old.get("provenance", {}), record)
+            if changed and not args.redo_changed:
+                raise UsageError(f"{prog}: {args.out}: {changed}; rerun with --redo-changed to redo its runs, "
+                                 "or choose another --out")
+            if changed:
+                print(f"{changed}: its runs are redone", file=sys.stderr)
+                shutil.rmtree(args.out / "runs", ignore_errors=True)
+        meta.write_text(json.dumps({**settings, "provenance": record}, indent=2) + "\n")
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
                        cluster=args.cluster)
     print((args.out / "table1.md").read_text())
@@ -331,7 +346,7 @@ def main(argv=None) -> int:
     try:
         argv = sys.argv[1:] if argv is None else list(argv)
         if not argv:  # the main job: a short experiment
-            return experiment(["--scenarios", "2", "--tasks", "20", "--out", "out/experiment"])
+            return experiment(["--scenarios", "2", "--tasks", "20", "--out", "out/experiment", "--redo-changed"])
         if argv[0] == "experiment":
             return experiment(argv[1:])
         if argv[0] == "ablation":

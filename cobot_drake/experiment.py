@@ -139,8 +139,10 @@ def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path, engine:
         simulated = station.simulated_s
     try:
         (tmp / "tasks.json").write_text(json.dumps([t.to_dict() for t in logs]))
+        from .provenance import provenance
         write_summary(tmp / "summary.json", {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
-                                             "engine": engine, "simulated_s": simulated}, logs, cfg.robot != "none")
+                                             "engine": engine, "simulated_s": simulated, "provenance": provenance(cfg)},
+                      logs, cfg.robot != "none")
     except OSError as exc:  # a full disk: say where, and leave only the .partial folder (never taken as done)
         raise OutputError(exc.errno, f"cannot write the run {condition}/scenario {k} to {tmp}: {exc.strerror}") from None
     shutil.rmtree(final, ignore_errors=True)

@@ -201,3 +201,30 @@ def test_the_runner_engine_gives_the_diagrams_results(tmp_path):
         b = json.loads((tmp_path / "r" / "runs" / c / "scenario_000" / "tasks.json").read_text())
         assert a == b
     assert (tmp_path / "d" / "table1.md").read_text() == (tmp_path / "r" / "table1.md").read_text()
+
+
+def test_a_changed_model_file_is_never_reused_silently(tmp_path):
+    """A reward changed in a copy of models/: the rerun on the same --out is refused with one line
+    naming the file, and redone with --redo-changed; each run folder records what produced it."""
+    import shutil
+    import subprocess
+    import sys
+    repo = Path(__file__).resolve().parents[2]
+    models = tmp_path / "models"
+    shutil.copytree(repo / "models", models)
+    out = tmp_path / "exp"
+    cmd = [sys.executable, str(repo / "run_scenario.py"), "experiment", "--scenarios", "1", "--tasks", "2",
+           "--engine", "runner", "--jobs", "1", "--conditions", "reactive", "--models-dir", str(models),
+           "--out", str(out)]
+    first = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
+    summary = json.loads((out / "runs" / "reactive" / "scenario_000" / "summary.json").read_text())
+    assert summary["provenance"]["inputs"]["models/robot_rewards.yaml"]
+    rewards = models / "robot_rewards.yaml"
+    rewards.write_text(rewards.read_text().replace('idle: [6.0, "the product was inspected', 'idle: [60.0, "the product was inspected', 1))
+    refused = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert refused.returncode == 2 and "robot_rewards.yaml changed" in refused.stderr and "Traceback" not in refused.stderr
+    redone = subprocess.run(cmd + ["--redo-changed"], capture_output=True, text=True, timeout=300)
+    assert redone.returncode == 0, redone.stderr
+    again = json.loads((out / "runs" / "reactive" / "scenario_000" / "summary.json").read_text())
+    assert again["provenance"] != summary["provenance"] and again["mean_reward"] != summary["mean_reward"]

@@ -1,0 +1,75 @@
+"""What produced a run: a content hash of every model file it may read, the package version and
+the git commit. Pure Python.
+
+    record = provenance(cfg)          # {"inputs": {file: sha256}, "version": ..., "commit": ...}
+    changed = differences(old, record) # the first input that changed, as one line, or None
+
+An experiment keeps the record in its ``experiment.json`` and every run folder in its
+``summary.json``; a resume compares it, so a changed model file is never reused silently.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _version() -> str:
+    try:
+        from importlib.metadata import version
+        return version("cobot-drake")
+    except Exception:  # not installed (run from a checkout)
+        return "unknown"
+
+
+def _commit() -> str | None:
+    """The checkout's git commit, with '+changes' when files git tracks differ from it; None outside git."""
+    if not (REPO / ".git").exists():
+        return None
+    try:
+        head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=10).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return (head + ("+changes" if dirty else "")) or None
+
+
+def model_files(cfg) -> dict[str, Path]:
+    """Every model file a run of ``cfg`` may read, by the name it is reported under: the models
+    folder's files, the robot's POMDPX file and the human types' POMDPX files."""
+    from .collab.human import model_file
+    folder = model_file("schedule.yaml", cfg.models_dir).parent
+    files = {f"models/{p.name}": p for p in sorted(folder.iterdir()) if p.is_file() and p.suffix != ".py"}
+    if cfg.robot_model is not None:
+        files[f"robot_model:{cfg.robot_model}"] = Path(cfg.robot_model)
+    for name, file, _ in cfg.human_models:
+        files[f"human_model {name}:{file}"] = Path(file)
+    return files
+
+
+def provenance(cfg) -> dict:
+    """The record of what produces runs of ``cfg``."""
+    return {"inputs": {name: _sha256(path) for name, path in model_files(cfg).items()},
+            "version": _version(), "commit": _commit()}
+
+
+def differences(old: dict, new: dict) -> str | None:
+    """The first way ``new`` differs from ``old``, as one line naming the file (or None)."""
+    before, after = old.get("inputs", {}), new.get("inputs", {})
+    for name in sorted(set(before) | set(after)):
+        if before.get(name) != after.get(name):
+            what = "is new" if name not in before else "is gone" if name not in after else "changed"
+            return f"the model file {name} {what} since these runs were made"
+    for key in ("version", "commit"):
+        if old.get(key) != new.get(key):
+            return f"the code's {key} changed since these runs were made ({old.get(key)} → {new.get(key)})"
+    return None
