@@ -5,7 +5,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: run test bench clean
+.PHONY: run test test-fast bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,6 +18,10 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q -n 2 $(ARGS)
+
+# the edit-test loop: the pure core's unit tests, without the slow ones (make test runs everything)
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -n 2 -m "not slow" tests/collab tests/pomdp tests/test_stats.py tests/test_scenario.py $(ARGS)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_planners.py $(ARGS)

@@ -76,6 +76,7 @@ def test_intervention_gives_takeover_or_warning(types):
     assert h.choose_action() == "warnRobot"
 
 
+@pytest.mark.slow
 def test_trust_drawn_per_scenario_with_two_thirds(types):
     trust = [Human.create(np.random.default_rng(s), types=types).trust for s in range(900)]
     assert abs(np.mean(trust) - 2 / 3) < 0.05

@@ -118,6 +118,7 @@ def test_the_stop_gesture_starts_five_seconds_after_the_take_over():
     assert s.step.action == "warnRobot" and 0.3 * timing.warn < s.step.duration_s < 3 * timing.warn  # drawn
 
 
+@pytest.mark.slow
 def test_the_reactions_plumbing(tmp_path):
     f = tmp_path / "s.yaml"
     f.write_text("robot: reactive\nreactions: logged\n")

@@ -177,6 +177,7 @@ def test_scenario_runs_and_is_reproducible(kind):
     assert 0.0 <= s["success_rate"] <= 1.0
 
 
+@pytest.mark.slow
 def test_robots_help_over_a_long_scenario():
     """Over 3 × 40 tasks both robots raise the success rate above the human alone (paper Fig. 7b),
     and the reactive robot draws more warnings than the proactive one (Table 1)."""

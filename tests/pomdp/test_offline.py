@@ -54,6 +54,7 @@ def test_rocksample_bounds_are_consistent():
     assert s.lower_bound > 10.0  # better than exiting at once (10·γ^3 ≈ 8.6)
 
 
+@pytest.mark.slow
 def test_tag_loads_and_solves_within_a_time_limit(tmp_path):
     p = tmp_path / "tag.pomdpx"
     p.write_text(tag_pomdpx())

@@ -25,6 +25,7 @@ def test_despot_on_tiger_reaches_the_offline_bounds(tiger_bounds):
     assert ev.ci95 < 3.5
 
 
+@pytest.mark.slow  # about two minutes: make test runs it, make test-fast leaves it out
 def test_pomcp_on_tiger_reaches_the_offline_bounds(tiger_bounds):
     t = tiger()
     planner = POMCP(t, np.random.default_rng(1), POMCPConfig(budget_s=None, max_simulations=5000))
@@ -32,6 +33,7 @@ def test_pomcp_on_tiger_reaches_the_offline_bounds(tiger_bounds):
     assert _within_bounds_neighbourhood(ev, tiger_bounds), (ev.mean_return, ev.ci95)
 
 
+@pytest.mark.slow
 def test_pomcp_random_rollouts_are_worse_on_tiger(tiger_bounds):
     """The known pitfall, kept visible: textbook random rollouts misjudge Tiger."""
     t = tiger()
