@@ -9,10 +9,10 @@ the outcomes not listed. Rows must sum to 1 (±1e-6).
 from __future__ import annotations
 
 import math
-
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+import numpy as np
 import yaml
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
@@ -162,6 +162,14 @@ def duration(file, field: str, raw: Any, low: float = 0.0) -> tuple[float, float
     if not q1 <= median <= q3:
         raise ConfigError(file, f.name("median"), median, f"the median must lie within the iqr {iqr}")
     return median, math.log(q3 / q1) / (2.0 * Z75)
+
+
+def lognormal_draw(median: float, sigma: float, rng) -> float:
+    """One length from the log-normal of :func:`duration`; ``median`` itself when ``sigma`` is 0
+    (and then nothing is drawn)."""
+    if sigma <= 0:
+        return median
+    return float(median * np.exp(sigma * rng.standard_normal()))
 
 
 def probability_row(file, field: str, row: Any, outcomes: Sequence[str]) -> list[float]:

@@ -22,7 +22,8 @@ import numpy as np
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP, ModelError
 from ..pomdp.pomdpx import read_pomdpx
-from .config import ConfigError, Fields, check_number, duration, load_yaml, model_path, probability_row
+from .config import ConfigError, Fields, check_number, duration, load_yaml, lognormal_draw, model_path, \
+    probability_row
 from .ground_truth import TruthProfile
 
 HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tired", "Recovery",
@@ -67,8 +68,7 @@ def _policy_from(mdp: POMDP, kind: str, temperature: float) -> np.ndarray:
     for i, state in enumerate(mdp.states):
         if state not in WALKS_AWAY_FROM + OUTCOME_STATES and not mdp.terminal[i]:
             R[_A["walkAway"], i, :] -= 1e3
-    mdp = POMDP.create(name=mdp.name, states=mdp.states, actions=mdp.actions, observations=None, T=mdp.T, R=R,
-                       discount=mdp.discount, terminal_states=[s for s, t in zip(mdp.states, mdp.terminal) if t])
+    mdp = mdp.with_tables(R=R)
     sol = value_iteration(mdp)
     if kind == "greedy":
         p = np.zeros((mdp.n_states, mdp.n_actions))
@@ -574,10 +574,8 @@ class Human:
                                        self.schedule.draw_type(task, self.rng_type or self.rng))
         if self.type_name not in self.types:
             raise KeyError(f"human type {self.type_name!r} is not registered; known: {sorted(self.types)}")
-        if self.grasp_seed is not None:
-            g = self.grasp_seed
-            self.rng_grasp = np.random.default_rng(np.random.SeedSequence(g.entropy, spawn_key=g.spawn_key + (task,)))
-        for seed, name in ((self.duration_seed, "rng_duration"), (self.choice_seed, "rng")):
+        for seed, name in ((self.grasp_seed, "rng_grasp"), (self.duration_seed, "rng_duration"),
+                           (self.choice_seed, "rng")):
             if seed is not None:  # a stream of this task's own: what the robot did in earlier tasks moves nothing
                 setattr(self, name, np.random.default_rng(np.random.SeedSequence(seed.entropy,
                                                                                  spawn_key=seed.spawn_key + (task,))))
@@ -649,20 +647,23 @@ class Human:
         answers = robot_action in ROBOT_INTERVENTIONS and self.chooser is None and \
             (self.reactions.answers_while_warning or s not in ("WarningTheRobot", "RobotIsWarned"))
         # (a person playing her answers with her own gestures: a stop gesture cancels the take-over)
+        landed = False
         if answers and grasp_first and action == "graspAttempt" and s not in OUTCOME_STATES + ("TaskRobot",):
-            grasp_ok = self.draw_grasp_success() if grasp_success is None else bool(grasp_success)
             landing = self.schedule.landing_while_arm_reaches
             if landing < 1.0:  # the arm reaching for the product decides whether her lift lands
-                grasp_ok = bool(rng.random() < landing)
-            if grasp_ok:
-                answers, nxt = False, "Evaluating"  # her lift lands (GlobalSuccess once it does)
+                landed = bool(rng.random() < landing)
+            else:
+                landed = self.draw_grasp_success() if grasp_success is None else bool(grasp_success)
+            grasp_ok = landed
+            if landed:
+                answers = False  # she does not answer: her lift is done
             else:
                 s, action = "FailedToGrasp", None  # she answers after her failed lift, from there
                 self.counters.observe(s)
         if s in OUTCOME_STATES or s == "TaskRobot":
             nxt = s
-        elif grasp_ok and grasp_first:
-            pass
+        elif landed:
+            nxt = "Evaluating"  # her lift lands (GlobalSuccess once it does)
         elif s == "WarningTheRobot" and action != "warnRobot":
             nxt = s  # she watched the robot before her stop gesture
         elif answers:
@@ -672,9 +673,7 @@ class Human:
             nxt = "TaskRobot" if approved else "WarningTheRobot"
             if not approved and takeover_at is not None:
                 r = self.reactions
-                delay = r.warning_delay_s * (float(np.exp(r.warning_delay_sigma * rng.standard_normal()))
-                                             if r.warning_delay_sigma > 0 else 1.0)
-                self.warn_from_s = takeover_at + delay
+                self.warn_from_s = takeover_at + lognormal_draw(r.warning_delay_s, r.warning_delay_sigma, rng)
                 self.lead_in = r.lead_in > 0 and bool(rng.random() < r.lead_in)
         elif robot_action == "point" and s == "NoAttention":
             nxt = "Evaluating"  # reminded: back to the product

@@ -17,7 +17,7 @@ from ..pomdp.belief import Recovery, predict, update
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
-from .config import ConfigError, Fields, duration, load_yaml, model_path
+from .config import ConfigError, Fields, duration, load_yaml, lognormal_draw, model_path
 from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code, observable_code
 from .robot_models import SITUATION_SEPARATOR, situation
 
@@ -350,7 +350,7 @@ class Timing:
         median = self.human_duration(action, grasp_success, state)
         if not self.drawn:
             return median
-        return float(median * np.exp(self.human_sigma(action, grasp_success, state) * rng.standard_normal()))
+        return lognormal_draw(median, self.human_sigma(action, grasp_success, state), rng)
 
 
 HUMAN_TIMING_KEYS = {"grasp_success": "grasp_success", "grasp_failed": "grasp_failed", "warnRobot": "warn",

@@ -183,9 +183,7 @@ def with_answers(model: POMDP, refusals: dict[tuple[str, str], float]) -> POMDP:
             continue  # the design gives her no choice here
         row[warned] *= p / w
         row[~warned] *= (1.0 - p) / (1.0 - w)
-    return POMDP.create(name=model.name, states=model.states, actions=model.actions, observations=model.observations,
-                        T=T, O=model.O, R=model.R, discount=model.discount,
-                        terminal_states=[s for s, t in zip(model.states, model.terminal) if t])
+    return model.with_tables(T=T)
 
 
 @dataclass(frozen=True)

@@ -221,17 +221,23 @@ class POMDP(ModelSizes):
 
     def with_terminal_states(self, names: Sequence[str]) -> "POMDP":
         """A copy of this model in which ``names`` are absorbing, zero-reward states."""
+        return self.with_tables(terminal_states=tuple(names))
+
+    def with_tables(self, T=None, R=None, terminal_states: Sequence[str] | None = None) -> "POMDP":
+        """A copy of this model, validated as any, with ``T``, ``R`` or the terminal states replaced
+        (each kept where not given)."""
         return POMDP.create(
             name=self.name,
             states=self.states,
             actions=self.actions,
             observations=self.observations,
-            T=self.T,
+            T=self.T if T is None else T,
             O=self.O,
-            R=self.R,
+            R=self.R if R is None else R,
             discount=self.discount,
             initial_belief=self.initial_belief,
-            terminal_states=tuple(names),
+            terminal_states=tuple(s for s, t in zip(self.states, self.terminal) if t)
+            if terminal_states is None else terminal_states,
             fully_observable=self.fully_observable,
         )
 
