@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .collab.human import WALKS_AWAY_FROM
 from .scenario import ScenarioConfig
 from .stats import wilson_interval
 
@@ -240,7 +241,7 @@ def world_rows(reactive, alone) -> list[dict]:
                                                 None)) is not None]
     rows.append(_share_row("world: tasks in which she walks away", len(walks), len(reactive), *WALKED_AWAY_TASKS))
     rows.append(_share_row("world: walks away begun neither Tired nor in Recovery",
-                           sum(s not in ("Tired", "Recovery") for s, _ in walks), len(walks), *WALKED_AWAY_NOT_TIRED))
+                           sum(s not in WALKS_AWAY_FROM for s, _ in walks), len(walks), *WALKED_AWAY_NOT_TIRED))
     rows.append(_share_row("world: walks away begun before 15 s", sum(start < 15.0 for _, start in walks), len(walks),
                            *WALKED_AWAY_BEFORE_15S))
     refused_tasks = [(t, r) for t in reactive if (r := _refusals(t))]

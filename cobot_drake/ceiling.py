@@ -28,6 +28,7 @@ class ScriptedTakeover:
     situation_belief = np.ones(1)
     estimate = "TaskHuman"
     learned = ()
+    last_chance_s = None
 
     def __init__(self, at: int | None):
         self.at = at
@@ -46,6 +47,9 @@ class ScriptedTakeover:
         return "graspPlanning" if self.at is not None and self.decisions < self.at else "idle"
 
     def executed(self, action: str) -> None:
+        pass
+
+    def task_ended(self, robot_placed: bool) -> None:
         pass
 
     @staticmethod

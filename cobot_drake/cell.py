@@ -100,20 +100,19 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
         model, clock = load_proactive_model(path, rewards), load_proactive_clock(timing.t_max, path)
     else:
         model, clock, derived = load_timed_proactive_model(timing, model_file("proactive_timed.yaml", models), rewards,
-                                                     source=timing.source, hazards=cfg.hazards)
+                                                           hazards=cfg.hazards)
     if cfg.robot_model is None and cfg.learning != "off":
         learner = AnswerLearner(model, Prior(cfg.prior_weight), count_unseen=cfg.learning == "unseen-accepted")
 
     def planner_for(m):
         return make_planner(cfg.planner.kind, m, rng, **dict(cfg.planner.settings))
     timed = cfg.robot_model is None and cfg.proactive_model == "timed"
-    robot = ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
-                           planner_for=planner_for, plan_while_waiting=timed)
-    if timed and cfg.last_chance == "on":
-        # it also decides at its last chance, four ticks early: the decision, the arm's start, its
-        # status and the product's place each take a tick before the lift counts
-        robot.last_chance_s = derived.last_chance_s - 4 * cfg.period_s
-    return robot
+    # the timed robot also decides at its last chance, four ticks early: the decision, the arm's
+    # start, its status and the product's place each take a tick before the lift counts
+    last_chance = derived.last_chance_s - 4 * cfg.period_s if timed and cfg.last_chance == "on" else None
+    return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
+                          planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
+                          last_chance_s=last_chance)
 
 
 class HumanModelWarning(UserWarning):

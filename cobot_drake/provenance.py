@@ -10,6 +10,7 @@ An experiment keeps the record in its ``experiment.json`` and every run folder i
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import subprocess
 from pathlib import Path
@@ -21,6 +22,7 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+@functools.lru_cache(maxsize=1)  # the running code's: once a process (every run of an experiment asks)
 def _version() -> str:
     try:
         from importlib.metadata import version
@@ -29,6 +31,7 @@ def _version() -> str:
         return "unknown"
 
 
+@functools.lru_cache(maxsize=1)
 def _commit() -> str | None:
     """The checkout's git commit, with '+changes' when files git tracks differ from it; None outside git."""
     if not (REPO / ".git").exists():

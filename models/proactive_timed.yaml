@@ -18,7 +18,9 @@
 #   - the take-over's pace: P(a planned take-over places the product during one of her steps) =
 #     her step / the release time.
 # The arm keeps a grasp planned while it waits (planning leaves her as she was: the '*' row), so a
-# take-over in the model is a planned one.
+# take-over in the model is a planned one. The rows are those of models/proactive_robot.yaml (v2),
+# each reason kept, with their late GlobalFail entry taken out and the rest scaled to sum to one:
+# the product's fall is now the timing's hazard, the same for every situation.
 name: proactive-timed
 description: Proactive POMDP robot with two-stage anticipation, its clock derived from the world's timing.
 discount: [0.95, "a task lasts a handful of steps; the horizon covers a whole task"]

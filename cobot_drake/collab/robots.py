@@ -27,7 +27,8 @@ class ProactiveRobot:
 
     def __init__(self, model: POMDP, planner: Planner, recovery: Recovery | str = Recovery.LIKELIHOOD,
                  observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None,
-                 learner=None, planner_for: Callable[[POMDP], Planner] | None = None, plan_while_waiting: bool = False):
+                 learner=None, planner_for: Callable[[POMDP], Planner] | None = None, plan_while_waiting: bool = False,
+                 phase_from_clock: bool = False, last_chance_s: float | None = None):
         """By default an observation is coded with the robot's own context (its last attempt
         failed, the task phase of ``clock``) into :data:`.observation.CONTEXT_OBSERVATIONS`;
         ``observation_code`` replaces that, e.g. :func:`.observation.reference_code` runs the
@@ -36,9 +37,12 @@ class ProactiveRobot:
         the learner rebuilds from them, with a planner from ``planner_for``. With ``plan_while_waiting``
         the arm keeps a grasp planned where the model would idle: its model gives idle and planning
         one row (planning leaves her as she was), so planning is never worse, and it makes the planned
-        take-over that model assumes the real one."""
-        self.plan_while_waiting = plan_while_waiting
-        self.last_chance_s: float | None = None  # set for a robot that decides at its last chance too
+        take-over that model assumes the real one. With ``phase_from_clock`` the belief takes the task
+        phase from the clock at each observation (a long step of hers can skip a phase the model's
+        flow would pass through). With ``last_chance_s`` it also decides then, if her step is still
+        going on (:class:`.task.PlannerProcess`)."""
+        self.plan_while_waiting, self.phase_from_clock = plan_while_waiting, phase_from_clock
+        self.last_chance_s = last_chance_s
         self._last_obs: Observation | None = None
         self.model, self.planner, self.recovery = model, planner, Recovery(recovery)
         self.learner, self.planner_for = learner, planner_for
@@ -101,7 +105,7 @@ class ProactiveRobot:
             elif self._asked[0] == "point":
                 self.learner.answer(*self._asked, refused=False)
                 self._asked = None
-        if self.plan_while_waiting and not first:  # a timed robot reads the phase off its clock
+        if self.phase_from_clock and not first:
             prior = self._at_phase(predict(self.model, self.belief, self.last_action),
                                    self.clock.phase(task_time_s, obs.gesture))
             self.belief = update(self.model, prior, self.last_action, self.code(obs, task_time_s), self.recovery,
@@ -200,6 +204,11 @@ class ReactiveRobot:
     else TaskHuman."""
 
     kind = "reactive"
+    last_chance_s = None  # it decides once per step of hers only
+    learned = ()  # and learns nothing of her answers
+
+    def task_ended(self, robot_placed: bool) -> None:
+        pass
 
     def __init__(self, model: POMDP, help_timeout_s: float = 15.0, rules: str = "authors"):
         if rules not in REACTIVE_RULES:

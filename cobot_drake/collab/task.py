@@ -312,11 +312,10 @@ class PlannerProcess:
             s.task, s.decisions = info.index, ()
         if info.outcome is not None and s.task == info.index and s.ended != info.index:
             s.ended = info.index
-            if hasattr(s.robot, "task_ended"):  # the trays: who placed the product, if anyone
-                s.robot.task_ended(info.who == "robot")
+            s.robot.task_ended(info.who == "robot")  # the trays: who placed the product, if anyone
             return
         fresh = (rec.task, rec.step) != (s.decision.task, s.decision.step)
-        last_chance = getattr(s.robot, "last_chance_s", None)
+        last_chance = s.robot.last_chance_s
         if info.running and rec.task == info.index and rec.step > 0 and fresh:
             obs = Observation(rec.gesture, rec.detected, product.tray if product.task == info.index else "none",
                               rec.confidence)
@@ -335,7 +334,7 @@ class PlannerProcess:
         belief = tuple(float(x) for x in s.robot.situation_belief)
         name = obs.name if obs is not None else s.decision.observation
         s.decision = Decision(info.index, step, action, estimate, name, belief, s.robot.planned, t,
-                              getattr(s.robot, "learned", ()), len(s.decisions) + 1)
+                              s.robot.learned, len(s.decisions) + 1)
         s.decisions = s.decisions + (s.decision,)
 
 

@@ -64,9 +64,10 @@ def _lognormal_survival(u: float, median: float, sigma: float) -> float:
     return 0.5 * math.erfc(math.log(u / median) / (sigma * math.sqrt(2.0)))
 
 
-def derive(timing: Timing, source: str = "timing.yaml") -> Derived:
+def derive(timing: Timing) -> Derived:
     """Every time-dependent number of the proactive model from the world's timing. A timing from
-    which they cannot be derived is a :class:`ConfigError` naming ``source``, the field and the value."""
+    which they cannot be derived is a :class:`ConfigError` naming its file, the field and the value."""
+    source = timing.source
     drop = timing.t_max + timing.drop_after
     if timing.lift_after >= drop:
         raise ConfigError(source, "robot.lift_after", timing.lift_after,
@@ -119,10 +120,7 @@ def derive(timing: Timing, source: str = "timing.yaml") -> Derived:
     return d
 
 
-HAZARDS = ("phases", "late")  # the late hazard only, or each phase's own
-
-
-def load_timed_proactive_model(timing: Timing, path=None, rewards_path=None, source: str = "timing.yaml",
+def load_timed_proactive_model(timing: Timing, path=None, rewards_path=None,
                                hazards: str = "phases") -> tuple[POMDP, TaskClock, Derived]:
     """The proactive POMDP of ``path`` (default ``models/proactive_timed.yaml``) with the numbers of
     :func:`derive`: the phases' paces, the late hazard on every outcome that leaves the product on
@@ -132,7 +130,7 @@ def load_timed_proactive_model(timing: Timing, path=None, rewards_path=None, sou
     Returns (model, clock, derived)."""
     path, data = load_yaml(path or model_path("proactive_timed.yaml"))
     f = Fields(path, "", data, ["name", "description", "discount", "transitions", "observation"])
-    d = derive(timing, source)
+    d = derive(timing)
     states, sit = phased_states(), PROACTIVE_STATES
     index = {name: i for i, name in enumerate(states)}
     flow = phase_flow({"early": d.advance_early, "middle": d.advance_middle})

@@ -86,10 +86,9 @@ def _robot(learning=True):
     model, clock, d = load_timed_proactive_model(TIMING)
     rng = np.random.default_rng(0)
     planner_for = lambda m: make_planner("despot", m, rng, scenarios=50, trials=5)  # noqa: E731
-    robot = ProactiveRobot(model, planner_for(model), clock=clock, learner=AnswerLearner(model) if learning else None,
-                           planner_for=planner_for, plan_while_waiting=True)
-    robot.last_chance_s = d.last_chance_s - 0.2
-    return robot
+    return ProactiveRobot(model, planner_for(model), clock=clock, learner=AnswerLearner(model) if learning else None,
+                          planner_for=planner_for, plan_while_waiting=True, phase_from_clock=True,
+                          last_chance_s=d.last_chance_s - 0.2)
 
 
 def test_a_refused_take_over_is_learned_and_the_next_task_plans_on_it():
