@@ -3,7 +3,7 @@
 
 One run:
     python run_scenario.py --robot {proactive,reactive,none} --tasks N --seed S [--scenario FILE.yaml]
-        [--out DIR] [--meshcat] [--record FILE.html] [--har {model,oracle}] [--human-model TYPE=FILE.pomdpx]...
+        [--out DIR] [--overwrite] [--meshcat] [--record FILE.html] [--har {model,oracle}] [--human-model TYPE=FILE.pomdpx]...
     writes DIR/tasks.csv (row by row as tasks end), DIR/steps.csv and DIR/summary.json.
 
 The simulated human against the authors' logs:
@@ -47,6 +47,8 @@ RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reacti
 # all but robot, tasks and seed, which the experiment sets, and the operator's fields
 EXPERIMENT_FIELDS = tuple(f for f in RUN_FIELDS if f not in ("robot", "tasks", "seed", "human", "operator_fallback"))
 
+ABLATION_FIELDS = ("reactions", "models_dir")  # the shared settings an ablation takes from the command line
+
 
 class UsageError(Exception):
     pass
@@ -61,7 +63,11 @@ def _parser():
     p = _Parser(prog="run_scenario.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     schema.add_arguments(p, RUN_FIELDS)
     p.add_argument("--scenario", type=Path, help="scenario YAML (see cobot_drake.scenario)")
-    p.add_argument("--out", type=Path, default=Path("out"))
+    p.add_argument("--out", type=Path, default=Path("out/run"),
+                   help="the run's folder (default out/run); one that holds an earlier run is refused unless "
+                        "--overwrite")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the earlier run in --out (a single run cannot resume: it starts over)")
     p.add_argument("--meshcat", action="store_true", help="serve a live Meshcat view on localhost: the clock starts "
                    "once a browser connects (or Enter, or --wait-s); the replay stays on the page until Ctrl-C")
     p.add_argument("--no-wait", action="store_true", help="with --meshcat: start at once and exit at the end (scripts)")
@@ -97,14 +103,28 @@ def _config(args, prog: str, names, base=None):
         raise UsageError(f"{prog}: argument {exc.field}: {exc.reason} (value: {exc.value!r})") from None
 
 
+RUN_FILES = ("tasks.csv", "tasks.csv.partial", "steps.csv", "summary.json", "choices.csv")  # what a single run writes
+
+
 def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, realtime_rate: float | None = None,
-            wait: bool = True, wait_s: float | None = None, meshcat_host: str = "localhost") -> dict:
+            wait: bool = True, wait_s: float | None = None, meshcat_host: str = "localhost",
+            overwrite: bool = False) -> dict:
     """One run. With ``meshcat_live`` the clock starts once a viewer is there (unless not ``wait``),
     runs at ``realtime_rate`` (default 1; with only ``record``, as fast as possible), and the
-    replay is published to the live page, served until Ctrl-C."""
+    replay is published to the live page, served until Ctrl-C. An ``out`` that holds an earlier
+    run's files is refused unless ``overwrite``: a single run does not resume, so it never
+    replaces what it was not asked to."""
     from cobot_drake.live import serve_until_interrupted, wait_for_viewer
     from cobot_drake.station import build_station
-    out.mkdir(parents=True, exist_ok=True)
+    earlier = [name for name in RUN_FILES if (out / name).exists()]
+    if earlier and not overwrite:
+        raise UsageError(f"run_scenario.py: {out} holds an earlier run ({', '.join(earlier)}); choose another --out, "
+                         f"or pass --overwrite to replace it")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        _check_writable(out / "summary.json")
+    except OSError as exc:
+        raise UsageError(f"run_scenario.py: --out {out} cannot be written: {exc.strerror or exc}") from None
     if record is not None:  # every output path is checked before simulating
         _check_writable(record)
     meshcat = None
@@ -124,21 +144,21 @@ def run_one(cfg, out: Path, meshcat_live=False, record: Path | None = None, real
             print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
                   f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)
     from cobot_drake.executor import progress_bar
-    progress = progress_bar(cfg.tasks, desc=cfg.robot, unit="task")
-    # the tasks as they finish go to tasks.csv.partial, which replaces tasks.csv once the run has
-    # ended: a run that fails or is interrupted leaves an earlier tasks.csv as it was
-    partial = out / "tasks.csv.partial"
-    tasks_file = partial.open("w", newline="")
-    writer = csv.DictWriter(tasks_file, task_columns())
-    writer.writeheader()
 
     def on_task(t: TaskLog):
         writer.writerow(task_row(t))
         tasks_file.flush()
         progress.update(1)
 
+    station = build_station(cfg, meshcat=meshcat, on_task=on_task)  # a bad model file fails here, writing nothing
+    # the tasks as they finish go to tasks.csv.partial, which replaces tasks.csv once the run has
+    # ended: a run that fails or is interrupted leaves an earlier tasks.csv as it was
+    partial = out / "tasks.csv.partial"
+    tasks_file = partial.open("w", newline="")
+    writer = csv.DictWriter(tasks_file, task_columns())
+    writer.writeheader()
+    progress = progress_bar(cfg.tasks, desc=cfg.robot, unit="task")
     try:
-        station = build_station(cfg, meshcat=meshcat, on_task=on_task)
         if meshcat is not None:
             if meshcat_live and wait:
                 wait_for_viewer(meshcat.GetNumActiveConnections, wait_s=wait_s, stdin=sys.stdin)
@@ -202,9 +222,7 @@ def _experiment_parser():
     _add_seed_argument(p)
     _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
-    p.add_argument("--redo-changed", action="store_true",
-                   help="redo the runs in --out if a model file or the code changed since they were made "
-                        "(without it, such an --out is refused)")
+    _add_redo_argument(p)
     p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS),
                    help=f"comma-separated conditions, of: {', '.join(CONDITIONS)}")
     p.add_argument("--offline-robot", action="store_true",
@@ -249,14 +267,15 @@ def ablation(argv) -> int:
     p.add_argument("--out", type=Path, default=Path("out/ablation"))
     _add_seed_argument(p)
     _add_executor_arguments(p)
+    _add_redo_argument(p)
     p.add_argument("--scenario", type=Path, help="scenario YAML with the shared settings")
-    schema.add_arguments(p, ("reactions",))
+    schema.add_arguments(p, ABLATION_FIELDS)
     for axis in ABLATION_AXES.values():
         p.add_argument(axis.cli, dest=axis.name, default=",".join(f"{v:g}" for v in axis.values),
                        help=f"values of {axis.name}, comma-separated (conditions: {', '.join(axis.conditions)})")
     args = p.parse_args(argv)
     _check_counts(args, prog)
-    base = dataclasses.replace(_config(args, prog, ("reactions",)), tasks=args.tasks, seed=args.first_seed)
+    base = dataclasses.replace(_config(args, prog, ABLATION_FIELDS), tasks=args.tasks, seed=args.first_seed)
     axes = {}
     for name, axis in ABLATION_AXES.items():
         values = _floats(getattr(args, name), name)
@@ -266,7 +285,12 @@ def ablation(argv) -> int:
             raise UsageError(f"{prog}: {exc}") from None
         if values:
             axes[name] = values
-    csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster)
+    from cobot_drake.experiment import output_folder
+    from cobot_drake.provenance import provenance
+    settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}, "first_seed": base.seed}
+    with output_folder(args.out):  # the lock first: the settings file is part of what it guards
+        _claim(prog, args, "ablation.json", settings, provenance(base))
+        csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
     return 0
 
@@ -284,8 +308,7 @@ def experiment(argv) -> int:
             CONDITIONS[c].config(base, 0)
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
-    meta = args.out / "experiment.json"
-    from cobot_drake.provenance import differences, provenance
+    from cobot_drake.provenance import provenance
     settings = {k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}
     settings["first_seed"] = base.seed
     settings["conditions"] = list(conditions)
@@ -293,24 +316,34 @@ def experiment(argv) -> int:
     start = time.perf_counter()
     record = provenance(base)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
-        if meta.is_file():
-            old = json.loads(meta.read_text())
-            if {k: v for k, v in old.items() if k != "provenance"} != settings:
-                raise UsageError(f"{prog}: {args.out} holds runs with other settings ({meta}); choose another --out")
-            changed = differences(old.get("provenance", {}), record)
-            if changed and not args.redo_changed:
-                raise UsageError(f"{prog}: {args.out}: {changed}; rerun with --redo-changed to redo its runs, "
-                                 "or choose another --out")
-            if changed:
-                print(f"{changed}: its runs are redone", file=sys.stderr)
-                shutil.rmtree(args.out / "runs", ignore_errors=True)
-        meta.write_text(json.dumps({**settings, "provenance": record}, indent=2) + "\n")
+        _claim(prog, args, "experiment.json", settings, record)
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
                        cluster=args.cluster)
     print((args.out / "table1.md").read_text())
     print(f"{args.scenarios} scenarios x {len(conditions)} conditions in {time.perf_counter() - start:.0f} s; "
           f"report, figures and tables in {args.out}/")
     return 0
+
+
+def _claim(prog: str, args, name: str, settings: dict, record: dict) -> None:
+    """Claim ``args.out`` for these settings in its record file ``name``
+    (:func:`cobot_drake.provenance.claim_folder`), redoing its runs when an input changed and
+    ``--redo-changed`` asks for it; refusals are usage errors."""
+    from cobot_drake.provenance import FolderError, claim_folder
+    try:
+        changed = claim_folder(args.out / name, settings, record, args.redo_changed)
+    except FolderError as exc:
+        raise UsageError(f"{prog}: {exc}") from None
+    if changed:
+        print(f"{changed}: its runs are redone", file=sys.stderr)
+        for runs in [args.out / "runs", *args.out.glob("*=*")]:
+            shutil.rmtree(runs, ignore_errors=True)
+
+
+def _add_redo_argument(p) -> None:
+    p.add_argument("--redo-changed", action="store_true",
+                   help="redo the runs in --out if a model file or the code changed since they were made "
+                        "(without it, such an --out is refused)")
 
 
 def _show_warning(message, category, *args, **kwargs):
@@ -364,7 +397,7 @@ def main(argv=None) -> int:
         if args.meshcat_host != "localhost" and not (args.meshcat or args.record):
             raise UsageError("run_scenario.py: --meshcat-host needs --meshcat or --record")
         run_one(cfg, args.out, args.meshcat, args.record, args.realtime_rate, not args.no_wait, args.wait_s,
-                args.meshcat_host)
+                args.meshcat_host, args.overwrite)
     except UsageError as exc:
         print(str(exc), file=sys.stderr)
         return 2
@@ -380,8 +413,8 @@ def main(argv=None) -> int:
         return 2
     except KeyboardInterrupt:
         if single:
-            print(f"\ninterrupted: the tasks it finished are in {args.out / 'tasks.csv.partial'}; a rerun starts the "
-                  "run over", file=sys.stderr)
+            print(f"\ninterrupted: the tasks it finished are in {args.out / 'tasks.csv.partial'}; a single run "
+                  "cannot resume: rerun with --overwrite to start it over, or with another --out", file=sys.stderr)
         else:
             print("\ninterrupted: finished runs are kept; rerun the same command to resume", file=sys.stderr)
         return 130

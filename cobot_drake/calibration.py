@@ -287,7 +287,17 @@ def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, pr
     """Every calibration row for the human of ``base`` (its reactions, types, timing); writes
     ``calibration.json`` and ``calibration.md`` to ``out``. ``jobs`` local processes or the Dask
     ``cluster`` (:func:`cobot_drake.executor.make_executor`)."""
-    out.mkdir(parents=True, exist_ok=True)
+    from .experiment import output_folder, write_atomic
+    from .provenance import provenance
+    with output_folder(out):
+        report = _calibrate(base, scenarios, jobs, progress, cluster)
+        report["provenance"] = provenance(base)
+        write_atomic(out / "calibration.json", json.dumps(report, indent=2) + "\n")
+        write_atomic(out / "calibration.md", calibration_markdown(report))
+    return report
+
+
+def _calibrate(base: ScenarioConfig, scenarios: int, jobs: int, progress, cluster) -> dict:
     alone = [t for run in _runs(base, "none", scenarios, jobs, cluster, progress) for t in run]
     rows = human_rows(alone)
     everyone, by_robot = list(alone), {}
@@ -303,8 +313,6 @@ def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, pr
               "world_passed": sum(r["pass"] for r in world), "world_total": len(world),
               "older_passed": sum(r["pass"] for r in rows if r not in world), "older_total": len(rows) - len(world),
               "baseline": BASELINE}
-    (out / "calibration.json").write_text(json.dumps(report, indent=2) + "\n")
-    (out / "calibration.md").write_text(calibration_markdown(report))
     return report
 
 
@@ -349,8 +357,12 @@ def calibration_markdown(report: dict) -> str:
              f"reactions {report['baseline']['reactions']}: {report['baseline']['passed']} of "
              f"{report['baseline']['total']}), and {report['world_passed']} of {report['world_total']} rows "
              "from §6 (`world:`, the human of the reactive runs step by step). Authors: their logged runs; "
-             "ours: the plant-free runner, the diagram's world.", "",
-             "| row | ours | authors | accepted range | tolerance | n (ours) | pass |", "|---|---|---|---|---|---|---|"]
+             "ours: the plant-free runner, the diagram's world.", ""]
+    if "provenance" in report:
+        p = report["provenance"]
+        lines += [f"Made by cobot-drake {p['version']} at commit {p['commit'] or 'unknown'} from "
+                  f"{len(p['inputs'])} model files (their hashes: `calibration.json`, provenance).", ""]
+    lines += ["| row | ours | authors | accepted range | tolerance | n (ours) | pass |", "|---|---|---|---|---|---|---|"]
     for r in report["rows"]:
         share = "%" in r["tolerance"] and "Wilson" in r["tolerance"]
         lines.append(f"| {r['name']} | {_fmt(r['ours'], share)} | {_fmt(r['authors'], share)} | "

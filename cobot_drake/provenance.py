@@ -76,3 +76,35 @@ def differences(old: dict, new: dict) -> str | None:
         if old.get(key) != new.get(key):
             return f"the code's {key} changed since these runs were made ({old.get(key)} → {new.get(key)})"
     return None
+
+
+class FolderError(ValueError):
+    """An output folder holds runs made with other settings, or from changed inputs."""
+
+
+def claim_folder(meta: Path, settings: dict, record: dict, redo_changed: bool) -> str | None:
+    """Check the record file ``meta`` of an output folder against this call's ``settings`` and
+    provenance ``record``, then write them to it. Other settings are refused (:class:`FolderError`
+    naming ``meta``); a changed input is refused unless ``redo_changed``, in which case the change
+    is returned (one line) and the caller redoes the folder's runs. None: the runs there can be
+    reused. Call it holding the folder's lock."""
+    if meta.is_file():
+        import json
+        old = json.loads(meta.read_text())
+        if {k: v for k, v in old.items() if k != "provenance"} != settings:
+            raise FolderError(f"{meta.parent} holds runs with other settings ({meta}); choose another --out")
+        changed = differences(old.get("provenance", {}), record)
+        if changed and not redo_changed:
+            raise FolderError(f"{meta.parent}: {changed}; rerun with --redo-changed to redo its runs, "
+                              "or choose another --out")
+    else:
+        changed = None
+    _write_json(meta, {**settings, "provenance": record})
+    return changed
+
+
+def _write_json(path: Path, data: dict) -> None:
+    import json
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2) + "\n")
+    tmp.replace(path)

@@ -40,6 +40,8 @@ def test_a_tiny_calibration_report(tmp_path):
     assert step["pass"]  # the calibrated first look: drawn around 4.1 s, within the logged 3.1-5.6 s
     saved = json.loads((tmp_path / "calibration.json").read_text())
     assert saved["passed"] == sum(r["pass"] for r in rows) and saved["reactions"] == "logged"
+    assert saved["provenance"]["inputs"]["models/human_tired.yaml"]  # what produced it
+    assert "at commit" in (tmp_path / "calibration.md").read_text()
     md = (tmp_path / "calibration.md").read_text()
     assert "| row | ours | authors | accepted range | tolerance | n (ours) | pass |" in md
 

@@ -110,7 +110,8 @@ def test_a_pomdpx_type_picks_its_actions_as_the_type_it_replaces(tmp_path):
 
 @pytest.mark.slow
 def test_the_cli_takes_terminal_states_and_warns_on_stderr(tmp_path):
-    base = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(tmp_path)]
+    base = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(tmp_path),
+            "--overwrite"]  # three runs into one folder
     ok = subprocess.run(base + ["--human-model", f"normal={HAND}"], capture_output=True, text=True, timeout=300)
     assert ok.returncode == 0 and "warning" not in ok.stderr, ok.stderr
     costly = _costly_grasp(tmp_path)

@@ -228,3 +228,27 @@ def test_a_changed_model_file_is_never_reused_silently(tmp_path):
     assert redone.returncode == 0, redone.stderr
     again = json.loads((out / "runs" / "reactive" / "scenario_000" / "summary.json").read_text())
     assert again["provenance"] != summary["provenance"] and again["mean_reward"] != summary["mean_reward"]
+
+
+@pytest.mark.slow
+def test_an_ablation_folder_records_its_inputs_and_refuses_a_changed_one(tmp_path):
+    import shutil
+    repo = Path(__file__).resolve().parents[2]
+    models = tmp_path / "models"
+    shutil.copytree(repo / "models", models)
+    out = tmp_path / "abl"
+    cmd = [sys.executable, str(repo / "run_scenario.py"), "ablation", "--scenarios", "1", "--tasks", "1", "--jobs", "1",
+           "--har-error", "0.1", "--trust", "", "--t-max", "", "--despot-trials", "", "--models-dir", str(models),
+           "--out", str(out)]
+    first = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
+    record = json.loads((out / "ablation.json").read_text())
+    assert record["provenance"]["inputs"]["models/robot_rewards.yaml"] and record["tasks"] == 1
+    rewards = models / "robot_rewards.yaml"
+    rewards.write_text(rewards.read_text().replace('idle: [6.0, "the product was inspected', 'idle: [60.0, "the product was inspected', 1))
+    refused = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert refused.returncode == 2 and "robot_rewards.yaml changed" in refused.stderr and "Traceback" not in refused.stderr
+    redone = subprocess.run(cmd + ["--redo-changed"], capture_output=True, text=True, timeout=300)
+    assert redone.returncode == 0 and "its runs are redone" in redone.stderr, redone.stderr
+    other = subprocess.run([*cmd[:6], "2", *cmd[7:]], capture_output=True, text=True, timeout=300)  # --tasks 2
+    assert other.returncode == 2 and "other settings" in other.stderr

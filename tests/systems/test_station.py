@@ -254,7 +254,7 @@ def test_the_live_bars_show_the_belief():
 
 def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_path):
     """A bad model file is found while starting: the earlier run's tasks.csv is left as it was,
-    and nothing is written beside it."""
+    and nothing is written beside it, even when the run was asked to replace it."""
     import shutil
     out = tmp_path / "o"
     out.mkdir()
@@ -263,9 +263,39 @@ def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_pa
     shutil.copytree(REPO / "models", models)
     (models / "timing.yaml").write_text((models / "timing.yaml").read_text().replace("t_max: [30.0,", "t_max: [-1,"))
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1",
-                           "--out", str(out), "--models-dir", str(models)], capture_output=True, text=True, timeout=120)
+                           "--out", str(out), "--models-dir", str(models), "--overwrite"], capture_output=True, text=True,
+                          timeout=120)
     assert proc.returncode == 2 and "timing.yaml" in proc.stderr and "t_max" in proc.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["tasks.csv"]
     assert (out / "tasks.csv").read_text() == "the earlier run's tasks\n"
+
+
+def test_a_single_run_never_replaces_an_earlier_run_unless_asked(tmp_path):
+    """A second run into a folder that holds a run is refused before simulating, naming the files,
+    and leaves them as they were; --overwrite replaces them. An interruption says it cannot resume."""
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "tasks.csv.partial").write_text("an interrupted run's tasks\n")
+    cli = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(out)]
+    refused = subprocess.run(cli, capture_output=True, text=True, timeout=120)
+    assert refused.returncode == 2 and "holds an earlier run (tasks.csv.partial)" in refused.stderr, refused.stderr
+    assert "--overwrite" in refused.stderr and "Traceback" not in refused.stderr
+    assert (out / "tasks.csv.partial").read_text() == "an interrupted run's tasks\n"
+    assert not (out / "tasks.csv").exists()
+    replaced = subprocess.run(cli + ["--overwrite"], capture_output=True, text=True, timeout=120)
+    assert replaced.returncode == 0, replaced.stderr
+    assert (out / "tasks.csv").read_text().count("\n") == 2 and not (out / "tasks.csv.partial").exists()
+
+
+def test_an_interrupted_single_run_does_not_promise_a_resume(monkeypatch, tmp_path, capsys):
+    import run_scenario
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(run_scenario, "run_one", interrupted)
+    assert run_scenario.main(["--robot", "none", "--tasks", "1", "--out", str(tmp_path)]) == 130
+    err = capsys.readouterr().err
+    assert "cannot resume" in err and "resume" not in err.replace("cannot resume", "")
 
 
 def test_a_record_path_that_cannot_be_written_is_refused_before_simulating(tmp_path):
