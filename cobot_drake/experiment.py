@@ -386,6 +386,48 @@ def _cell(v, ci=None, pct=False):
     return f"{v:.2f}" + (f" ± {ci:.2f}" if ci is not None else "")
 
 
+BRIEF_METRICS = ("success_rate", "warnings_per_scenario", "mean_reward", "mean_task_duration_s")
+
+
+def brief_table(table: dict, width: int = 100) -> str:
+    """Table 1 without its reference columns, as aligned text of at most ``width`` columns: the
+    metrics of :data:`BRIEF_METRICS`, a column per condition run (mean ± 95 % t half-width); more
+    conditions than fit go on into a further table below."""
+    def render(conds):
+        rows = [["", *(CONDITIONS[c].label for c in conds)]]
+        for key in BRIEF_METRICS:
+            m = METRICS[key]
+            rows.append([m.label, *(_cell(table[c][key], table[c]["ci95"][key], m.percent) for c in conds)])
+        widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+        return ["  ".join(cell.rjust(w) if i else cell.ljust(w) for i, (cell, w) in enumerate(zip(r, widths))).rstrip()
+                for r in rows]
+
+    blocks, chunk = [], []
+    for c in [c for c in table if c != "_meta"]:
+        if chunk and max(map(len, render(chunk + [c]))) > width:
+            blocks.append(render(chunk))
+            chunk = []
+        chunk.append(c)
+    blocks.append(render(chunk))
+    return "\n\n".join("\n".join(b) for b in blocks)
+
+
+def headline(table: dict, claims: list[dict]) -> str:
+    """One sentence on what the run shows: the proactive robot's success and warnings beside the
+    reactive robot's (with the paired test over scenarios), and the authors' robot's if it ran."""
+    if "proactive" not in table or "reactive" not in table:
+        return ""
+    p, r = table["proactive"], table["reactive"]
+    claim = next((c for c in claims if c["claim"] == "proactive succeeds more than reactive (long run)"), None)
+    test = f" (tasks {claim['tasks']}: paired p = {claim['p_value']:.3f}, {claim['verdict']})" if claim else ""
+    authors = (f"; the authors' proactive robot {100 * table['authors_proactive']['success_rate']:.1f} %"
+               if "authors_proactive" in table else "")
+    return (f"Under the {table['_meta']['reactions']} human, our proactive robot succeeded in "
+            f"{100 * p['success_rate']:.1f} % of tasks against the reactive robot's {100 * r['success_rate']:.1f} %"
+            f"{test}{authors}, with {p['warnings_per_scenario']:.1f} warnings per scenario against "
+            f"{r['warnings_per_scenario']:.1f}.")
+
+
 def table_markdown(table: dict) -> str:
     """Table 1: a row per metric of the registry; a column per condition, with the reference
     columns (the paper, the authors' logs, their first attempts) of the robot it reproduces before it."""
@@ -661,7 +703,9 @@ def learning_figure(runs, out: Path, n_tasks: int, shown: int = 4) -> bool:
                 for t in tasks:
                     last = next((mean for k, mean, _ in t.learned if k == key), last)
                     m[i, t.index - 1] = last
-            ax.plot(np.arange(1, n_tasks + 1), np.nanmean(m, axis=0), label=key.removeprefix("grasp:"))
+            seen = np.isfinite(m).sum(axis=0)  # scenarios whose robot had learned it by that task
+            mean = np.where(seen > 0, np.nansum(m, axis=0) / np.maximum(seen, 1), np.nan)
+            ax.plot(np.arange(1, n_tasks + 1), mean, label=key.removeprefix("grasp:"))
         ax.set_title(f"{CONDITIONS[cond].label}: P(she refuses a take-over), learned", fontsize=10)
         ax.set_xlabel("task index")
         ax.set_ylim(0, 1)
@@ -695,7 +739,7 @@ class Axis:
     def check(self, values) -> None:
         bad = [v for v in values if not self.low <= v <= self.high or (self.whole and v != int(v))]
         if bad:
-            raise ValueError(f"{self.name} values must lie in [{self.low:g}, {self.high:g}]"
+            raise ValueError(f"{self.cli} values must lie in [{self.low:g}, {self.high:g}]"
                              f"{' and be whole numbers' if self.whole else ''}, got {bad}")
 
 
@@ -715,9 +759,9 @@ ROBOTS_ONLY = ("proactive", "reactive")  # HAR and trust do not touch the human 
 ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
     Axis("har_error", (0.0, 0.1, 0.2, 0.3), ROBOTS_ONLY, _har_error, 0.0, 0.5),
     Axis("trust", (0.0, 0.5, 1.0), ROBOTS_ONLY, lambda c, v: dataclasses.replace(c, trust_probability=v),
-         FIELDS["trust_probability"].low, FIELDS["trust_probability"].high),
+         FIELDS["trust_probability"].low, FIELDS["trust_probability"].high, flag="--trust-probability"),
     Axis("t_max_s", (20.0, 30.0, 40.0), DEFAULT_CONDITIONS, lambda c, v: dataclasses.replace(c, t_max_s=v),
-         FIELDS["t_max_s"].low, FIELDS["t_max_s"].high, flag="--t-max"),
+         FIELDS["t_max_s"].low, FIELDS["t_max_s"].high),
     # the online planning budget: the proactive robot only
     Axis("despot_trials", (5.0, 30.0, 100.0), ("proactive",),
          lambda c, v: dataclasses.replace(c, planner=c.planner.with_settings(trials=int(v))),

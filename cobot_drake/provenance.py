@@ -49,9 +49,8 @@ def _commit() -> str | None:
 def model_files(cfg) -> dict[str, Path]:
     """Every model file a run of ``cfg`` may read, by the name it is reported under: the models
     folder's files, the robot's POMDPX file and the human types' POMDPX files."""
-    from .collab.human import model_file
-    folder = model_file("schedule.yaml", cfg.models_dir).parent
-    files = {f"models/{p.name}": p for p in sorted(folder.iterdir()) if p.is_file() and p.suffix != ".py"}
+    from .collab.config import model_files as folder_files
+    files = {f"models/{name}": p for name, p in folder_files(cfg.models_dir).items()}
     if cfg.robot_model is not None:
         files[f"robot_model:{cfg.robot_model}"] = Path(cfg.robot_model)
     for name, file, _ in cfg.human_models:

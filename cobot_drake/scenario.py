@@ -8,7 +8,7 @@
     har_noise_m: 0.022      # optional: HAR sensor noise (default: the calibrated one)
     trust_probability: 0.67 # optional
     t_max_s: 30.0           # optional: the task's time limit
-    models_dir: my_models   # optional: a folder of model files replacing the shipped ones
+    models_dir: my_models   # optional: model files replacing the shipped ones of the same names
     human_models: {stubborn: stubborn.pomdpx}   # optional: human types from POMDPX MDPs
 
 :class:`ScenarioConfig` validates every field on construction (also on ``dataclasses.replace``)
@@ -205,7 +205,8 @@ FIELDS: dict[str, Field] = {f.name: f for f in (
     Field("trust_probability", "number", "P(the human trusts the robot), per scenario", low=0.0, high=1.0,
           optional=True),
     Field("t_max_s", "number", "the task's time limit in seconds", low=1.0, high=3600.0, optional=True),
-    Field("models_dir", "path", "a folder of model files (human types, schedule, ...) replacing the shipped ones",
+    Field("models_dir", "path", "a folder of model files (human types, schedule, ...): each replaces the shipped "
+          "file of its name, the others stay",
           optional=True),
     Field("human_models", "human_models", "a human type from a POMDPX MDP, solved as the file defines it: "
           "TYPE=FILE[:terminal=GS,GF] (terminal: force these states terminal)", flag="--human-model"),
@@ -310,12 +311,26 @@ def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConf
 
 
 # --- the command line ---------------------------------------------------------------------------
+def _default_text(name: str, spec: Field) -> str:
+    """' (default: X)' for a field whose help does not say its default already."""
+    default = ScenarioConfig.__dataclass_fields__[name].default
+    if "default" in spec.help or spec.kind == "flag":
+        return ""
+    if default is None:
+        return " (default: the model files')"
+    if default == ():
+        return " (default: none)"
+    if name == "planner":
+        return f" (default: {default.kind})"
+    return f" (default: {default})"
+
+
 def add_arguments(parser: argparse.ArgumentParser, names=None) -> None:
     """Add a flag for each scenario field named (default: all that have one), derived from :data:`FIELDS`."""
     for name, spec in FIELDS.items():
         if spec.cli is None or (names is not None and name not in names):
             continue
-        kw: dict = {"dest": name, "default": None, "help": spec.help}
+        kw: dict = {"dest": name, "default": None, "help": spec.help + _default_text(name, spec)}
         if spec.kind == "choice":
             kw["choices"] = list(spec.choices)
         elif spec.kind in ("count", "seed"):

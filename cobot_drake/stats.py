@@ -37,9 +37,10 @@ def paired_permutation_p(differences, seed: int = 0) -> float:
     """Two-sided p-value of the paired sign-flip permutation test of mean(differences) = 0
     (``scipy.stats.permutation_test`` on one sample). Exact for up to :data:`EXACT_UP_TO`
     differences, else :data:`MONTE_CARLO_FLIPS` random sign flips drawn from ``seed``. ``None``
-    entries are left out; all-zero differences give 1."""
+    entries are left out; all-zero differences give 1, and so does one difference (its two sign
+    flips are equally extreme)."""
     d = np.asarray([x for x in differences if x is not None], dtype=float)
-    if d.size == 0 or np.allclose(d, 0):
+    if d.size < 2 or np.allclose(d, 0):
         return 1.0
     result = _scipy_stats().permutation_test((d,), np.mean, permutation_type="samples", vectorized=True, axis=-1,
                                      n_resamples=np.inf if d.size <= EXACT_UP_TO else MONTE_CARLO_FLIPS,

@@ -108,7 +108,7 @@ def test_meshcat_host_beyond_localhost_warns(tmp_path):
 
 
 def test_meshcat_host_default_is_localhost_without_warning():
-    import run_scenario
+    from cobot_drake import cli as run_scenario
     assert run_scenario._parser().parse_args(["--robot", "none"]).meshcat_host == "localhost"
     assert run_scenario.meshcat_host_warning("localhost") is None
     assert run_scenario.meshcat_host_warning("127.0.0.1") is None

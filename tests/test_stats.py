@@ -25,6 +25,7 @@ def test_exact_sign_flip_p_equals_enumeration():
     by_hand = np.mean(np.abs((flips * d).mean(axis=1)) >= abs(d.mean()) - 1e-12)
     assert paired_permutation_p(d) == pytest.approx(by_hand)
     assert paired_permutation_p([1.0, None, 2.0]) == pytest.approx(0.5)  # None left out: 2 of 4 patterns
+    assert paired_permutation_p([0.4]) == 1.0  # one scenario: both flips are as extreme
     assert smallest_p(5) == 0.0625 and smallest_p(30) == pytest.approx(2 / 20001)
 
 

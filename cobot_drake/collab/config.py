@@ -41,6 +41,16 @@ def model_path(name: str) -> Path:
     return MODELS_DIR / name
 
 
+def model_files(models_dir=None) -> dict[str, Path]:
+    """The model files a run reads, by file name: the shipped ones, each replaced by the file of
+    that name in ``models_dir`` where it has one (an overlay; a new name there is added)."""
+    shipped = model_path("schedule.yaml").parent
+    files = {p.name: p for p in sorted(shipped.iterdir()) if p.is_file() and p.suffix != ".py"}
+    if models_dir is not None:
+        files.update({p.name: p for p in sorted(Path(models_dir).iterdir()) if p.is_file() and p.suffix != ".py"})
+    return files
+
+
 def load_yaml(path, allow_empty: bool = False) -> tuple[Path, dict]:
     """Read a YAML mapping; ``allow_empty`` reads an empty file as an empty mapping."""
     path = Path(path)

@@ -22,8 +22,8 @@ import numpy as np
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP, ModelError
 from ..pomdp.pomdpx import read_pomdpx
-from .config import ConfigError, Fields, check_number, duration, load_yaml, lognormal_draw, model_path, \
-    probability_row
+from .config import ConfigError, Fields, check_number, duration, load_yaml, lognormal_draw, model_files, \
+    model_path, probability_row
 from .ground_truth import TruthProfile
 
 HUMAN_STATES = ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention", "Tired", "Recovery",
@@ -220,8 +220,11 @@ def despot_style(t: HumanType) -> POMDP:
 
 
 def model_file(name: str, models_dir=None) -> Path:
-    """``name`` in ``models_dir``, or the shipped model file of that name."""
-    return Path(models_dir) / name if models_dir is not None else model_path(name)
+    """``name`` in ``models_dir`` where it is there, else the shipped model file of that name
+    (``models_dir`` overlays the shipped models: :func:`~.config.model_files`)."""
+    if models_dir is not None and (Path(models_dir) / name).is_file():
+        return Path(models_dir) / name
+    return model_path(name)
 
 
 def load_human_types(models_dir=None, schedule: "Schedule | None" = None) -> dict[str, HumanType]:
@@ -230,17 +233,17 @@ def load_human_types(models_dir=None, schedule: "Schedule | None" = None) -> dic
     without its file, a file whose ``type`` is not its name, and a type file the schedule never
     names are errors."""
     schedule = schedule or load_schedule(model_file("schedule.yaml", models_dir))
-    folder = model_file("schedule.yaml", models_dir).parent
     types = {}
     for name in schedule.type_names:
-        path = folder / f"human_{name}.yaml"
+        path = model_file(f"human_{name}.yaml", models_dir)
         if not path.is_file():
             raise ConfigError(schedule.source, f"types.{name}", name, f"no model file {path}")
         t = load_human_type(path)
         if t.name != name:
             raise ConfigError(path, "type", t.name, f"the file human_{name}.yaml must define type '{name}'")
         types[name] = t
-    for path in sorted(folder.glob("human_*.yaml")):
+    # a type file of the user's folder that the schedule does not name is a mistake; a shipped one is just unused
+    for path in sorted(Path(models_dir).glob("human_*.yaml")) if models_dir is not None else ():
         name = path.stem[len("human_"):]
         if name not in types:
             raise ConfigError(schedule.source, "types", name, f"{path.name} defines a human type that the schedule "
@@ -330,9 +333,9 @@ class LoggedReactions:
 
 
 def reaction_models(models_dir=None) -> tuple[str, ...]:
-    """The names of the reaction models: each file ``reactions_<name>.yaml`` in the models folder."""
-    folder = model_file("schedule.yaml", models_dir).parent
-    return tuple(sorted(p.stem[len("reactions_"):] for p in folder.glob("reactions_*.yaml")))
+    """The names of the reaction models: each file ``reactions_<name>.yaml`` of the models (shipped or overlaid)."""
+    return tuple(sorted(Path(n).stem[len("reactions_"):] for n in model_files(models_dir)
+                        if n.startswith("reactions_") and n.endswith(".yaml")))
 
 
 def reactions_file(name: str, models_dir=None) -> Path:

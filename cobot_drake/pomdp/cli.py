@@ -41,8 +41,8 @@ def _positive(kind):
     return parse
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="python -m cobot_drake.pomdp", description=__doc__)
+def _parser(prog: str = "python -m cobot_drake.pomdp") -> argparse.ArgumentParser:
+    p = _Parser(prog=prog, description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     common = _Parser(add_help=False)
     common.add_argument("model", help="POMDPX file")
@@ -121,10 +121,10 @@ def _evaluate(args, out):
         print(json.dumps(ev.as_dict()), file=out)
 
 
-def main(argv=None, out=None) -> int:
+def main(argv=None, out=None, prog: str = "python -m cobot_drake.pomdp") -> int:
     out = out or sys.stdout
     try:
-        args = _parser().parse_args(argv)
+        args = _parser(prog).parse_args(argv)
         {"solve": _solve, "evaluate": _evaluate}[args.command](args, out)
     except UsageError as exc:
         print(str(exc).splitlines()[0] if str(exc) else "usage error", file=sys.stderr)

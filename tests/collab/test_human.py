@@ -216,9 +216,24 @@ def test_the_registry_is_the_schedule_and_the_type_files(tmp_path):
     with pytest.raises(ConfigError, match="never names"):  # a type file nobody schedules is not ignored
         load_human_types(folder)
     (folder / "human_sleepy.yaml").unlink()
-    (folder / "human_tired.yaml").unlink()
+    schedule = folder / "schedule.yaml"
+    schedule.write_text(schedule.read_text().replace("  tired:\n", "  sleepy:\n"))
     with pytest.raises(ConfigError, match="no model file"):  # a scheduled type needs its file
         load_human_types(folder)
+
+
+def test_a_models_folder_overlays_the_shipped_models(tmp_path):
+    """A folder holding only human_tired.yaml replaces that file and keeps every other shipped one."""
+    from cobot_drake.collab.config import model_files, model_path
+    from cobot_drake.collab.human import load_human_types, reaction_models
+    (tmp_path / "human_tired.yaml").write_text(model_path("human_tired.yaml").read_text().replace(
+        "temperature: [0.4,", "temperature: [0.9,"))
+    types = load_human_types(tmp_path)
+    assert tuple(types) == ("normal", "stubborn", "distracted", "tired")
+    assert types["tired"].temperature == 0.9 and types["normal"].temperature == load_human_types()["normal"].temperature
+    files = model_files(tmp_path)
+    assert files["human_tired.yaml"] == tmp_path / "human_tired.yaml" and files["timing.yaml"] == model_path("timing.yaml")
+    assert reaction_models(tmp_path) == reaction_models() == ("logged", "paper")
 
 
 def test_an_unknown_type_is_an_error_not_normal(types):

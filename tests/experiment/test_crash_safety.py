@@ -93,7 +93,7 @@ def test_a_second_experiment_on_a_busy_out_is_refused(tmp_path):
 
 
 def test_an_out_below_a_file_is_one_line_and_exit_2(tmp_path, capsys):
-    import run_scenario
+    from cobot_drake import cli as run_scenario
     (tmp_path / "file").write_text("")
     assert run_scenario.main([*ARGS, "--out", str(tmp_path / "file" / "exp")]) == 2
     err = capsys.readouterr().err.strip()
@@ -102,7 +102,7 @@ def test_an_out_below_a_file_is_one_line_and_exit_2(tmp_path, capsys):
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
 def test_a_read_only_out_is_one_line_and_exit_2(tmp_path, capsys):
-    import run_scenario
+    from cobot_drake import cli as run_scenario
     (tmp_path / "ro").mkdir()
     (tmp_path / "ro").chmod(0o500)
     try:
@@ -113,7 +113,7 @@ def test_a_read_only_out_is_one_line_and_exit_2(tmp_path, capsys):
 
 
 def test_a_full_out_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):
-    import run_scenario
+    from cobot_drake import cli as run_scenario
 
     def full(self, data):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self))

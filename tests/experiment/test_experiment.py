@@ -125,12 +125,12 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     assert len(rows) == 2 * 2 + 2 + 3 + 1
     for axis in axes:
         assert (tmp_path / f"ablation_{axis}.png").read_bytes()[:4] == b"\x89PNG"
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--trust", "2"],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2 and "trust values must lie in [0, 1]" in proc.stderr
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--trust-probability",
+                           "2"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "--trust-probability values must lie in [0, 1]" in proc.stderr
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--despot-trials", "2.5"],
                           capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 2 and "despot_trials values must lie in [1, 1e+07]" in proc.stderr
+    assert proc.returncode == 2 and "--despot-trials values must lie in [1, 1e+07]" in proc.stderr
 
 
 def test_offline_robot_row(tmp_path):
@@ -238,7 +238,7 @@ def test_an_ablation_folder_records_its_inputs_and_refuses_a_changed_one(tmp_pat
     shutil.copytree(repo / "models", models)
     out = tmp_path / "abl"
     cmd = [sys.executable, str(repo / "run_scenario.py"), "ablation", "--scenarios", "1", "--tasks", "1", "--jobs", "1",
-           "--har-error", "0.1", "--trust", "", "--t-max", "", "--despot-trials", "", "--models-dir", str(models),
+           "--har-error", "0.1", "--trust-probability", "", "--t-max-s", "", "--despot-trials", "", "--models-dir", str(models),
            "--out", str(out)]
     first = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert first.returncode == 0, first.stderr

@@ -288,7 +288,7 @@ def test_a_single_run_never_replaces_an_earlier_run_unless_asked(tmp_path):
 
 
 def test_an_interrupted_single_run_does_not_promise_a_resume(monkeypatch, tmp_path, capsys):
-    import run_scenario
+    from cobot_drake import cli as run_scenario
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt

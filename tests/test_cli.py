@@ -1,0 +1,100 @@
+"""The command: cobot-drake / python -m cobot_drake / run_scenario.py, its subcommands, help and main job."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cobot_drake import __version__, cli
+
+REPO = Path(__file__).resolve().parents[1]
+PARSERS = {"run": cli._parser, "experiment": cli._experiment_parser, "ablation": cli._ablation_parser,
+           "calibrate": cli._calibrate_parser}
+
+
+@pytest.mark.parametrize("command", PARSERS)
+def test_every_flag_has_help_and_shows_its_default(command):
+    for action in PARSERS[command]()._actions:
+        assert action.help, (command, action.option_strings)
+        if action.default not in (None, False, "==SUPPRESS==") and action.option_strings != ["-h", "--help"]:
+            assert "default" in action.help, (command, action.option_strings, action.default)
+
+
+def test_the_usage_line_names_every_command():
+    usage = cli._parser().format_usage()
+    for command in cli.COMMANDS:
+        assert command in usage, command
+
+
+def _outside(*args, timeout=120):
+    """The command run from a folder outside the checkout."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    return subprocess.run(list(args), capture_output=True, text=True, timeout=timeout, cwd="/", env=env)
+
+
+def test_python_m_cobot_drake_works_from_any_folder():
+    proc = _outside(sys.executable, "-m", "cobot_drake", "--help")
+    assert proc.returncode == 0 and "cobot-drake experiment" in proc.stdout, proc.stderr
+    assert "usage: cobot-drake [run]" in proc.stdout
+    version = _outside(sys.executable, "-m", "cobot_drake", "--version")
+    assert version.returncode == 0 and version.stdout.strip() == f"cobot-drake {__version__}"
+
+
+def test_the_installed_command_works_from_any_folder():
+    command = Path(sys.executable).parent / "cobot-drake"
+    if not command.is_file():
+        pytest.skip("the package is not installed in this environment (pip install . makes the command)")
+    proc = _outside(str(command), "experiment", "--help")
+    assert proc.returncode == 0 and "usage: cobot-drake experiment" in proc.stdout, proc.stderr
+    pomdp = _outside(str(command), "pomdp", "--help")
+    assert pomdp.returncode == 0 and "solve" in pomdp.stdout, pomdp.stderr
+
+
+def test_an_unknown_command_is_misuse(capsys):
+    assert cli.main(["experimnet"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown command 'experimnet'" in err and "experiment" in err
+
+
+def test_the_version_matches_the_package_metadata():
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        assert version("cobot-drake") == __version__
+    except PackageNotFoundError:
+        pytest.skip("not installed")
+    assert (REPO / "LICENSE").read_text().startswith("BSD 3-Clause License")
+
+
+def _table(conditions):
+    from cobot_drake.collab.metrics import METRICS
+    row = {k: 0.5 for k in METRICS}
+    row["ci95"] = {k: 0.05 for k in METRICS}
+    return {**{c: dict(row) for c in conditions}, "_meta": {"reactions": "logged"}}
+
+
+def test_the_brief_table_fits_100_columns():
+    from cobot_drake.experiment import CONDITIONS, brief_table, headline
+    four = _table(("proactive", "reactive", "human_alone", "authors_proactive"))
+    text = brief_table(four)
+    assert max(map(len, text.splitlines())) <= 100 and "Success rate" in text and "authors' proactive" in text
+    every = _table(tuple(CONDITIONS))  # too many for one line: a line per condition, still within 100
+    text = brief_table(every)
+    assert max(map(len, text.splitlines())) <= 100 and all(CONDITIONS[c].label in text for c in CONDITIONS)
+    sentence = headline(four, [{"claim": "proactive succeeds more than reactive (long run)", "tasks": "21–40",
+                                "p_value": 0.01, "verdict": "supported"}])
+    assert sentence.startswith("Under the logged human, our proactive robot succeeded in 50.0 %")
+    assert "paired p = 0.010" in sentence and "authors' proactive robot 50.0 %" in sentence
+
+
+@pytest.mark.slow
+def test_the_main_job_prints_no_line_over_100_columns(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setitem(cli.MAIN_JOB, "scenarios", 1)
+    monkeypatch.setitem(cli.MAIN_JOB, "tasks", 3)
+    assert cli.main([]) == 0
+    out = capsys.readouterr().out
+    assert max(map(len, out.splitlines())) <= 100, out
+    assert "our proactive robot succeeded in" in out and "The full" in out
+    assert (tmp_path / "out" / "main" / "table1.md").is_file()
