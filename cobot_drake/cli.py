@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import csv
 import dataclasses
+import io
 import json
 import os
 import shutil
@@ -434,8 +435,20 @@ def calibrate(argv) -> int:
     return 0
 
 
+def _stacks_on_request() -> None:
+    """``kill -USR1 PID`` prints every thread's stack to stderr: where a run that does not answer is."""
+    import faulthandler
+    import signal
+    if hasattr(signal, "SIGUSR1"):
+        try:
+            faulthandler.register(signal.SIGUSR1, all_threads=True)
+        except (ValueError, RuntimeError, io.UnsupportedOperation, AttributeError):  # no usable stderr
+            pass
+
+
 def main(argv=None) -> int:
     warnings.showwarning = _show_warning  # one line on stderr, without the source line
+    _stacks_on_request()
     single, args = False, None
     try:
         argv = sys.argv[1:] if argv is None else list(argv)

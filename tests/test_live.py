@@ -92,10 +92,13 @@ def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
     proc.send_signal(signal.SIGINT)
     try:
         code = proc.wait(timeout=30)
-    except subprocess.TimeoutExpired:  # say where it hung: its last words after Ctrl-C
+    except subprocess.TimeoutExpired:  # say where it hung: its last words after Ctrl-C and every thread's stack
+        proc.send_signal(signal.SIGUSR1)
+        time.sleep(2)
         proc.kill()
         _, rest = proc.communicate(timeout=30)
-        raise AssertionError(f"no exit 30 s after Ctrl-C; stderr after the signal: {rest[-2000:]!r}") from None
+        raise AssertionError(f"no exit 30 s after Ctrl-C; stderr after the signal, with the stacks: "
+                             f"{rest[-6000:]}") from None
     assert code == 0
 
 

@@ -11,12 +11,14 @@ from .offline import AlphaVectorPolicy, OfflineSolution, solve
 from .planners import PLANNERS, make_planner
 from .planning import ParticleBelief, PlanResult, SearchStats
 from .pomcp import POMCP, POMCPConfig
-from .pomdpx import POMDPXError, read_pomdpx, write_cassandra, write_pomdpx
+from .cassandra import CassandraError, read_cassandra, write_cassandra
+from .pomdpx import POMDPXError, read_model, read_pomdpx, write_pomdpx
 from .sparse import SparsePOMDP
 
 __all__ = [
-    "AlphaVectorPolicy", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
+    "AlphaVectorPolicy", "CassandraError", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
     "OfflineSolution", "PLANNERS", "POMCP", "POMCPConfig", "POMDP", "POMDPXError", "ParticleBelief", "PlanResult",
-    "Recovery", "SearchStats", "SparsePOMDP", "evaluate", "make_planner", "read_pomdpx", "solve", "update", "value_iteration",
+    "Recovery", "SearchStats", "SparsePOMDP", "evaluate", "make_planner", "read_cassandra", "read_model",
+    "read_pomdpx", "solve", "update", "value_iteration",
     "write_cassandra", "write_pomdpx",
 ]

@@ -13,7 +13,7 @@ from .evaluate import evaluate
 from .model import ModelError
 from .offline import solve
 from .planners import PLANNERS, SettingError, make_planner
-from .pomdpx import read_pomdpx
+from .pomdpx import read_model
 
 # flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
 _SETTING_OF_FLAG = {"scenarios": "scenarios", "trials": "trials", "budget_ms": "budget_ms",
@@ -45,7 +45,7 @@ def _parser(prog: str = "python -m cobot_drake.pomdp") -> argparse.ArgumentParse
     p = _Parser(prog=prog, description=__doc__)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     common = _Parser(add_help=False)
-    common.add_argument("model", help="POMDPX file")
+    common.add_argument("model", help="the model: a POMDPX file, or Cassandra's .pomdp")
     common.add_argument("--terminal", default="", help="comma-separated terminal state names")
     common.add_argument("--normalize", action="store_true",
                         help="rescale probability rows that do not sum to 1 (each fix is logged)")
@@ -72,7 +72,7 @@ def _parser(prog: str = "python -m cobot_drake.pomdp") -> argparse.ArgumentParse
 def _load(args):
     terminal = [t for t in args.terminal.split(",") if t]
     try:
-        return read_pomdpx(args.model, terminal, normalize=args.normalize)
+        return read_model(args.model, terminal, normalize=args.normalize)
     except ModelError as exc:
         raise UsageError(str(exc)) from None
 

@@ -1,4 +1,4 @@
-"""Read and write POMDPX (the XML format of APPL/SARSOP and DESPOT), write Cassandra ``.pomdp``.
+"""Read and write POMDPX (the XML format of APPL/SARSOP and DESPOT); Cassandra ``.pomdp`` is :mod:`.cassandra`.
 
 Reading supports TBL parameters with ``-`` (enumerate) and ``*`` (same for all) wildcards, the
 ``identity`` and ``uniform`` shorthands, ``NumValues`` or ``ValueEnum`` variables, fully observed
@@ -480,27 +480,19 @@ def write_pomdpx(model: POMDP, path) -> None:
     path.write_text('<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n")
 
 
-def write_cassandra(model: POMDP, path) -> None:
-    """Write ``model`` in Cassandra's ``.pomdp`` format (as read by pomdp-solve and SARSOP)."""
-    _writable_names(model, "Cassandra", ":#", reserved=("*",))
-    lines = [
-        f"# {model.name}, written by cobot_drake",
-        f"discount: {_fmt(model.discount)}",
-        "values: reward",
-        "states: " + " ".join(model.states),
-        "actions: " + " ".join(model.actions),
-        "observations: " + " ".join(model.observations),
-        "start: " + " ".join(_fmt(x) for x in model.initial_belief),
-        "",
-    ]
-    for i, a in enumerate(model.actions):
-        lines += [f"T: {a}", _rows(model.T[i]), ""]
-    for i, a in enumerate(model.actions):
-        lines += [f"O: {a}", _rows(model.O[i]), ""]
-    for i, a in enumerate(model.actions):
-        for s, sn in enumerate(model.states):
-            for t, tn in enumerate(model.states):
-                r = model.R[i, s, t]
-                if r != 0.0 and not math.isnan(r):
-                    lines.append(f"R: {a} : {sn} : {tn} : * {_fmt(r)}")
-    Path(path).write_text("\n".join(lines) + "\n")
+def read_model(path, terminal_states: Sequence[str] = (), *, normalize: bool = False) -> POMDP:
+    """A POMDP from a POMDPX or a Cassandra ``.pomdp`` file, told apart by the suffix (``.pomdp``)
+    or, for any other suffix, by whether the file starts as XML."""
+    from .cassandra import read_cassandra
+    path = Path(path)
+    if path.suffix.lower() == ".pomdp":
+        return read_cassandra(path, terminal_states, normalize=normalize)
+    if path.suffix.lower() not in (".pomdpx", ".xml"):
+        try:
+            with path.open("rb") as f:
+                head = f.read(256).lstrip()
+        except OSError as exc:
+            raise POMDPXError(f"{path}: cannot read: {exc.strerror}") from None
+        if not head.startswith(b"<"):
+            return read_cassandra(path, terminal_states, normalize=normalize)
+    return read_pomdpx(path, terminal_states, normalize=normalize)

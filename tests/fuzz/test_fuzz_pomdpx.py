@@ -9,10 +9,11 @@ from hypothesis import given, strategies as st
 
 from cobot_drake.pomdp import read_pomdpx
 from cobot_drake.pomdp.model import POMDP, ModelError
-from cobot_drake.pomdp.pomdpx import write_cassandra, write_pomdpx
+from cobot_drake.pomdp.cassandra import read_cassandra, write_cassandra
+from cobot_drake.pomdp.pomdpx import write_pomdpx
 from cobot_drake.pomdp.problems import tiger
 from tests.conftest import HRI2018
-from tests.fuzz.mutate import mutated_xml
+from tests.fuzz.mutate import BAD_TEXT, mutated_xml
 from tests.pomdp.test_pomdpx import DOC
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -97,3 +98,38 @@ def test_writers_on_any_names_round_trip_or_refuse(tmp_path_factory, states, act
     header = {line.split(":", 1)[0]: line.split(":", 1)[1].split() for line in lines[1:7]}
     assert header["states"] == list(states) and header["actions"] == list(actions)
     assert header["observations"] == list(observations)
+    back = read_cassandra(folder / "m.pomdp")  # and reads back as it was
+    assert back.states == m.states and back.actions == m.actions and back.observations == m.observations
+    assert np.array_equal(back.T, m.T) and np.array_equal(back.O, m.O) and np.array_equal(back.R, m.R)
+    assert np.array_equal(back.initial_belief, m.initial_belief)
+
+
+@pytest.mark.parametrize("seed", sorted(SEEDS))
+@given(data=st.data())
+def test_mutated_cassandra_is_a_model_or_a_typed_error(tmp_path_factory, seed, data):
+    """A .pomdp file with tokens dropped, duplicated or replaced by garbage: a valid model or a
+    ModelError with a message, never another exception."""
+    folder = tmp_path_factory.mktemp("cass")
+    source = folder / "seed.pomdpx"
+    source.write_text(SEEDS[seed])
+    try:
+        write_cassandra(read_pomdpx(source), folder / "m.pomdp")
+    except ModelError:
+        return
+    tokens = (folder / "m.pomdp").read_text().split(" ")
+    for _ in range(data.draw(st.integers(1, 3))):
+        k = data.draw(st.integers(0, len(tokens) - 1))
+        kind = data.draw(st.sampled_from(["drop", "duplicate", "replace"]))
+        if kind == "drop":
+            del tokens[k]
+        elif kind == "duplicate":
+            tokens.insert(k, tokens[k])
+        else:
+            tokens[k] = data.draw(st.sampled_from(BAD_TEXT + [":", "T:", "R:", "start", "\n"]))
+    (folder / "m.pomdp").write_text(" ".join(tokens))
+    try:
+        m = read_cassandra(folder / "m.pomdp")
+    except ModelError as exc:
+        assert str(exc)
+        return
+    check_valid(m)
