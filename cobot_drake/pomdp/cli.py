@@ -1,4 +1,7 @@
-"""``python -m cobot_drake.pomdp solve|evaluate``: in the spirit of pomdpsol / pomdpsim / despot_pomdpx."""
+"""``cobot-drake pomdp solve|simulate|evaluate`` (or ``python -m cobot_drake.pomdp``): pomdpsol's
+solve with its --timeout and -o policy file, pomdpsim's simulate of a policy file (its --simLen,
+--simNum), and closed-loop evaluation of an online planner, as despot_pomdpx. Models are POMDPX
+or Cassandra .pomdp files."""
 
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ from .evaluate import evaluate
 from .model import ModelError
 from .offline import solve
 from .planners import PLANNERS, SettingError, make_planner
+from .policy import PolicyFile, write_policy
 from .pomdpx import read_model
 
 # flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
@@ -50,14 +54,26 @@ def _parser(prog: str = "python -m cobot_drake.pomdp") -> argparse.ArgumentParse
     common.add_argument("--normalize", action="store_true",
                         help="rescale probability rows that do not sum to 1 (each fix is logged)")
     common.add_argument("--json", action="store_true", help="end with one JSON object on the last line")
-    s = sub.add_parser("solve", parents=[common], help="offline bounds at the initial belief")
-    s.add_argument("--time-limit", type=_positive(float), default=60.0, metavar="S")
+    s = sub.add_parser("solve", parents=[common], help="offline bounds at the initial belief, and the policy "
+                       "(as pomdpsol)")
+    s.add_argument("--timeout", "--time-limit", dest="time_limit", type=_positive(float), default=60.0, metavar="S",
+                   help="seconds of solving, as pomdpsol's --timeout (default 60)")
     s.add_argument("--target-gap", type=_positive(float), default=1e-3,
                    help="stop when (upper-lower)/max(1,|lower|) falls below this (default 1e-3)")
+    s.add_argument("-o", "--output", default="out.policy", metavar="FILE",
+                   help="the policy's alpha vectors in SARSOP's .policy XML, which pomdpsim reads (default: "
+                        "out.policy, as pomdpsol)")
+    m = sub.add_parser("simulate", parents=[common], help="simulate a policy file (as pomdpsim)")
+    m.add_argument("--policy-file", required=True, metavar="FILE", help="a .policy file (ours or pomdpsol's)")
+    m.add_argument("--simLen", "--steps", dest="steps", type=_positive(int), default=100,
+                   help="steps per run, as pomdpsim's --simLen (default 100)")
+    m.add_argument("--simNum", "--episodes", dest="episodes", type=_positive(int), default=1000,
+                   help="runs, as pomdpsim's --simNum (default 1000)")
+    m.add_argument("--seed", type=int, default=0, help="the seed of the simulated world (default 0)")
     e = sub.add_parser("evaluate", parents=[common], help="closed-loop simulation of a planner")
-    e.add_argument("--planner", choices=list(PLANNERS), default="despot")
-    e.add_argument("--episodes", type=_positive(int), default=100)
-    e.add_argument("--steps", type=_positive(int), default=30)
+    e.add_argument("--planner", choices=list(PLANNERS), default="despot", help="the planner (default despot)")
+    e.add_argument("--episodes", type=_positive(int), default=100, help="episodes (default 100)")
+    e.add_argument("--steps", type=_positive(int), default=30, help="decisions per episode (default 30)")
     e.add_argument("--budget-ms", type=_positive(float), default=None,
                    help="time per decision for the online planners (default 1000 unless --trials is given)")
     e.add_argument("--trials", type=_positive(int), default=None,
@@ -65,7 +81,7 @@ def _parser(prog: str = "python -m cobot_drake.pomdp") -> argparse.ArgumentParse
     e.add_argument("--scenarios", type=_positive(int), default=None, help="DESPOT's K (default 500)")
     e.add_argument("--offline-time", type=_positive(float), default=None, metavar="S",
                    help="solve time for --planner offline (default 60)")
-    e.add_argument("--seed", type=int, default=0)
+    e.add_argument("--seed", type=int, default=0, help="the seed of the world and the planner (default 0)")
     return p
 
 
@@ -85,9 +101,15 @@ def _solve(args, out):
     def progress(t, n, lb, ub):
         print(f"{t:8.1f} {n:7d} {lb:12.6f} {ub:12.6f} {ub - lb:10.6f}", file=out, flush=True)
 
+    _compiled("the offline solver", _offline_warm_up)
     sol = solve(model, time_limit=args.time_limit, target_gap=args.target_gap, progress=progress)
     progress(sol.elapsed_s, sol.trials, sol.lower_bound, sol.upper_bound)
     print(f"alpha vectors: {len(sol.alphas)}, upper-bound points: {len(sol.point_values)}", file=out)
+    try:
+        write_policy(sol.alphas, sol.alpha_actions, args.output, model_file=str(args.model))
+    except OSError as exc:
+        raise UsageError(f"cannot write the policy to {args.output}: {exc.strerror}") from None
+    print(f"policy written to {args.output}", file=out)
     if args.json:
         print(json.dumps({"lower_bound": sol.lower_bound, "upper_bound": sol.upper_bound,
                           "gap": sol.gap, "trials": sol.trials, "elapsed_s": sol.elapsed_s}), file=out)
@@ -121,11 +143,46 @@ def _evaluate(args, out):
         print(json.dumps(ev.as_dict()), file=out)
 
 
+def _offline_warm_up():
+    from ._offline_kernel import warm_up
+    warm_up()
+
+
+def _compiled(what: str, warm_up, err=None) -> None:
+    """Compile (or load from numba's cache) ``what``'s kernels before its clock starts, saying so:
+    the first use on an install compiles them, later ones load them."""
+    import time
+    err = err or sys.stderr
+    print(f"preparing {what}'s compiled kernels (compiled on first use, then cached) ...", end="", file=err, flush=True)
+    t0 = time.perf_counter()
+    warm_up()
+    print(f" {time.perf_counter() - t0:.1f} s", file=err, flush=True)
+
+
+def _simulate(args, out):
+    model = _load(args)
+    try:
+        policy = PolicyFile.read(args.policy_file, model)
+    except ModelError as exc:
+        raise UsageError(str(exc)) from None
+    rng = np.random.default_rng(args.seed)
+    print(f"{model!r}, policy {args.policy_file} ({len(policy.alphas)} vectors)", file=out)
+    try:
+        ev = evaluate(model, policy, args.episodes, args.steps, rng)
+    except ImpossibleObservation as exc:
+        raise UsageError(str(exc)) from None
+    print(f"mean discounted return {ev.mean_return:.4f} ± {ev.ci95:.4f} (95 % CI, {ev.episodes} runs of "
+          f"{args.steps} steps); the policy's value at the initial belief {policy.value(model.initial_belief):.4f}",
+          file=out)
+    if args.json:
+        print(json.dumps({**ev.as_dict(), "policy_value": policy.value(model.initial_belief)}), file=out)
+
+
 def main(argv=None, out=None, prog: str = "python -m cobot_drake.pomdp") -> int:
     out = out or sys.stdout
     try:
         args = _parser(prog).parse_args(argv)
-        {"solve": _solve, "evaluate": _evaluate}[args.command](args, out)
+        {"solve": _solve, "evaluate": _evaluate, "simulate": _simulate}[args.command](args, out)
     except UsageError as exc:
         print(str(exc).splitlines()[0] if str(exc) else "usage error", file=sys.stderr)
         return 2
