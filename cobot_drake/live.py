@@ -50,8 +50,26 @@ def wait_for_viewer(connections: Callable[[], int], wait_s: float | None = None,
     return reason
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _let_ctrl_c_through() -> None:
+    """SIGINT and SIGTERM unblocked, and raising KeyboardInterrupt (main thread only)."""
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        return
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, _interrupt)
+
+
 def serve_until_interrupted(out: TextIO = sys.stderr, sleep=time.sleep, until: Callable[[], bool] = lambda: False):
-    """Keep the process (and so the Meshcat server) alive until Ctrl-C, saying so."""
+    """Keep the process (and so the Meshcat server) alive until Ctrl-C (or SIGTERM), saying so.
+    Ctrl-C works even if the process was started with SIGINT ignored or blocked (as a child of a
+    thread that blocks it): the page tells the person to press it."""
+    _let_ctrl_c_through()
     try:
         print("the replay is on the page (Meshcat's animation controls); serving until Ctrl-C", file=out, flush=True)
         while not until():

@@ -28,6 +28,7 @@ from pydrake.common.value import AbstractValue
 
 from .cell import make_cell
 from .collab.arm_motion import ArmPoses
+from .collab.human import HUMAN_ACTIONS, HUMAN_STATES
 from .collab.messages import Decision, Recognized
 from .collab.task import ExecutorProcess, HumanProcess, Product, RecognizerProcess
 from .resources import make_parser, models_dir
@@ -180,6 +181,9 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
         from pydrake.geometry import MeshcatVisualizer
         from .systems.meshcat_display import MeshcatDisplay
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+        from .systems.camera_buttons import CameraButtons
+        systems["camera_buttons"] = builder.AddNamedSystem("camera_buttons", CameraButtons(meshcat,
+                                                                                        cell.layout.worker_at))
         if cell.human.chooser is not None:  # a person plays the worker at the Meshcat panel
             from .systems.operator_panel import OperatorPanel
             systems["operator_panel"] = builder.AddNamedSystem("operator_panel", OperatorPanel(meshcat,
@@ -188,7 +192,8 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
             planner = systems["robot_planner"]
             colours = {name: t.colour for name, t in cell.types.items()}
             display = builder.AddNamedSystem("meshcat_display", MeshcatDisplay(
-                meshcat, planner.states, colours, actions=cell.robot.model.actions, tasks=cfg.tasks))
+                meshcat, planner.states, colours, actions=cell.robot.model.actions, tasks=cfg.tasks,
+                worker_actions=HUMAN_ACTIONS, worker_states=HUMAN_STATES))
             connect(planner, "belief", display, "belief")
             connect(human_sim, "ground_truth", display, "ground_truth")
             connect(scheduler, "task_info", display, "task_info")

@@ -154,6 +154,8 @@ class Board:
     actions: tuple[str, ...]
     types: dict[str, tuple[float, float, float]]
     tasks: int
+    worker_actions: tuple[str, ...] = ()  # her gestures, named on the board as she makes them
+    worker_states: tuple[str, ...] = ()  # her situations (ground truth), named under them
     labels: list[Label] = field(default_factory=list)
 
     def __post_init__(self):
@@ -182,6 +184,11 @@ class Board:
         for name, rgb in self.types.items():
             self._text(f"/cobot/board/type_name/{name}", f"human: {name}", self.type_x - 0.5, 0.12, swatch=rgb,
                        visible=False)
+        # what she is doing and her situation, under her type (ending left of the bars)
+        for a in self.worker_actions:
+            self._text(self.worker_path("action", a), f"she: {a}", self.type_x - 1.0, -0.04, visible=False)
+        for s in self.worker_states:
+            self._text(self.worker_path("state", s), f"her state: {s}", self.type_x - 1.0, -0.20, visible=False)
         for k, (key, rgb, text) in enumerate(LEGEND):  # the legend over the status line
             self._text(f"/cobot/board/legend/{key}", text, 0.0, top + 0.24 + 0.13 * (len(LEGEND) - 1 - k), swatch=rgb,
                        height=0.11, colour=(0.95, 0.95, 0.95))
@@ -191,6 +198,10 @@ class Board:
         width = height * (0.42 * len(text) + 0.25 + (1.1 if swatch is not None else 0.0))
         self.labels.append(Label(path, text, width, height, x, z, swatch=swatch, colour=colour, visible=visible))
         return x + width + 0.02
+
+    @staticmethod
+    def worker_path(kind: str, name: str) -> str:
+        return f"/cobot/board/worker_{kind}/{name}"
 
     @staticmethod
     def bar_x(i: int) -> float:

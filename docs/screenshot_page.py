@@ -70,7 +70,8 @@ class _WebSocket:
         return payload.decode() if first & 0x0F == 1 else self.recv()
 
 
-def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_folders=(), controls: bool = True) -> None:
+def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_folders=(), controls: bool = True,
+               settle_s: float = 4.0) -> None:
     """Open ``url``, open the control panel (and the folders named) unless not ``controls``, save a
     PNG to ``path``."""
     browser = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--use-angle=swiftshader",
@@ -96,7 +97,7 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_fol
                 reply = json.loads(ws.recv())
                 if reply.get("id") == n:
                     return reply.get("result", {})
-        time.sleep(4)  # let the page connect and draw
+        time.sleep(settle_s)  # let the page connect and draw (longer on a busy machine)
         if controls:
             call("Runtime.evaluate", expression="document.querySelector('.dg.main .close-button').click()")
         for name in open_folders:  # dat.gui folder titles
@@ -113,5 +114,6 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_fol
 if __name__ == "__main__":
     args = sys.argv[1:]
     closed = "--closed" in args  # the view alone, the control panel left shut (docs/cell.png)
-    args = [a for a in args if a != "--closed"]
-    screenshot(args[0], args[1], open_folders=args[2:], controls=not closed)
+    settle = next((float(a.split("=", 1)[1]) for a in args if a.startswith("--settle=")), 4.0)
+    args = [a for a in args if a != "--closed" and not a.startswith("--settle=")]
+    screenshot(args[0], args[1], open_folders=args[2:], controls=not closed, settle_s=settle)

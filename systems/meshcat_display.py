@@ -3,7 +3,7 @@
 The board (:class:`cobot_drake.view.Board`) shows one bar per robot situation (its height the
 belief; the reactive robot's observed state is a one-hot belief) named underneath, a red sphere
 over the true situation, a cube in the colour of the human's true type and its name, the task,
-the simulated time, the robot's last action, and a legend. It reads the ground truth, which the
+the simulated time, the robot's last action, her gesture and situation, and a legend. It reads the ground truth, which the
 robot never sees. Only changes are sent, each with its simulation time, so they are part of a
 Meshcat recording and a recording stays small."""
 
@@ -28,10 +28,11 @@ FACING = RotationMatrix.MakeZRotation(FACING_YAW)
 
 class MeshcatDisplay(LeafSystem):
     def __init__(self, meshcat, states, type_colours: dict[str, tuple[float, float, float]], actions=(),
-                 tasks: int = 40, period: float = 0.1):
+                 tasks: int = 40, period: float = 0.1, worker_actions=(), worker_states=()):
         super().__init__()
         self.meshcat, self.states = meshcat, tuple(states)
-        self.board = Board(self.states, tuple(actions), dict(type_colours), tasks)
+        self.board = Board(self.states, tuple(actions), dict(type_colours), tasks, tuple(worker_actions),
+                           tuple(worker_states))
         self.DeclareVectorInputPort("belief", len(self.states))
         abstract_input(self, "ground_truth", HumanStep())
         abstract_input(self, "task_info", TaskInfo())
@@ -86,6 +87,10 @@ class MeshcatDisplay(LeafSystem):
             self._sent["/cobot/true_state"] = truth
             self.meshcat.SetTransform("/cobot/true_state", RigidTransform(self.board.marker(self.states.index(truth))),
                                       time_in_recording=t)
+        for a in self.board.worker_actions:
+            self._visible(self.board.worker_path("action", a), a == step.action, t)
+        for s in self.board.worker_states:
+            self._visible(self.board.worker_path("state", s), s == step.state, t)
         for name in self.board.types:
             self._visible(f"/cobot/human_type/{name}", name == step.type_name, t)
             self._visible(f"/cobot/board/type_name/{name}", name == step.type_name, t)

@@ -65,6 +65,21 @@ def test_serving_stops_on_ctrl_c():
     assert "serving until Ctrl-C" in out.getvalue() and "stopped" in out.getvalue()
 
 
+def test_ctrl_c_ends_serving_even_when_the_run_was_started_with_sigint_blocked_or_ignored(tmp_path):
+    script = ("import signal, sys; sys.path.insert(0, %r)\n"
+              "from cobot_drake.live import serve_until_interrupted\n"
+              "serve_until_interrupted()\n") % str(REPO)
+
+    def blocked_and_ignored():
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True,
+                            preexec_fn=blocked_and_ignored)
+    assert "serving until Ctrl-C" in proc.stderr.readline()
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=30) == 0 and "stopped" in proc.stderr.read()
+
+
 def _cli(tmp_path, *extra):
     return [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--seed", "2",
             "--out", str(tmp_path), "--meshcat", "--realtime-rate", "0", *extra]
@@ -79,6 +94,8 @@ def test_no_wait_runs_unattended(tmp_path):
 
 
 def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
+    # the test process's own signal state, which a child inherits: blocked or ignored SIGINT is reported
+    parent = f"blocked here: {signal.pthread_sigmask(signal.SIG_BLOCK, [])}, handler: {signal.getsignal(signal.SIGINT)}"
     proc = subprocess.Popen(_cli(tmp_path, "--wait-s", "0.5"), stderr=subprocess.PIPE, stdout=subprocess.PIPE,
                             stdin=subprocess.DEVNULL, text=True)
     lines, deadline = [], time.monotonic() + 240
@@ -97,7 +114,7 @@ def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
         time.sleep(2)
         proc.kill()
         _, rest = proc.communicate(timeout=30)
-        raise AssertionError(f"no exit 30 s after Ctrl-C; stderr after the signal, with the stacks: "
+        raise AssertionError(f"no exit 30 s after Ctrl-C ({parent}); stderr after the signal, with the stacks: "
                              f"{rest[-6000:]}") from None
     assert code == 0
 

@@ -75,3 +75,46 @@ def test_the_operator_run_writes_its_choices(tmp_path):
     assert summary["human"] == "operator" and summary["choices"] == 0
     assert list(csv.DictReader((tmp_path / "choices.csv").open())) == []
     assert (tmp_path / "tasks.csv").is_file() and (tmp_path / "steps.csv").is_file()
+
+
+def test_the_panel_shows_its_keys_and_confirms_the_queued_pick():
+    import msgpack
+    from pydrake.geometry import Meshcat, MeshcatParams
+    from pydrake.systems.analysis import Simulator
+    from cobot_drake.station import build_station
+    from cobot_drake.systems.operator_panel import pick_path
+    assert all(label.endswith(f"[{key.removeprefix('Key')}]") for label, _, key in BUTTONS)
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    station = build_station(ScenarioConfig(robot="none", tasks=1, seed=2, human="operator"), meshcat=meshcat)
+    simulator = Simulator(station.diagram)
+    simulator.Initialize()
+    simulator.AdvanceTo(0.2)
+
+    def shown(action):
+        return msgpack.unpackb(meshcat._GetPackedProperty(pick_path(action), "visible"))["value"]
+    assert shown(None) and not shown("graspAttempt")  # nothing picked yet
+    label = next(label for label, action, _ in BUTTONS if action == "graspAttempt")
+    meshcat._InjectWebsocketMessage(message=_msgpack_map({"type": "button", "name": label}))
+    simulator.AdvanceTo(0.4)
+    assert shown("graspAttempt") and not shown(None)  # confirmed, waiting for her next step
+    simulator.AdvanceTo(2.0)  # her first step began at 0.9 s with it
+    assert shown(None) and not shown("graspAttempt")
+
+
+def test_a_camera_button_turns_the_view_to_her_face():
+    from pydrake.geometry import Meshcat, MeshcatParams
+    from pydrake.systems.analysis import Simulator
+    from cobot_drake.station import build_station
+    from cobot_drake.systems.camera_buttons import BUTTONS as CAMERA, face_camera
+    meshcat = Meshcat(MeshcatParams(host="localhost"))
+    station = build_station(ScenarioConfig(robot="none", tasks=1, seed=2), meshcat=meshcat)
+    eye, target = face_camera(station.cell.layout.worker_at)
+    assert eye[1] > target[1] and abs(target[2] - 1.6) < 1e-9  # across the belt from her, at her eyes' height
+    simulator = Simulator(station.diagram)
+    simulator.Initialize()
+    meshcat._InjectWebsocketMessage(message=_msgpack_map({"type": "button", "name": CAMERA[0][0]}))
+    simulator.AdvanceTo(0.3)
+    assert meshcat.GetButtonClicks(CAMERA[0][0]) == 1
+    import msgpack
+    position = msgpack.unpackb(meshcat._GetPackedProperty("/Cameras/default/rotated/<object>", "position"))["value"]
+    assert position == pytest.approx([eye[0], eye[2], -eye[1]])  # the viewer's y-up frame

@@ -19,9 +19,10 @@ from dataclasses import dataclass, field
 from .human import HUMAN_ACTIONS
 
 FALLBACKS = ("idle", "policy")
-# the buttons of the operator panel: label, action, keyboard shortcut (a JavaScript key code)
-BUTTONS = (("grasp attempt", "graspAttempt", "KeyG"), ("look around", "lookAround", "KeyL"),
-           ("idle", "idle", "KeyI"), ("walk away", "walkAway", "KeyW"), ("warn the robot", "warnRobot", "KeyS"))
+# the buttons of the operator panel: label (its key shown in it), action, keyboard shortcut (a JavaScript key code)
+BUTTONS = tuple((f"{name} [{key.removeprefix('Key')}]", action, key) for name, action, key in (
+    ("grasp attempt", "graspAttempt", "KeyG"), ("look around", "lookAround", "KeyL"), ("idle", "idle", "KeyI"),
+    ("walk away", "walkAway", "KeyW"), ("warn the robot", "warnRobot", "KeyS")))
 
 
 @dataclass
@@ -42,6 +43,11 @@ class OperatorChoices:
         with self._lock:
             self.log.append({"time_s": time_s, "action": action, "task": None, "step": None})
             self._pending.append(len(self.log) - 1)
+
+    def queued(self) -> str | None:
+        """The pick she will perform at her next step (the latest not taken yet), or None."""
+        with self._lock:
+            return self.log[self._pending[-1]]["action"] if self._pending else None
 
     def take(self, now: float | None, task: int, step: int) -> str | None:
         """The latest pick made by ``now`` and not taken yet (earlier ones are superseded), or None."""

@@ -250,6 +250,13 @@ def test_the_live_bars_show_the_belief():
         assert scale[2] == pytest.approx(h, abs=2e-3), s
         assert meshcat._GetPackedTransform(f"/cobot/belief/{s}/bar") == b""  # nothing resets the scale
         assert meshcat._GetPackedTransform(f"/cobot/belief/{s}") != b""
+    step = display.GetInputPort("ground_truth").Eval(display.GetMyContextFromRoot(simulator.get_context()))
+    for kind, name in (("action", step.action), ("state", step.state)):  # the board names her gesture and situation
+        path = display.board.worker_path(kind, name)
+        assert msgpack.unpackb(meshcat._GetPackedProperty(path, "visible"))["value"] is True, path
+    other = next(a for a in display.board.worker_actions if a != step.action)
+    assert msgpack.unpackb(meshcat._GetPackedProperty(display.board.worker_path("action", other), "visible"))[
+        "value"] is False
 
 
 def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_path):
