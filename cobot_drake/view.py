@@ -186,9 +186,9 @@ class Board:
                        visible=False)
         # what she is doing and her situation, under her type (ending left of the bars)
         for a in self.worker_actions:
-            self._text(self.worker_path("action", a), f"she: {a}", self.type_x - 1.0, -0.04, visible=False)
+            self._text(self.worker_path("action", a), f"she: {a}", self.type_x - 1.4, -0.04, visible=False)
         for s in self.worker_states:
-            self._text(self.worker_path("state", s), f"her state: {s}", self.type_x - 1.0, -0.20, visible=False)
+            self._text(self.worker_path("state", s), f"her state: {s}", self.type_x - 1.4, -0.20, visible=False)
         for k, (key, rgb, text) in enumerate(LEGEND):  # the legend over the status line
             self._text(f"/cobot/board/legend/{key}", text, 0.0, top + 0.24 + 0.13 * (len(LEGEND) - 1 - k), swatch=rgb,
                        height=0.11, colour=(0.95, 0.95, 0.95))

@@ -71,7 +71,7 @@ class _WebSocket:
 
 
 def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_folders=(), controls: bool = True,
-               settle_s: float = 4.0) -> None:
+               settle_s: float = 4.0, click: str | None = None) -> None:
     """Open ``url``, open the control panel (and the folders named) unless not ``controls``, save a
     PNG to ``path``."""
     browser = subprocess.Popen(["chromium", "--headless", "--no-sandbox", "--use-angle=swiftshader",
@@ -103,6 +103,10 @@ def screenshot(url: str, path: str, size=(1280, 800), port: int = 9333, open_fol
         for name in open_folders:  # dat.gui folder titles
             call("Runtime.evaluate", expression=f"[...document.querySelectorAll('.dg li.title')].filter(e => "
                                                 f"e.textContent.trim() == {json.dumps(name)}).forEach(e => e.click())")
+        if click:  # a control panel button, by its label (e.g. a camera button)
+            call("Runtime.evaluate", expression=f"[...document.querySelectorAll('.dg li.function')].filter(e => "
+                                                f"e.textContent.trim() == {json.dumps(click)}).forEach(e => "
+                                                f"e.querySelector('.property-name').click())")
         time.sleep(2)
         shot = call("Page.captureScreenshot", format="png")
         with open(path, "wb") as f:
@@ -115,5 +119,6 @@ if __name__ == "__main__":
     args = sys.argv[1:]
     closed = "--closed" in args  # the view alone, the control panel left shut (docs/cell.png)
     settle = next((float(a.split("=", 1)[1]) for a in args if a.startswith("--settle=")), 4.0)
-    args = [a for a in args if a != "--closed" and not a.startswith("--settle=")]
-    screenshot(args[0], args[1], open_folders=args[2:], controls=not closed, settle_s=settle)
+    click = next((a.split("=", 1)[1] for a in args if a.startswith("--click=")), None)
+    args = [a for a in args if a != "--closed" and not a.startswith(("--settle=", "--click="))]
+    screenshot(args[0], args[1], open_folders=args[2:], controls=not closed, settle_s=settle, click=click)

@@ -16,7 +16,7 @@ from pydrake.systems.framework import LeafSystem
 from cobot_drake.collab.operator import BUTTONS, OperatorChoices
 from cobot_drake.view import FACING_YAW, TEXT_H, along, quad_gltf, text_png
 
-PICK_X, PICK_Z = -1.6, -0.36  # on the board, under her gesture and situation (cobot_drake.view.Board)
+PICK_X, PICK_Z = -2.0, -0.36  # on the board, under her gesture and situation (cobot_drake.view.Board)
 
 
 def pick_path(action: str | None) -> str:
@@ -36,8 +36,8 @@ class OperatorPanel(LeafSystem):
             self.seen[label] = 0
         self.shown: str | None = "?"
         with tempfile.TemporaryDirectory() as folder:
-            for label, action, _ in BUTTONS + (("nothing yet (she idles)", None, ""),):
-                text = f"your pick: {label}" + (" - at her next step" if action else "")
+            for label, action, _ in BUTTONS + (("nothing: she idles", None, ""),):
+                text = f"next step: {label}"  # what she performs when her next step begins
                 width = TEXT_H * (0.42 * len(text) + 0.25)
                 file = Path(folder) / f"{action or 'none'}.gltf"
                 file.write_text(quad_gltf(text_png(text, width, TEXT_H, (0.6, 1.0, 0.6)), width, TEXT_H))
