@@ -17,6 +17,7 @@ from .model import ModelError
 from .offline import solve
 from .planners import PLANNERS, SettingError, make_planner
 from .policy import PolicyFile, write_policy
+from .sparse import SparsePOMDP
 from .pomdpx import read_model
 
 # flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
@@ -116,7 +117,7 @@ def _solve(args, out):
 
 
 def _evaluate(args, out):
-    model = _load(args)
+    model = _dense(_load(args), "evaluate")
     seeds = np.random.SeedSequence(args.seed).spawn(2)
     world_rng, planner_rng = np.random.default_rng(seeds[0]), np.random.default_rng(seeds[1])
     declared = {s.name for s in PLANNERS[args.planner].settings}
@@ -159,8 +160,16 @@ def _compiled(what: str, warm_up, err=None) -> None:
     print(f" {time.perf_counter() - t0:.1f} s", file=err, flush=True)
 
 
+def _dense(model, command: str):
+    """The model, if it has dense tables (simulation draws from T); else a usage error."""
+    if isinstance(model, SparsePOMDP):
+        raise UsageError(f"{command}: {model.name} was read into the sparse model ({model.n_states} states); "
+                         f"{command} needs dense tables: 'solve' takes it")
+    return model
+
+
 def _simulate(args, out):
-    model = _load(args)
+    model = _dense(_load(args), "simulate")
     try:
         policy = PolicyFile.read(args.policy_file, model)
     except ModelError as exc:

@@ -271,7 +271,8 @@ def _terminal_mask(model: str, states: tuple[str, ...], terminal_states) -> np.n
     """The terminal states named in ``terminal_states`` as a mask over ``states``."""
     unknown = [t for t in terminal_states if t not in states]
     if unknown:
-        raise ModelError(f"model '{model}': unknown terminal state(s) {unknown}; states are {list(states)}")
+        shown = ", ".join(states[:8]) + (f", ... ({len(states)} in all)" if len(states) > 8 else "")
+        raise ModelError(f"model '{model}': unknown terminal state(s) {unknown}; states are {shown}")
     terminal = np.zeros(len(states), dtype=bool)
     for t in terminal_states:
         terminal[states.index(t)] = True

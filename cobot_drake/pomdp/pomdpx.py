@@ -17,7 +17,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .model import POMDP, ROW_TOLERANCE, ModelError, check_model_size
+from .model import POMDP, ROW_TOLERANCE, ModelError, check_model_size, max_model_bytes, model_bytes
 
 log = logging.getLogger(__name__)
 
@@ -251,25 +251,26 @@ class _Reader:
         return arr.reshape(shape)
 
     # -- the model -------------------------------------------------------------------
-    def build(self, name: str, terminal_states: Sequence[str]) -> POMDP:
-        prev, curr, act = self.state_prev, self.state_curr, self.action_var
-        sizes = [len(v.values) for v in curr]
-        S, A = int(np.prod(sizes, dtype=object)), len(act.values)
-        k = len(curr)
-        Z = int(np.prod([len(v.values) for v in self.obs_vars] + [len(v.values) for v in curr if v.fully_observed],
-                        dtype=object))
-        check_model_size(name, S, A, Z)  # before the joint tables are allocated
+    def sizes(self) -> tuple[int, int, int]:
+        """(S, A, Z) of the flattened model."""
+        S = int(np.prod([len(v.values) for v in self.state_curr], dtype=object))
+        Z = int(np.prod([len(v.values) for v in self.obs_vars] +
+                        [len(v.values) for v in self.state_curr if v.fully_observed], dtype=object))
+        return S, len(self.action_var.values), Z
 
+    def discount(self) -> float:
         discount_el = self.root.find("Discount")
         if discount_el is None:
             raise POMDPXError(f"{self.where('pomdpx')}: missing <Discount>")
         try:
-            discount = float((discount_el.text or "").strip())
+            return float((discount_el.text or "").strip())
         except ValueError:
             raise POMDPXError(f"{self.where('Discount')}: not a number: {discount_el.text!r}") from None
 
-        # initial belief: product of per-variable (or joint) tables over prev variables
-        b0 = np.ones(sizes)
+    def initial_belief(self) -> np.ndarray:
+        """The product of the per-variable (or joint) tables over the previous-step variables, flat."""
+        prev = self.state_prev
+        b0 = np.ones([len(v.values) for v in prev])
         isb = self.root.find("InitialStateBelief")
         if isb is None:
             raise POMDPXError(f"{self.where('pomdpx')}: missing <InitialStateBelief>")
@@ -288,11 +289,15 @@ class _Reader:
         missing = [v.name for v in prev if v.name not in covered]
         if missing:
             raise POMDPXError(f"{self.where('InitialStateBelief')}: no table for {missing}")
+        return b0.reshape(-1)
 
-        # transitions: product over current state variables
-        T = np.ones([A] + sizes + sizes)
+    def transition_factors(self) -> list[np.ndarray]:
+        """One factor per current state variable j: P(s'_j | its parents), over
+        [action] + previous variables + current variables, size 1 where it does not depend (so
+        the joint T is their product) and n_j only on the axis of s'_j."""
+        prev, curr, act, k = self.state_prev, self.state_curr, self.action_var, len(self.state_curr)
+        factors = [None] * k
         stf = self._section("StateTransitionFunction")
-        covered = set()
         for i, cp in enumerate(stf.findall("CondProb"), start=1):
             w = self.where("StateTransitionFunction", "CondProb") + f" {i}"
             parents, full, out = self._table(cp, w, with_var=True)
@@ -300,14 +305,20 @@ class _Reader:
                 raise POMDPXError(f"{w}: <Var> must be one current state variable (vnameCurr)")
             full = self._check_cond(full, parents, out, w)
             target = [act] + prev + [curr[j] if j == out[0].index else None for j in range(k)]
-            T = T * self._expand_with_gaps(full, parents + out, target, w)
-            covered.add(out[0].name)
-        missing = [v.name for v in curr if v.name not in covered]
+            factor = self._expand_with_gaps(full, parents + out, target, w)
+            j = out[0].index
+            factors[j] = factor if factors[j] is None else factors[j] * factor
+        missing = [v.name for v, f in zip(curr, factors) if f is None]
         if missing:
             raise POMDPXError(f"{self.where('StateTransitionFunction')}: no table for {missing}")
-        T = T.reshape(A, S, S)
+        return factors
 
-        # observations: product of obs variables and the fully observed state variables
+    def observation_tables(self) -> tuple[np.ndarray, list[str], bool]:
+        """O (A, S, Z): the product of the observation variables and the fully observed state
+        variables; their joint names; whether every state variable is fully observed."""
+        act, curr, k = self.action_var, self.state_curr, len(self.state_curr)
+        sizes = [len(v.values) for v in curr]
+        S, A, _ = self.sizes()
         obs_parts: list[np.ndarray] = []
         obs_names: list[tuple[str, ...]] = []
         ofn = self.root.find("ObsFunction")
@@ -328,49 +339,51 @@ class _Reader:
             raise POMDPXError(f"{self.where('ObsFunction')}: no table for {missing}")
         for v in curr:
             if v.fully_observed:
-                ind = np.zeros([1] + sizes + [len(v.values)])
                 eye = np.eye(len(v.values))
                 shape = [1] + [len(v.values) if j == v.index else 1 for j in range(k)] + [len(v.values)]
-                ind = ind + eye.reshape(shape)
-                obs_parts.append(ind)
+                obs_parts.append(np.zeros([1] + sizes + [len(v.values)]) + eye.reshape(shape))
                 obs_names.append(v.values)
         fully_observable = all(v.fully_observed for v in curr) and not self.obs_vars
-        if obs_parts:
-            O = np.ones((A, S, 1))
-            for part in obs_parts:
-                z = part.shape[-1]
-                part = np.broadcast_to(part, [A] + sizes + [z]).reshape(A, S, z)
-                O = (O[:, :, :, None] * part[:, :, None, :]).reshape(A, S, -1)
-            observations = [JOINT_SEPARATOR.join(c) for c in _product(obs_names)]
-        else:
-            O = np.ones((A, S, 1))
-            observations = ["none"]
+        if not obs_parts:
+            return np.ones((A, S, 1)), ["none"], fully_observable
+        O = np.ones((A, S, 1))
+        for part in obs_parts:
+            z = part.shape[-1]
+            part = np.broadcast_to(part, [A] + sizes + [z]).reshape(A, S, z)
+            O = (O[:, :, :, None] * part[:, :, None, :]).reshape(A, S, -1)
+        return O, [JOINT_SEPARATOR.join(c) for c in _product(obs_names)], fully_observable
 
-        # rewards: sum of all Func tables over (action, prev, curr)
-        R = np.zeros([A] + sizes + sizes)
+    def reward_tables(self) -> list[np.ndarray]:
+        """Each reward Func over [action] + previous + current variables (size 1 where it does
+        not depend); the reward is their sum."""
+        tables = []
         rfn = self.root.find("RewardFunction")
-        if rfn is not None:
-            for i, fn in enumerate(rfn.findall("Func"), start=1):
-                w = self.where("RewardFunction", "Func") + f" {i}"
-                parents, full, _ = self._table(fn, w, with_var=False)
-                R = R + self._expand(full, parents, [act] + prev + curr, w)
-        R = np.broadcast_to(R, [A] + sizes + sizes).reshape(A, S, S)
+        for i, fn in enumerate(rfn.findall("Func") if rfn is not None else [], start=1):
+            w = self.where("RewardFunction", "Func") + f" {i}"
+            parents, full, _ = self._table(fn, w, with_var=False)
+            tables.append(self._expand(full, parents, [self.action_var] + self.state_prev + self.state_curr, w))
+        return tables
 
-        states = [JOINT_SEPARATOR.join(c) for c in _product([v.values for v in curr])]
-        return POMDP.create(
-            name=name,
-            states=states,
-            actions=act.values,
-            observations=observations,
-            T=T,
-            O=O,
-            R=R,
-            discount=discount,
-            initial_belief=b0.reshape(-1),
-            terminal_states=terminal_states,
-            normalize=self.normalize,
-            fully_observable=fully_observable,
-        )
+    def state_names(self) -> list[str]:
+        return [JOINT_SEPARATOR.join(c) for c in _product([v.values for v in self.state_curr])]
+
+    def build(self, name: str, terminal_states: Sequence[str]) -> POMDP:
+        S, A, Z = self.sizes()
+        check_model_size(name, S, A, Z)  # before the joint tables are allocated
+        sizes = [len(v.values) for v in self.state_curr]
+        discount, b0 = self.discount(), self.initial_belief()
+        T = np.ones([A] + sizes + sizes)
+        for factor in self.transition_factors():
+            T = T * factor
+        O, observations, fully_observable = self.observation_tables()
+        R = np.zeros([A] + sizes + sizes)
+        for table in self.reward_tables():
+            R = R + table
+        R = np.broadcast_to(R, [A] + sizes + sizes).reshape(A, S, S)
+        return POMDP.create(name=name, states=self.state_names(), actions=self.action_var.values,
+                            observations=observations, T=T.reshape(A, S, S), O=O, R=R, discount=discount,
+                            initial_belief=b0, terminal_states=terminal_states, normalize=self.normalize,
+                            fully_observable=fully_observable)
 
     def _expand_with_gaps(self, full, have, target, where):
         """Like _expand, but ``None`` in target marks a size-1 axis of the joint next state."""
@@ -480,9 +493,11 @@ def write_pomdpx(model: POMDP, path) -> None:
     path.write_text('<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n")
 
 
-def read_model(path, terminal_states: Sequence[str] = (), *, normalize: bool = False) -> POMDP:
+def read_model(path, terminal_states: Sequence[str] = (), *, normalize: bool = False, sparse: bool | None = None):
     """A POMDP from a POMDPX or a Cassandra ``.pomdp`` file, told apart by the suffix (``.pomdp``)
-    or, for any other suffix, by whether the file starts as XML."""
+    or, for any other suffix, by whether the file starts as XML. A POMDPX file is read into the
+    sparse model (:mod:`.factored`) when ``sparse``, or, by default, when its dense tables would
+    not fit (:func:`~.model.max_model_bytes`)."""
     from .cassandra import read_cassandra
     path = Path(path)
     if path.suffix.lower() == ".pomdp":
@@ -495,4 +510,10 @@ def read_model(path, terminal_states: Sequence[str] = (), *, normalize: bool = F
             raise POMDPXError(f"{path}: cannot read: {exc.strerror}") from None
         if not head.startswith(b"<"):
             return read_cassandra(path, terminal_states, normalize=normalize)
-    return read_pomdpx(path, terminal_states, normalize=normalize)
+    reader = _Reader(path, normalize)
+    if sparse is None:
+        sparse = model_bytes(*reader.sizes()) > max_model_bytes()
+    if sparse:
+        from .factored import sparse_from
+        return sparse_from(reader, path.stem, terminal_states)
+    return reader.build(path.stem, terminal_states)

@@ -1,0 +1,51 @@
+"""A factored POMDPX file in the sparse model: the same model as the dense reader gives, chosen
+by itself when the dense tables would not fit, and solved by the pomdp command."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from cobot_drake.pomdp import read_model, read_pomdpx
+from cobot_drake.pomdp.factored import read_pomdpx_sparse
+from cobot_drake.pomdp.problems import rock_sample_pomdpx
+from cobot_drake.pomdp.sparse import SparsePOMDP
+
+
+@pytest.fixture(scope="module")
+def rocksample(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rs") / "rs44.pomdpx"
+    path.write_text(rock_sample_pomdpx(4, 4))
+    return path
+
+
+def test_the_sparse_reader_gives_the_dense_readers_model(rocksample):
+    dense, sparse = read_pomdpx(rocksample), read_pomdpx_sparse(rocksample)
+    assert sparse.states == dense.states and sparse.observations == dense.observations
+    T = np.zeros_like(dense.T)
+    starts, nxt, p = sparse.transitions
+    for row in range(dense.n_actions * dense.n_states):
+        a, s = divmod(row, dense.n_states)
+        T[a, s, nxt[starts[row]:starts[row + 1]]] = p[starts[row]:starts[row + 1]]
+    assert np.allclose(T, dense.T) and np.allclose(sparse.O, dense.O)
+    assert np.allclose(sparse.expected_reward, dense.expected_reward)
+    assert np.allclose(sparse.initial_belief, dense.initial_belief) and sparse.discount == dense.discount
+
+
+def test_a_model_whose_dense_tables_do_not_fit_is_read_sparse(rocksample, monkeypatch):
+    assert not isinstance(read_model(rocksample), SparsePOMDP)
+    monkeypatch.setenv("COBOT_DRAKE_MAX_MODEL_MIB", "1")  # RockSample(4,4) densely: 14 MB
+    assert isinstance(read_model(rocksample), SparsePOMDP)
+
+
+def test_the_pomdp_command_solves_it_and_says_what_needs_dense_tables(rocksample, tmp_path):
+    env = {**__import__("os").environ, "COBOT_DRAKE_MAX_MODEL_MIB": "1"}
+    solve = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", str(rocksample), "--timeout", "3",
+                            "-o", str(tmp_path / "rs.policy")], capture_output=True, text=True, timeout=300, env=env)
+    assert solve.returncode == 0, solve.stderr
+    assert "policy written" in solve.stdout and (tmp_path / "rs.policy").read_text().count("<Vector") >= 1
+    simulate = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "simulate", str(rocksample),
+                               "--policy-file", str(tmp_path / "rs.policy")], capture_output=True, text=True,
+                              timeout=300, env=env)
+    assert simulate.returncode == 2 and "needs dense tables" in simulate.stderr
