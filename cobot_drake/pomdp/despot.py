@@ -134,8 +134,9 @@ class DESPOT:
         self.K, self.depth = config.scenarios, config.depth
         self.lower_bound = lower_bound or BlindPolicyLowerBound(model)
         self.upper_bound = upper_bound or MDPUpperBound(model)
-        self._cum_T = np.cumsum(model.T, axis=2)
-        self._cum_O = np.cumsum(model.O, axis=2)
+        # C-ordered whatever the model's tables are: the kernels compile once for every model
+        self._cum_T = np.ascontiguousarray(np.cumsum(model.T, axis=2))
+        self._cum_O = np.ascontiguousarray(np.cumsum(model.O, axis=2))
         self._discounts = model.discount ** np.arange(config.depth + 2)
         self._streams = np.zeros((0, 0, 2))
         self._expand_cost = 0.0
