@@ -11,6 +11,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m cobot_drake.pomdp.compiled  # the kernels compiled while setting up, not inside the first run
 	touch $(STAMP)
 
 run: $(STAMP)

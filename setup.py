@@ -18,7 +18,8 @@ class BuildWithCompiledKernels(build_py):
         if os.environ.get("COBOT_DRAKE_NO_PRECOMPILE") or self.editable_mode:
             return  # an editable install compiles in its checkout on first use
         env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}  # the package's own __pycache__
-        env["PYTHONPATH"] = os.path.abspath(self.build_lib)
+        # the package just built, then what this build sees (pip's isolated build environment included)
+        env["PYTHONPATH"] = os.pathsep.join([os.path.abspath(self.build_lib)] + [p for p in sys.path if p])
         print("compiling the engine's kernels into the package (a minute or so) ...", flush=True)
         try:
             subprocess.run([sys.executable, "-m", "cobot_drake.pomdp.compiled"], env=env, check=True, timeout=1800,

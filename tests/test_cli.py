@@ -22,6 +22,17 @@ def test_every_flag_has_help_and_shows_its_default(command):
             assert "default" in action.help, (command, action.option_strings, action.default)
 
 
+def test_every_flag_of_the_pomdp_command_has_help_and_shows_its_default():
+    from cobot_drake.pomdp.cli import _parser
+    subparsers = next(a for a in _parser()._actions if a.__class__.__name__ == "_SubParsersAction")
+    assert set(subparsers.choices) == {"solve", "simulate", "evaluate"}
+    for name, sub in subparsers.choices.items():
+        for action in sub._actions:
+            assert action.help, (name, action.option_strings or action.dest)
+            if action.default not in (None, False, "", "==SUPPRESS==") and action.option_strings != ["-h", "--help"]:
+                assert "default" in action.help, (name, action.option_strings, action.default)
+
+
 def test_the_usage_line_names_every_command():
     usage = cli._parser().format_usage()
     for command in cli.COMMANDS:
