@@ -4,10 +4,10 @@ How docs/operator_panel.png was made (Debian's `chromium`; the Chrome DevTools p
 minimal stdlib websocket, so nothing else is installed):
 
     python run_scenario.py --robot proactive --human operator --meshcat --tasks 1 &   # prints its URL
-    python docs/screenshot_page.py http://localhost:7000 docs/operator_panel.png
+    python tools/screenshot_page.py http://localhost:7000 docs/operator_panel.png
 
     python run_scenario.py --robot proactive --tasks 3 --meshcat --wait-s 0 --realtime-rate 2 &
-    sleep 30; python docs/screenshot_page.py http://localhost:7000 docs/cell.png --closed   # the board, mid-task
+    sleep 30; python tools/screenshot_page.py http://localhost:7000 docs/cell.png --closed   # the board, mid-task
 
 The named folders of the control panel are opened too (e.g. ``Animations``). docs/live_replay.png
 shows the replay controls of a run's recording (``--record``), opened by a script in the page:
