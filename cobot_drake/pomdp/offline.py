@@ -267,16 +267,17 @@ def _sparse_blind_values(model) -> np.ndarray:
 def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, relative_gap: bool = True,
           max_trials: int | None = None, max_depth: int = 500, trial_gap=(0.9, 0.5),
           progress: Callable[[float, int, float, float], None] | None = None,
-          initial_belief: np.ndarray | None = None) -> OfflineSolution:
+          initial_belief: np.ndarray | None = None, clock=time.perf_counter) -> OfflineSolution:
     """Run HSVI-style trials until the gap at the initial belief is below ``target_gap``
     (relative to max(1, |lower|) when ``relative_gap``), the time limit or the trial cap.
 
     ``trial_gap``: the fraction(s) of the root gap at which a trial stops, used in turn (see below).
     ``progress(t, trials, lower, upper)`` is called about once a second. ``model`` is a
-    :class:`POMDP` or a :class:`~cobot_drake.pomdp.sparse.SparsePOMDP`.
+    :class:`POMDP` or a :class:`~cobot_drake.pomdp.sparse.SparsePOMDP`. ``clock``: the clock the
+    time limit is kept on (seconds; a test gives its own).
     """
     _kernel.warm_up()  # compiling is not solving: before the clock starts
-    start = time.perf_counter()
+    start = clock()
     b0 = np.array(model.initial_belief if initial_belief is None else as_distribution(model, initial_belief))
     bounds = _Bounds(model)
     history = []
@@ -314,7 +315,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     lb, ub = bounds_at_root()
     history.append((0.0, 0, lb, ub))
     while True:
-        now = time.perf_counter()
+        now = clock()
         if ub - lb <= target(lb) or now - start >= time_limit:
             break
         if max_trials is not None and trials >= max_trials:
@@ -332,16 +333,16 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         if trials % 25 == 0:
             bounds.prune()
         lb, ub = bounds_at_root()
-        if progress and time.perf_counter() - last_report >= 1.0:
-            last_report = time.perf_counter()
+        if progress and clock() - last_report >= 1.0:
+            last_report = clock()
             progress(last_report - start, trials, lb, ub)
-        history.append((time.perf_counter() - start, trials, lb, ub))
+        history.append((clock() - start, trials, lb, ub))
     bounds.prune()
     lb, ub = bounds_at_root()
     return OfflineSolution(model=model, alphas=bounds.alphas, alpha_actions=bounds.alpha_actions,
                            corner_values=bounds.corners, point_rows=bounds.point_rows, point_values=bounds.point_values,
                            lower_bound=lb, upper_bound=ub, trials=trials,
-                           elapsed_s=time.perf_counter() - start, history=history)
+                           elapsed_s=clock() - start, history=history)
 
 
 class AlphaVectorPolicy:

@@ -15,6 +15,7 @@ function of its seed. Adding a planner is one :class:`PlannerKind` entry in :dat
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import Callable, Mapping
 
@@ -60,7 +61,7 @@ class PlannerKind:
     name: str
     description: str
     settings: tuple[Setting, ...]
-    build: Callable[[POMDP, np.random.Generator, dict], Planner]
+    build: Callable[[POMDP, np.random.Generator, dict, Callable[[], float]], Planner]  # (model, rng, settings, clock)
 
     def settings_from(self, values: Mapping) -> dict:
         """``values`` checked, with every other setting at its default."""
@@ -89,19 +90,20 @@ PLANNERS: dict[str, PlannerKind] = {p.name: p for p in (
         _BUDGET,
         Setting("regularization", float, 0.0, 0.0, 1e3, "λ, the penalty per policy-tree node"),
         Setting("xi", float, 0.95, 0.0, 1.0, "ξ, the target gap ratio"),
-    ), lambda m, rng, s: DESPOT(m, rng, DESPOTConfig(scenarios=s["scenarios"], depth=s["depth"], xi=s["xi"],
-                                                     regularization=s["regularization"], budget_s=_budget_s(s),
-                                                     max_trials=s["trials"]))),
+    ), lambda m, rng, s, clock: DESPOT(m, rng, DESPOTConfig(scenarios=s["scenarios"], depth=s["depth"], xi=s["xi"],
+                                                            regularization=s["regularization"], budget_s=_budget_s(s),
+                                                            max_trials=s["trials"]), clock=clock)),
     PlannerKind("pomcp", "POMCP (Silver & Veness 2010), UCT over histories with a blind-policy leaf value", (
         _DEPTH,
         Setting("trials", int, None, 1, 10_000_000, "simulation cap per decision"),
         _BUDGET,
-    ), lambda m, rng, s: POMCP(m, rng, POMCPConfig(depth=s["depth"], budget_s=_budget_s(s),
-                                                   max_simulations=s["trials"]))),
+    ), lambda m, rng, s, clock: POMCP(m, rng, POMCPConfig(depth=s["depth"], budget_s=_budget_s(s),
+                                                          max_simulations=s["trials"]), clock=clock)),
     PlannerKind("offline", "the alpha-vector policy of the HSVI-style offline solver, solved once", (
         Setting("solve_time_s", float, 60.0, 0.01, 86_400.0, "offline solve time"),
         Setting("target_gap", float, 1e-3, 1e-9, 10.0, "stop once (upper - lower) / max(1, |lower|) is below this"),
-    ), lambda m, rng, s: AlphaVectorPolicy(solve(m, time_limit=s["solve_time_s"], target_gap=s["target_gap"]))),
+    ), lambda m, rng, s, clock: AlphaVectorPolicy(solve(m, time_limit=s["solve_time_s"], target_gap=s["target_gap"],
+                                                        clock=clock))),
 )}
 
 
@@ -111,7 +113,8 @@ def planner_kind(name: str) -> PlannerKind:
     return PLANNERS[name]
 
 
-def make_planner(kind: str, model: POMDP, rng: np.random.Generator, **settings) -> Planner:
-    """A planner of ``kind`` for ``model``; ``settings`` as declared in :data:`PLANNERS`."""
+def make_planner(kind: str, model: POMDP, rng: np.random.Generator, clock=time.perf_counter, **settings) -> Planner:
+    """A planner of ``kind`` for ``model``; ``settings`` as declared in :data:`PLANNERS`; ``clock``
+    (seconds) keeps its budget (a test gives its own)."""
     spec = planner_kind(kind)
-    return spec.build(model, rng, spec.settings_from(settings))
+    return spec.build(model, rng, spec.settings_from(settings), clock)

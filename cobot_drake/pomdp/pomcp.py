@@ -46,7 +46,10 @@ class POMCP:
     With ``budget_s=None`` and a ``max_simulations`` cap the search is a pure function of the
     seed. Usually built by name: ``make_planner("pomcp", model, rng, trials=300)``."""
 
-    def __init__(self, model: POMDP, rng: np.random.Generator, config: POMCPConfig = POMCPConfig()):
+    def __init__(self, model: POMDP, rng: np.random.Generator, config: POMCPConfig = POMCPConfig(),
+                 clock=time.perf_counter):
+        """``clock``: the wall clock the budget is kept on (seconds; a test gives its own)."""
+        self.clock = clock
         if config.budget_s is None and config.max_simulations is None:
             raise ValueError("POMCP needs a time budget, a simulation cap, or both")
         if config.leaf not in ("blind", "random"):
@@ -109,7 +112,7 @@ class POMCP:
         return value
 
     def plan(self, belief) -> PlanResult:
-        start = time.perf_counter()
+        start = self.clock()
         cfg = self.config
         deadline = None if cfg.budget_s is None else start + cfg.budget_s
         root = _Node(self.model.n_actions)
@@ -120,7 +123,7 @@ class POMCP:
             for s in batch:
                 if cfg.max_simulations is not None and sims >= cfg.max_simulations:
                     break
-                if deadline is not None and time.perf_counter() >= deadline:
+                if deadline is not None and self.clock() >= deadline:
                     break
                 self._simulate(s, root, 0)
                 sims += 1
@@ -142,5 +145,5 @@ class POMCP:
             planned.append(a)
         value = root.q[action] if tried else None
         stats = SearchStats(trials=sims, nodes=self._nodes, lower=value, upper=value,
-                            elapsed_s=time.perf_counter() - start)
+                            elapsed_s=self.clock() - start)
         return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)

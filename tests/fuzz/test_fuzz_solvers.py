@@ -64,7 +64,13 @@ def test_belief_update_never_nan_always_sums_to_one(model, seed, likelihood):
 
 
 BUDGET_S = 0.05
-SLACK_S = 0.5  # a loaded CI machine; the check is for a search that ignores its budget, not for speed
+TICK_S = 1e-3  # the injected clock advances this much at every reading
+# readings that are not the search's: the test's own two, the planner's start, and the one that notices the deadline
+SLACK_S = 4 * TICK_S
+# DESPOT sizes its calls by the measured cost of an expansion, which a ticking clock cannot give (a
+# call of any size costs two readings): its budget-keeping on an injected clock is
+# tests/pomdp/test_despot_kernel.py's, on the robot's model; here it runs on the real clock, unasserted
+ON_THE_TEST_CLOCK = ("pomcp", "offline")
 PLANNERS = {"despot": {"scenarios": 30, "budget_ms": 1e3 * BUDGET_S}, "despot_trials": {"scenarios": 30, "trials": 20},
             "pomcp": {"budget_ms": 1e3 * BUDGET_S}, "offline": {"solve_time_s": BUDGET_S}}
 
@@ -79,17 +85,25 @@ def compiled_kernels():
 
 @given(model=random_pomdps(max_states=5), kind=st.sampled_from(sorted(PLANNERS)), seed=st.integers(0, 2 ** 32 - 1))
 def test_planners_return_a_valid_action_within_budget(compiled_kernels, model, kind, seed):
+    """On an injected clock that advances at every reading, so the budget is checked, not the machine's speed."""
     rng = np.random.default_rng(seed)
-    t0 = time.perf_counter()
-    planner = make_planner(kind.split("_")[0], model, rng, **PLANNERS[kind])
-    if kind == "offline":
-        assert time.perf_counter() - t0 <= BUDGET_S + SLACK_S
+    readings = [0]
+
+    def clock():
+        readings[0] += 1
+        return readings[0] * TICK_S
+    if kind not in ON_THE_TEST_CLOCK:
+        clock = time.perf_counter
+    t0 = clock()
+    planner = make_planner(kind.split("_")[0], model, rng, clock=clock, **PLANNERS[kind])
+    if kind == "offline":  # its solve ran on the test clock
+        assert clock() - t0 <= BUDGET_S + SLACK_S
     b = sparse_rows(rng, (model.n_states,), 0.3)
     for _ in range(3):
-        t0 = time.perf_counter()
+        t0 = clock()
         result = planner.plan(b)
-        elapsed = time.perf_counter() - t0
+        elapsed = clock() - t0
         assert 0 <= result.action < model.n_actions and isinstance(result.action, (int, np.integer))
-        if "budget_ms" in PLANNERS[kind]:
+        if "budget_ms" in PLANNERS[kind] and kind in ON_THE_TEST_CLOCK:
             assert elapsed <= BUDGET_S + SLACK_S, elapsed
         b = sparse_rows(rng, (model.n_states,), 0.0)

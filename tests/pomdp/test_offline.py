@@ -56,11 +56,14 @@ def test_rocksample_bounds_are_consistent():
 
 @pytest.mark.slow
 def test_tag_loads_and_solves_within_a_time_limit(tmp_path):
+    """The time limit is kept on the solver's clock (here one that ticks 10 ms a reading); its wall
+    time is the benchmarks'."""
     p = tmp_path / "tag.pomdpx"
     p.write_text(tag_pomdpx())
     m = read_pomdpx(p, tag_terminal_states())
-    s = solve(m, time_limit=8)
-    assert s.elapsed_s < 30 and s.trials >= 1
+    ticks = iter(range(1, 10 ** 9))
+    s = solve(m, time_limit=8, clock=lambda: 0.01 * next(ticks))
+    assert s.elapsed_s <= 8 + 0.05 and s.trials >= 1
     assert -20.0 <= s.lower_bound <= s.upper_bound <= 10.0
 
 

@@ -71,11 +71,13 @@ def test_despot_result_and_stats():
     assert t.actions[r.action] == "open-right"
 
 
-def test_despot_respects_a_wall_clock_budget():
+def test_despot_plans_on_a_wall_clock_budget():
+    """A budget alone (no trial cap) gives a search of some trials; that it keeps the budget is
+    tested on an injected clock (tests/pomdp/test_despot_kernel.py), its wall time is bench_budget.py's."""
     m = rock_sample()
     planner = DESPOT(m, np.random.default_rng(0), DESPOTConfig(budget_s=0.02))
     r = planner.plan(m.initial_belief)
-    assert r.stats.trials >= 1 and r.stats.elapsed_s < 0.2  # generous: only catches a runaway search
+    assert r.stats.trials >= 1 and 0 <= r.action < m.n_actions and r.stats.lower <= r.stats.upper
 
 
 def test_despot_with_particle_belief_and_rollout_bound():
