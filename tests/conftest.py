@@ -52,3 +52,30 @@ _hyp_settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture, HealthCheck.data_too_large],
     database=None)
 _hyp_settings.load_profile("fuzz")
+
+
+def _tracked_changes() -> str | None:
+    """``git status`` of the checkout's tracked files, or None outside a git checkout."""
+    import subprocess
+    if not (REPO / ".git").exists():
+        return None
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
+                              capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def pytest_sessionstart(session):
+    if not hasattr(session.config, "workerinput"):  # the controlling process, not an xdist worker
+        session.config._tracked_at_start = _tracked_changes()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """A test that writes into the checkout (a tracked file changed during the run) fails the run:
+    it would also make the runs' provenance read '+changes' halfway through."""
+    before = getattr(session.config, "_tracked_at_start", None)
+    after = _tracked_changes() if before is not None else None
+    if before is not None and after != before:
+        print(f"\nthe tests changed tracked files of the checkout:\n{after}", flush=True)
+        session.exitstatus = 1

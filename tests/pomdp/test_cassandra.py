@@ -133,7 +133,8 @@ def test_the_pomdp_command_solves_a_pomdp_file_it_wrote(tmp_path):
     values = []
     for name in ("tiger.pomdp", "tiger.pomdpx"):
         proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", str(tmp_path / name),
-                               "--time-limit", "5", "--json"], capture_output=True, text=True, timeout=300)
+                               "--time-limit", "5", "--json", "-o", str(tmp_path / f"{name}.policy")],
+                              capture_output=True, text=True, timeout=300)
         assert proc.returncode == 0, proc.stderr
         values.append(proc.stdout.strip().splitlines()[-1])
     import json

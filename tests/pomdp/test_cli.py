@@ -23,9 +23,9 @@ def _run(argv):
     return code, out.getvalue()
 
 
-def test_solve_json(tiger_file):
-    code, out = _run(["solve", str(tiger_file), "--time-limit", "5", "--json"])
-    assert code == 0
+def test_solve_json(tiger_file, tmp_path):
+    code, out = _run(["solve", str(tiger_file), "--time-limit", "5", "--json", "-o", str(tmp_path / "t.policy")])
+    assert code == 0 and (tmp_path / "t.policy").is_file()
     result = json.loads(out.strip().splitlines()[-1])
     assert result["lower_bound"] <= 19.38 <= result["upper_bound"] + 0.05
 
@@ -62,9 +62,9 @@ def test_bad_input_one_line_exit_2(tiger_file, capsys, argv, message):
     assert message in err and len(err.strip().splitlines()) == 1
 
 
-def test_module_entry_point(tiger_file):
+def test_module_entry_point(tiger_file, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", str(tiger_file), "--time-limit", "2",
-                           "--json"], capture_output=True, text=True, timeout=120)
+                           "--json"], capture_output=True, text=True, timeout=120, cwd=tmp_path)  # out.policy there
     assert proc.returncode == 0 and "lower_bound" in proc.stdout.splitlines()[-1]
     proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", "nope.pomdpx"],
                           capture_output=True, text=True, timeout=120)
