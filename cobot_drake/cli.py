@@ -326,7 +326,7 @@ def main_job() -> int:
     job = MAIN_JOB
     conditions = [c for c in job["conditions"] if c != "authors_proactive" or AUTHORS_PROACTIVE_MODEL.is_file()]
     if len(conditions) < len(job["conditions"]):
-        print(f"note: the authors' proactive model ({AUTHORS_PROACTIVE_MODEL}) is not here; its column is left out",
+        print(f"note: the authors' proactive model is not here, so its column is left out:\n  {AUTHORS_PROACTIVE_MODEL}",
               file=sys.stderr)
     argv = ["--scenarios", str(job["scenarios"]), "--tasks", str(job["tasks"]), "--first-seed", str(job["first_seed"]),
             "--reactions", job["reactions"], "--engine", "runner", "--conditions", ",".join(conditions),
