@@ -2,7 +2,6 @@
 holds NaN and always sums to 1 (or the observation is refused as impossible); every planner
 returns a valid action within its budget, without an exception."""
 
-import time
 
 import numpy as np
 import pytest
@@ -67,11 +66,9 @@ BUDGET_S = 0.05
 TICK_S = 1e-3  # the injected clock advances this much at every reading
 # readings that are not the search's: the test's own two, the planner's start, and the one that notices the deadline
 SLACK_S = 4 * TICK_S
-# DESPOT sizes its calls by the measured cost of an expansion, which a ticking clock cannot give (a
-# call of any size costs two readings): its budget-keeping on an injected clock is
-# tests/pomdp/test_despot_kernel.py's, on the robot's model; here it runs on the real clock, unasserted
-ON_THE_TEST_CLOCK = ("pomcp", "offline")
-PLANNERS = {"despot": {"scenarios": 30, "budget_ms": 1e3 * BUDGET_S}, "despot_trials": {"scenarios": 30, "trials": 20},
+# DESPOT sizes its calls by the measured cost of an expansion, which a ticking clock makes look free (a
+# call of any size costs two readings): the trial cap bounds its work, the budget is still kept on the clock
+PLANNERS = {"despot": {"scenarios": 30, "budget_ms": 1e3 * BUDGET_S, "trials": 200}, "despot_trials": {"scenarios": 30, "trials": 20},
             "pomcp": {"budget_ms": 1e3 * BUDGET_S}, "offline": {"solve_time_s": BUDGET_S}}
 
 
@@ -92,8 +89,6 @@ def test_planners_return_a_valid_action_within_budget(compiled_kernels, model, k
     def clock():
         readings[0] += 1
         return readings[0] * TICK_S
-    if kind not in ON_THE_TEST_CLOCK:
-        clock = time.perf_counter
     t0 = clock()
     planner = make_planner(kind.split("_")[0], model, rng, clock=clock, **PLANNERS[kind])
     if kind == "offline":  # its solve ran on the test clock
@@ -104,6 +99,6 @@ def test_planners_return_a_valid_action_within_budget(compiled_kernels, model, k
         result = planner.plan(b)
         elapsed = clock() - t0
         assert 0 <= result.action < model.n_actions and isinstance(result.action, (int, np.integer))
-        if "budget_ms" in PLANNERS[kind] and kind in ON_THE_TEST_CLOCK:
+        if "budget_ms" in PLANNERS[kind]:
             assert elapsed <= BUDGET_S + SLACK_S, elapsed
         b = sparse_rows(rng, (model.n_states,), 0.0)
