@@ -43,10 +43,11 @@ def sparse_from(reader: _Reader, name: str, terminal_states: Sequence[str]) -> S
         rows, nxt, prob = rows[entry], nxt[entry] * n_j + value, prob[entry] * table[entry, value]
     a, s = rows // S, rows % S
     reward = np.zeros(len(rows))
-    if reader.reward_tables():
+    tables = reader.reward_tables()  # parsed once
+    if tables:
         prev_coords = np.unravel_index(s, sizes)
         next_coords = np.unravel_index(nxt, sizes)
-        for table in reader.reward_tables():
+        for table in tables:
             axes = [a] + list(prev_coords) + list(next_coords)
             index = tuple(c if table.shape[d] > 1 else np.zeros_like(c) for d, c in enumerate(axes))
             reward += table[index]
