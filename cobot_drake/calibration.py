@@ -80,8 +80,10 @@ GESTURE_DELAY_TAIL = 9.5  # the longest
 LEAD_IN_BEFORE_GESTURE = (10, 47)  # refusals whose first row after the grasp was idle or lookAround
 MOOD_MIX = {(1, 10): {"normal": (45, 50), "stubborn": (5, 50)},
             (31, 40): {"stubborn": (23, 50), "tired": (19, 50), "distracted": (8, 50)}}
-# the calibration's pass count before the world's second pass (event order, perception delay, drawn steps)
-BASELINE = {"commit": "ffa3fdc", "reactions": "logged", "passed": 46, "total": 54}
+# the calibration's pass counts before the world's second pass (event order, perception delay, drawn steps),
+# and of the §6 rows before her timing and walks were recalibrated (both under reactions logged, 30 scenarios)
+BASELINE = {"commit": "ffa3fdc", "reactions": "logged", "passed": 46, "total": 54,
+            "world_commit": "3cfe136", "world_passed": 30, "world_total": 37}
 
 
 def _row(name, ours, authors, low, high, tolerance, n_ours=None):
@@ -327,17 +329,27 @@ EXPLANATIONS = (
      "her steps last 6-9 s, as logged, so the product falls or the robot finishes before her next step, and she "
      "never answers. In the logs the late grasps were first take-overs of slower tasks."),
     ("world: gap to her next step", "Her step lengths are drawn from the per-state lengths logged over all the "
-     "conditions, whose own rows pass (`step duration: …`). The reactive runs' gaps early in the shift are shorter and "
-     "tighter (4.3-6.4 s) than those pooled lengths give once her evaluating looks (6.4 s [4.5-8.5]) are in the mix. "
-     "One human serves every condition (AUTHORS-LOGS §6), so the difference is reported, not fitted away."),
-    ("world: her first grasp attempt", "Her first attempt's timing follows from each type's MDP (its softmax "
-     "policy at 0.4 chooses in every state at once): the settings that bring the late blocks' first attempts later "
-     "moved the time-in-state and success rows out of range, so the late blocks stay about 1-3 s early."),
+     "conditions, whose own rows pass (`step duration: …`). The reactive runs' gaps in tasks 1-10 are tighter "
+     "(4.3-6.4 s, an IQR of 2.1 s against 3.4-3.5 s later) than those pooled lengths give once her evaluating looks "
+     "(6.4 s [4.5-8.5]) and failed lifts (7.6 s) are in the mix: the logs' reactive runs had 2 failed lifts in 49 there, "
+     "their alone runs 10 in 27. Tried, over 90 scenarios: lifts in tasks 1-10 failing 4 % of the time (third quartile "
+     "7.0 s, and the alone and pooled success rows out), the spreads of tasks 1-10 halved (7.4 s), her steps slowing "
+     "over the shift (6.9 s, with three other rows out). One human serves every condition (AUTHORS-LOGS §6), so the "
+     "difference is reported, not fitted away with a rule of one condition."),
+    ("world: her first grasp attempt", "Her first attempt comes at her first look (about 5 s in) or one look later "
+     "(about 11 s), so the median of a block sits on whichever side holds half of them; it moves with the normal "
+     "worker's P(idle | Evaluating). At 0.31 (idle: 0.2) tasks 11-20 give 6.5-6.6 s against at least 6.66; at 0.37 "
+     "(idle: 0.3) they give 6.8 s, but then 74 % of tasks 1-10 have an attempt before 15 s, against at least 76 %. "
+     "Both rows are the same number of the same worker, so the value kept is the one the time in Evaluating and "
+     "the early attempts support."),
     ("world: tasks with an attempt before 15 s", "In tasks 1-10 the normal worker idles first about a third of the "
-     "time (P(idle | Evaluating) = 0.31); fewer idle looks would miss the logged 12.8 s a task in Evaluating."),
-    ("world: walks away", "Nine logged walks. Our tired type reaches Tired after one look at the product and walks away "
-     "at her next step, about 11 s into the task. Walking only after a whole tired step was tried: walks became rarer "
-     "(0.8 % of tasks) and were cut short by the task's end, so it was not kept."),
+     "time (P(idle | Evaluating) = 0.31); fewer idle looks would miss the logged 12.8 s a task in Evaluating, and "
+     "more would bring the first attempts of tasks 1-10 later still (see the first-attempt rows)."),
+    ("world: walks away", "Nine logged walks in 200 tasks, 1 before 15 s. She walks away from Tired only, becomes Tired "
+     "no earlier than from her third step (human_tired.yaml: onset), and after letting the robot take over she goes on "
+     "as her type does (reactions_logged.yaml: goes_on_after_accepting), so a walk is not cut short by an accepted "
+     "take-over. Over 90 scenarios this gives 4.5 % of tasks and 10 % of them before 15 s; 30 scenarios hold about "
+     "40 tired tasks with a walk, so a block of seeds can fall outside the range."),
     ("alone: seconds per task in", "The time a type spends in a state late in the shift follows from its MDP and "
      "the type mix (schedule.yaml); the logs give the mean over 20 tasks of unknown types, so a miss here is within "
      "what the type mix of 20 tasks can shift."),
@@ -356,7 +368,8 @@ def calibration_markdown(report: dict) -> str:
              f"{report['older_total']} rows from AUTHORS-LOGS §3–§5 (at {report['baseline']['commit']}, under "
              f"reactions {report['baseline']['reactions']}: {report['baseline']['passed']} of "
              f"{report['baseline']['total']}), and {report['world_passed']} of {report['world_total']} rows "
-             "from §6 (`world:`, the human of the reactive runs step by step). Authors: their logged runs; "
+             f"from §6 (`world:`, the human of the reactive runs step by step; at {report['baseline']['world_commit']}: "
+             f"{report['baseline']['world_passed']} of {report['baseline']['world_total']}). Authors: their logged runs; "
              "ours: the plant-free runner, the diagram's world.", ""]
     if "provenance" in report:
         p = report["provenance"]

@@ -25,7 +25,7 @@ action_costs:
   idle: [-0.3, "waiting costs time against t_max"]
 transitions:
   TaskHuman:
-    "*": {Evaluating: [1.0, "a new product is looked at first"]}
+    "*": {Evaluating: [0.95, "a new product is looked at first"], NoAttention: [0.05, "or her eyes are elsewhere: TaskHuman / idle led to Evaluating about 95 % of the time, else to NoAttention (AUTHORS-LOGS §4)"]}
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.8, "looking away loses the product"], Evaluating: [0.2, "sometimes only a glance"]}

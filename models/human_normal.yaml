@@ -21,7 +21,7 @@ action_costs:
   idle: [0.2, "she thinks a step over before lifting about a third of the time: the logged default worker spent 10.2 s per task evaluating (AUTHORS-LOGS §3), and in tasks 1-10 44 of 50 first attempts came before 15 s, a median 6.7 s into the task (§6); P(idle | Evaluating) = 0.31"]
 transitions:
   TaskHuman:
-    "*": {Evaluating: [1.0, "a new product is looked at first"]}
+    "*": {Evaluating: [0.95, "a new product is looked at first"], NoAttention: [0.05, "or her eyes are elsewhere: TaskHuman / idle led to Evaluating about 95 % of the time, else to NoAttention (AUTHORS-LOGS §4)"]}
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.5, "looking away loses the product"], Evaluating: [0.5, "a glance only"]}

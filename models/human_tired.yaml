@@ -15,6 +15,8 @@ discount: [0.95, "a task lasts a handful of steps; the human plans over about 20
 policy:
   kind: softmax
   temperature: [0.4, "mostly the best action, sometimes another: people are not optimal"]
+onset:
+  Tired: [3, "exhaustion builds over a task: she becomes Tired no earlier than from her third step (after a first look and one more step), as the logged tired worker walked away (always from Tired) 10.4-27.3 s into a task, 1 of 9 walks before 15 s (AUTHORS-LOGS §6)"]
 grasp_failure_scale: [1.0, "her lifts fail as anyone's do: the authors' grasp outcome depends on the task index only (AUTHORS-LOGS §3)"]
 rewards:
   Tired: [0.5, "a tired person is rewarded for idling when tired (reference §4)"]
@@ -29,11 +31,11 @@ action_costs:
   graspAttempt: [-3.0, "lifting is an effort when tired: the logged tired worker made 1.17 attempts a task and spent 13.7 s evaluating (AUTHORS-LOGS §3), and her first attempt came late in the shift (§6); P(graspAttempt | Evaluating) = 0.52"]
 transitions:
   TaskHuman:
-    "*": {Evaluating: [1.0, "a new product is looked at first"]}
+    "*": {Evaluating: [0.95, "a new product is looked at first"], NoAttention: [0.05, "or her eyes are elsewhere: TaskHuman / idle led to Evaluating about 95 % of the time, else to NoAttention (AUTHORS-LOGS §4)"]}
   Evaluating:
     graspAttempt: {GlobalSuccess: [0.85, "she expects to lift it"], FailedToGrasp: [0.15, "products are sometimes heavy"]}
     lookAround: {NoAttention: [0.5, "looking away loses the product"], Evaluating: [0.5, "a glance only"]}
-    idle: {Evaluating: [0.70, "stalls in thought"], NoAttention: [0.05, "mind wanders"], Tired: [0.25, "exhaustion sets in over a few looks: the logged tired worker walked away 10.4-27.3 s into a task, rarely before 15 s (AUTHORS-LOGS §6)"]}
+    idle: {Evaluating: [0.45, "stalls in thought"], NoAttention: [0.05, "mind wanders"], Tired: [0.50, "once exhaustion can set in (onset), a further look often ends in it: with her walks from Tired this gives the logged 9 walks in 200 reactive tasks (AUTHORS-LOGS §6), and the tired type alone still succeeds in about 3 tasks of 10 (logged 8/18, §3)"]}
     walkAway: {Recovery: [1.0, "leaving means a break"]}
     warnRobot: {RobotIsWarned: [1.0, "a warning is always noticed"]}
   FailedToGrasp:

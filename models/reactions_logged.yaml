@@ -25,5 +25,8 @@ gives_up_after_warning: [0.6, "AUTHORS-LOGS §6: after a refusal she tried again
 answers_while_warning:
   value: true
   why: "AUTHORS-LOGS §4: a re-grasp while she was warning was refused 9/17; after a warning (RobotIsWarned) 2/13 with NoAttention and Recovery"
+goes_on_after_accepting:
+  value: true
+  why: "AUTHORS-LOGS §4: she never entered TaskRobot in any run; after a take-over she did not warn, made no further attempt (0 after 56 proactive grasps, 5 after 139 reactive) and her own steps went on, so a tired worker walked away while the robot finished (§6: 9 walks in 200 reactive tasks, 8 of them after 15 s)"
 warning_delay_s: {median: 5.0, iqr: [4.3, 5.5], why: "AUTHORS-LOGS §4: the gesture starts about 5.0 s [4.3-5.5] after the robot's grasp decision; until then she keeps watching the arm"}
 warning_lead_in: [0.213, "AUTHORS-LOGS §6: in 10 of 47 refusals the first row after the grasp was idle or lookAround, lasting about 6 s (a look at the product), before the stop gesture"]

@@ -8,7 +8,7 @@ description: Type schedule and grasp-failure bands (cobot_drake.collab.human.Sch
 default_type: normal
 types:
   stubborn:
-    - {tasks: [2, 11], values: [0.06, 0.24], why: "(t+2)/50: stubbornness creeps in from the second task"}
+    - {tasks: [2, 11], values: [0.02, 0.20], why: "(t-1)/50: stubbornness creeps in from the second task, reaching the authors' (t+2)/50 (reference §6) by task 12; it gives the logged mix of tasks 1-10, thinker (our stubborn) 5 of 50 (AUTHORS-LOGS §6)"}
     - {tasks: [12, 16], values: [0.26, 0.30], why: "keeps growing"}
     - {tasks: [17, 21], values: [0.32, 0.34], why: "near its plateau"}
     - {tasks: [22, 31], values: [0.34, 0.46], why: "towards the logged late mix"}

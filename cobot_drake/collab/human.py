@@ -53,12 +53,22 @@ class HumanType:
     colour: tuple[float, float, float] = (0.6, 0.6, 0.6)  # of its marker in the Meshcat view
     policy_kind: str = "greedy"  # how the policy was made from the MDP's values: greedy | softmax
     temperature: float = 1.0  # of a softmax policy
+    onset: tuple[tuple[str, int], ...] = ()  # (state, k): her transitions reach the state only from her k-th step of a task
 
     def action_probabilities(self, state: str) -> np.ndarray:
         return self.policy[_S[state]]
 
-    def next_state_probabilities(self, state: str, action: str) -> np.ndarray:
-        return self.mdp.T[_A[action], _S[state]]
+    def next_state_probabilities(self, state: str, action: str, step: int | None = None) -> np.ndarray:
+        """Her next state's probabilities; with ``step`` (her step of the task, from 1), states whose
+        onset comes later are not reached and their share stays where she is."""
+        p = self.mdp.T[_A[action], _S[state]]
+        late = [_S[s] for s, k in self.onset if step is not None and step < k and p[_S[s]] > 0 and s != state]
+        if not late:
+            return p
+        p = p.copy()
+        p[_S[state]] += p[late].sum()
+        p[late] = 0.0
+        return p
 
 
 def _policy_from(mdp: POMDP, kind: str, temperature: float) -> np.ndarray:
@@ -81,7 +91,7 @@ def load_human_type(path) -> HumanType:
     """A human type from its YAML file (see ``models/human_normal.yaml`` for the format)."""
     path, data = load_yaml(path)
     f = Fields(path, "", data, ["type", "description", "discount", "policy", "grasp_failure_scale",
-                                "rewards", "action_costs", "transitions", "ground_truth", "colour"])
+                                "rewards", "action_costs", "transitions", "ground_truth", "colour", "onset"])
     name = f.string("type")
     if not name.isidentifier():
         raise ConfigError(path, "type", name, "a type name is a single word (letters, digits, _)")
@@ -98,6 +108,13 @@ def load_human_type(path) -> HumanType:
     costs = f.sub("action_costs", HUMAN_ACTIONS) if f.has("action_costs") else None
     r_act = np.array([costs.number(a) if costs is not None and costs.has(a) else 0.0 for a in HUMAN_ACTIONS])
 
+    onset = ()
+    if f.has("onset"):
+        on = f.sub("onset", HUMAN_STATES)
+        onset = tuple((s, int(on.number(s, low=1, high=100))) for s in HUMAN_STATES if on.has(s))
+        for s, k in onset:
+            if float(k) != on.number(s):
+                raise ConfigError(path, f"onset.{s}", on.number(s), "a step of the task is a whole number, from 1")
     trans = f.sub("transitions", HUMAN_STATES)
     S, A = len(HUMAN_STATES), len(HUMAN_ACTIONS)
     T = np.zeros((A, S, S))
@@ -129,7 +146,7 @@ def load_human_type(path) -> HumanType:
     except ModelError as exc:
         raise ConfigError(path, "transitions", None, str(exc)) from None
     return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path), truth, colour, kind,
-                     temperature)
+                     temperature, onset)
 
 
 def _truth_profile(path, f: Fields) -> TruthProfile:
@@ -278,6 +295,7 @@ class Reactions:
     name: str = "paper"
     warning_delay_sigma: float = 0.0  # log-normal spread of that delay (0: fixed)
     lead_in: float = 0.0  # P(a row of idling comes before her stop gesture)
+    goes_on_after_accepting: bool = False  # accepting hands her the task's end as TaskRobot (False) or she goes on
 
     def approval_probability(self, state: str, action: str, counters: "Counters", trust: bool,
                              takeover_s: float = 0.0) -> float:
@@ -301,7 +319,8 @@ class LoggedReactions:
     """The human of the authors' logged runs (``kind: logged``, AUTHORS-LOGS §4): she answers a
     take-over she can see with a stop gesture with a probability that falls with the time into
     the task (``warn_by_time``: from each bin's start, in seconds) and is scaled by her state at
-    the take-over (``state_factor``); otherwise she stops working and lets the robot finish. After
+    the take-over (``state_factor``); otherwise she stops working and lets the robot finish (with
+    ``goes_on_after_accepting`` her steps go on as her type's, without a lift or a stop gesture). After
     her stop gesture she makes no further attempt in that task, and the gesture starts at least
     ``warning_delay_s`` after the take-over began (a log-normal draw around it with spread
     ``warning_delay_sigma``); with probability ``lead_in`` a row of idling comes first."""
@@ -316,6 +335,7 @@ class LoggedReactions:
     name: str = "logged"
     warning_delay_sigma: float = 0.0
     lead_in: float = 0.0
+    goes_on_after_accepting: bool = False  # after accepting she goes on as her type does, never lifting
 
     def warn_probability(self, state: str, trust: bool, takeover_s: float) -> float:
         p = 0.0
@@ -371,7 +391,7 @@ def load_reactions(path=None):
 def _load_logged(path, data, name) -> LoggedReactions:
     f = Fields(path, "", data, ["kind", "description", "warn_by_time", "state_factor", "trust_probability",
                                 "distrust_factor", "gives_up_after_warning", "answers_while_warning",
-                                "warning_delay_s", "warning_lead_in"])
+                                "warning_delay_s", "warning_lead_in", "goes_on_after_accepting"])
     bins = f.sub("warn_by_time")
     times = []
     for key in bins.data:
@@ -391,7 +411,9 @@ def _load_logged(path, data, name) -> LoggedReactions:
                            f.number("trust_probability", low=0, high=1), f.number("distrust_factor", low=0, high=10),
                            f.number("gives_up_after_warning", low=0.0, high=1.0), delay,
                            _reasoned_flag(path, f, "answers_while_warning"), name, sigma,
-                           f.number("warning_lead_in", low=0.0, high=1.0) if f.has("warning_lead_in") else 0.0)
+                           f.number("warning_lead_in", low=0.0, high=1.0) if f.has("warning_lead_in") else 0.0,
+                           _reasoned_flag(path, f, "goes_on_after_accepting") if f.has("goes_on_after_accepting")
+                           else False)
 
 
 def _reasoned_flag(path, f: Fields, key: str) -> bool:
@@ -556,6 +578,8 @@ class Human:
     rng_duration: np.random.Generator | None = None
     choice_seed: np.random.SeedSequence | None = None  # each task's choices and reactions (None: one ``rng``)
     chooser: object | None = None  # a person's picks (collab.operator.OperatorChoices) instead of her type's
+    steps: int = 0  # her steps resolved in this task
+    yielded: bool = False  # she let the robot take over and goes on as her type does, without lifting
 
     @classmethod
     def create(cls, seed, types=None, reactions=None, schedule=None) -> "Human":
@@ -585,6 +609,8 @@ class Human:
         self.state = "TaskHuman"
         self.counters = Counters()
         self.away = self.gave_up = self.lead_in = False
+        self.steps = 0
+        self.yielded = False
         self.warn_from_s = None
 
     def __deepcopy__(self, memo):
@@ -622,6 +648,12 @@ class Human:
         if s in ("TaskRobot",) + OUTCOME_STATES or self.gave_up:
             return "idle"  # the robot has the task, or she left it to the robot after warning it off
         p = self.type.action_probabilities(s)
+        if self.yielded:  # she lets the robot finish: no lift of hers, no stop gesture
+            p = p.copy()
+            p[[_A["graspAttempt"], _A["warnRobot"]]] = 0.0
+            if p.sum() <= 0:
+                return "idle"
+            p = p / p.sum()
         return HUMAN_ACTIONS[int(self.rng.choice(len(HUMAN_ACTIONS), p=p))]
 
     def draw_grasp_success(self) -> bool:
@@ -638,16 +670,19 @@ class Human:
         lifted the product) her grasp resolves first: a successful lift lands and she does not
         answer; after a failed one she answers the take-over from FailedToGrasp."""
         s, rng = self.state, self.rng
+        self.steps += 1
         warned = action == "warnRobot"
         approved = False
         reaction = None
         grasp_ok = False
         if action == "walkAway":
             self.away = True  # she has left, whatever the robot does meanwhile
+        if robot_action == "cancel":
+            self.yielded = False  # the robot gave the product back
         give_up = self.reactions.gives_up_after_warning
         if warned and give_up > 0 and (give_up >= 1 or rng.random() < give_up):
             self.gave_up = True
-        answers = robot_action in ROBOT_INTERVENTIONS and self.chooser is None and \
+        answers = robot_action in ROBOT_INTERVENTIONS and self.chooser is None and not self.yielded and \
             (self.reactions.answers_while_warning or s not in ("WarningTheRobot", "RobotIsWarned"))
         # (a person playing her answers with her own gestures: a stop gesture cancels the take-over)
         landed = False
@@ -674,6 +709,9 @@ class Human:
             approved = bool(rng.random() < p)
             reaction = "accepted" if approved else "refused"
             nxt = "TaskRobot" if approved else "WarningTheRobot"
+            if approved and self.reactions.goes_on_after_accepting:
+                self.yielded = True
+                nxt = self._draw_next(s, action or "idle")
             if not approved and takeover_at is not None:
                 r = self.reactions
                 self.warn_from_s = takeover_at + lognormal_draw(r.warning_delay_s, r.warning_delay_sigma, rng)
@@ -684,14 +722,18 @@ class Human:
             grasp_ok = self.draw_grasp_success() if grasp_success is None else bool(grasp_success)
             nxt = "Evaluating" if grasp_ok else "FailedToGrasp"  # success: GlobalSuccess once it lands
         else:
-            p = self.type.next_state_probabilities(s, action).copy()
-            p[[_S[o] for o in OUTCOME_STATES]] = 0.0
-            nxt = HUMAN_STATES[int(rng.choice(len(HUMAN_STATES), p=p / p.sum()))] if p.sum() > 0 else s
+            nxt = self._draw_next(s, action)
         if self.away and nxt not in ("TaskRobot",) + OUTCOME_STATES:
             nxt = "Recovery"
         self.state = nxt
         self.counters.observe(nxt)
         return StepOutcome(action or "graspAttempt", nxt, grasp_ok, warned, approved, reaction)
+
+    def _draw_next(self, state: str, action: str) -> str:
+        """Her next state from her type's row (outcomes excluded: the trays set them)."""
+        p = self.type.next_state_probabilities(state, action, self.steps).copy()
+        p[[_S[o] for o in OUTCOME_STATES]] = 0.0
+        return HUMAN_STATES[int(self.rng.choice(len(HUMAN_STATES), p=p / p.sum()))] if p.sum() > 0 else state
 
     def set_outcome(self, success: bool) -> None:
         """The trays decided the task: the human's state follows the physical world."""

@@ -153,7 +153,7 @@ def test_tired_walks_away(types):
 def test_schedule_probabilities():
     s = load_schedule()
     assert s.type_probabilities(1) == {"normal": 1.0, "stubborn": 0.0, "distracted": 0.0, "tired": 0.0}
-    assert s.type_probabilities(11)["stubborn"] == pytest.approx(0.24)
+    assert s.type_probabilities(11)["stubborn"] == pytest.approx(0.20)
     p35 = s.type_probabilities(35)
     assert p35 == pytest.approx({"normal": 0.0, "stubborn": 0.46, "distracted": 0.16, "tired": 0.38})
     for k in range(1, 41):
@@ -240,3 +240,36 @@ def test_an_unknown_type_is_an_error_not_normal(types):
     h = _human(types)
     with pytest.raises(KeyError, match="not registered"):
         h.start_task(2, "grumpy")
+
+
+def test_exhaustion_sets_in_no_earlier_than_her_onset_step(types):
+    """The tired type becomes Tired only from her third step of a task (models/human_tired.yaml: onset)."""
+    tired = types["tired"]
+    assert dict(tired.onset) == {"Tired": 3} and not types["normal"].onset
+    assert tired.next_state_probabilities("Evaluating", "idle", 2)[HUMAN_STATES.index("Tired")] == 0.0
+    p = tired.next_state_probabilities("Evaluating", "idle", 3)
+    assert p[HUMAN_STATES.index("Tired")] == pytest.approx(0.5) and p.sum() == pytest.approx(1.0)
+    first_tired = Counter()
+    for seed in range(300):
+        h = _human(types, seed)
+        h.start_task(35, "tired")
+        for step in range(1, 6):
+            h.step(h.choose_action(), None)
+            if h.state == "Tired":
+                first_tired[step] += 1
+                break
+    assert first_tired and min(first_tired) == 3
+
+
+@pytest.mark.parametrize("value, match", [("[0, \"x\"]", ">= 1"), ("[2.5, \"x\"]", "whole number"),
+                                          ("2", "reason")])
+def test_a_bad_onset_names_the_file_and_the_field(tmp_path, value, match):
+    from cobot_drake.collab.config import ConfigError, model_path
+    from cobot_drake.collab.human import load_human_type
+    text = model_path("human_tired.yaml").read_text()
+    start = text.index("  Tired: [3,")
+    path = tmp_path / "human_tired.yaml"
+    path.write_text(text[:start] + f"  Tired: {value}\n" + text[text.index("\n", start) + 1:])
+    with pytest.raises(ConfigError, match=match) as err:
+        load_human_type(path)
+    assert "human_tired.yaml" in str(err.value) and "onset.Tired" in str(err.value)

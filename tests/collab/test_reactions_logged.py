@@ -83,9 +83,38 @@ def test_refused_then_a_stop_gesture_then_no_further_attempt():
     assert all(h.choose_action() == "idle" for _ in range(20))  # she waits; the task is the robot's
 
 
-def test_accepted_she_stops_working():
+def test_accepted_she_goes_on_without_lifting_or_warning():
+    """As logged: she never enters TaskRobot, and makes no further attempt or stop gesture."""
     h = next(h for seed in range(50) if (h := _human(seed)).step("idle", "grasp", takeover_s=27.0).reaction == "accepted")
-    assert h.state == "TaskRobot" and h.choose_action() == "idle"
+    assert h.yielded and h.state in ("Evaluating", "NoAttention", "Tired")
+    actions = {h.choose_action() for _ in range(300)}
+    assert "graspAttempt" not in actions and "warnRobot" not in actions and "idle" in actions
+    assert h.step("idle", "grasp", takeover_s=28.0).reaction is None  # she already left it to the robot
+
+
+def test_a_tired_worker_who_let_the_robot_take_over_still_walks_away():
+    walked = 0
+    for seed in range(200):
+        h = Human(TYPES, LOGGED, SCHEDULE, np.random.default_rng(seed))
+        h.start_task(35, "tired")
+        h.state = "Tired"
+        if h.step("idle", "grasp", takeover_s=26.0).reaction == "accepted" and h.state == "Tired":
+            walked += h.choose_action() == "walkAway"
+    assert walked > 20
+
+
+def test_a_cancel_hands_the_product_back():
+    h = next(h for seed in range(50) if (h := _human(seed)).step("idle", "grasp", takeover_s=27.0).reaction == "accepted")
+    h.state = "Evaluating"
+    h.step("idle", "cancel")
+    assert not h.yielded and "graspAttempt" in {h.choose_action() for _ in range(200)}
+
+
+def test_the_papers_reading_hands_the_task_to_the_robot():
+    paper = Human(TYPES, load_reactions(), SCHEDULE, np.random.default_rng(0))
+    paper.start_task(5)
+    paper.state = "Tired"
+    assert paper.step("idle", "grasp").next_state == "TaskRobot" and paper.choose_action() == "idle"
 
 
 def test_she_answers_a_re_grasp_while_warned():

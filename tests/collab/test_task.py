@@ -46,7 +46,8 @@ def test_an_in_flight_grasp_spoiled_by_the_arm_is_answered_from_failed_to_grasp(
     proc, s = _grasping(landing=0.0)
     proc.update(s, INFO, _takeover(holds=False), 108.9)
     reaction = s.held[2] if s.held is not None else s.resolved[-1].reaction
-    assert reaction in ("accepted", "refused") and s.human.state in ("TaskRobot", "WarningTheRobot")
+    h = s.human  # refused: her stop gesture; accepted: she goes on from her failed lift, without lifting again
+    assert reaction in ("accepted", "refused") and (h.state == "WarningTheRobot" if reaction == "refused" else h.yielded)
     assert not any(step.placed_s for step in s.resolved)
 
 
