@@ -22,7 +22,7 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 
 
-from cobot_drake.collab.episode import ScenarioRunner
+from cobot_drake.cell import scenario_runner
 from cobot_drake.collab.metrics import scenario_metrics
 from cobot_drake.stats import mean_ci95
 from cobot_drake.scenario import PlannerConfig, ScenarioConfig
@@ -32,7 +32,7 @@ def run_scenario(seed: int, tasks: int, trials: int, regularization: float, scen
     """One scenario on the plant-free runner (the diagram's world: tests/test_parity.py)."""
     planner = PlannerConfig("despot", (("scenarios", scenarios_k), ("trials", trials),
                                        ("regularization", regularization)))
-    logs = ScenarioRunner.from_config(ScenarioConfig(robot="proactive", tasks=tasks, seed=seed, planner=planner)).run()
+    logs = scenario_runner(ScenarioConfig(robot="proactive", tasks=tasks, seed=seed, planner=planner)).run()
     s = scenario_metrics(logs)
     return s["success_rate"], s["mean_reward"], s["warnings_per_scenario"]
 

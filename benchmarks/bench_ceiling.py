@@ -23,7 +23,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from cobot_drake.ceiling import scenario_ceiling, share_of_gain  # noqa: E402
-from cobot_drake.experiment import CONDITIONS  # noqa: E402
+from cobot_drake.study import CONDITIONS  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
 from cobot_drake.executor import make_executor  # noqa: E402
-from cobot_drake.experiment import run_experiment  # noqa: E402
+from cobot_drake.study import run_experiment  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 
 

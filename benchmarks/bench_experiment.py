@@ -21,7 +21,7 @@ from pathlib import Path
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
-from cobot_drake.experiment import run_experiment  # noqa: E402
+from cobot_drake.study import run_experiment  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 
 

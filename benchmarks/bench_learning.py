@@ -20,7 +20,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from cobot_drake.collab import robots  # noqa: E402
-from cobot_drake.collab.episode import ScenarioRunner  # noqa: E402
+from cobot_drake.cell import scenario_runner  # noqa: E402
 from cobot_drake.scenario import PlannerConfig, ScenarioConfig  # noqa: E402
 
 
@@ -42,7 +42,7 @@ def timed(learning: str, args) -> tuple[np.ndarray, np.ndarray]:
     robots.ProactiveRobot.decide, robots.ProactiveRobot.reset = timed_decide, timed_reset
     try:
         planner = PlannerConfig("despot", (("scenarios", 200), ("budget_ms", args.budget_ms)))
-        ScenarioRunner.from_config(ScenarioConfig(tasks=args.tasks, seed=args.seed, reactions=args.reactions,
+        scenario_runner(ScenarioConfig(tasks=args.tasks, seed=args.seed, reactions=args.reactions,
                                                   planner=planner, learning=learning)).run()
     finally:
         robots.ProactiveRobot.decide, robots.ProactiveRobot.reset = decide, reset

@@ -80,6 +80,12 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
 
 
+def scenario_runner(cfg: ScenarioConfig):
+    """The plant-free runner of the cell that ``cfg`` makes."""
+    from .collab.episode import ScenarioRunner
+    return ScenarioRunner(make_cell(cfg))
+
+
 def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
     """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner
     (our timed model derived from ``timing``, our v2 model, or a POMDPX file), learning her answers

@@ -217,7 +217,7 @@ def write_choices(path: Path, picks) -> None:
 
 
 def _experiment_parser():
-    from cobot_drake.experiment import CONDITIONS, DEFAULT_CONDITIONS
+    from cobot_drake.study import CONDITIONS, DEFAULT_CONDITIONS
     p = _Parser(prog=f"{PROG} experiment", description="Table 1 and Figures 6-7 of the paper")
     _add_size_arguments(p, scenarios=5, tasks=40, out="out/experiment")
     _add_seed_argument(p)
@@ -272,7 +272,7 @@ def _check_counts(args, prog: str) -> None:
 
 
 def _ablation_parser():
-    from cobot_drake.experiment import ABLATION_AXES
+    from cobot_drake.study import ABLATION_AXES
     p = _Parser(prog=f"{PROG} ablation", description="one-factor-at-a-time ablations, one tidy CSV")
     _add_size_arguments(p, scenarios=3, tasks=20, out="out/ablation")
     _add_seed_argument(p)
@@ -290,7 +290,7 @@ def _ablation_parser():
 
 
 def ablation(argv) -> int:
-    from cobot_drake.experiment import ABLATION_AXES, run_ablation
+    from cobot_drake.study import ABLATION_AXES, run_ablation
     prog = f"{PROG} ablation"
     args = _ablation_parser().parse_args(argv)
     _check_counts(args, prog)
@@ -304,7 +304,7 @@ def ablation(argv) -> int:
             raise UsageError(f"{prog}: {exc}") from None
         if values:
             axes[name] = values
-    from cobot_drake.experiment import output_folder
+    from cobot_drake.study import output_folder
     from cobot_drake.provenance import provenance
     settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}, "first_seed": base.seed}
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
@@ -322,7 +322,7 @@ MAIN_JOB = {"scenarios": 8, "tasks": 40, "first_seed": 1000, "reactions": "logge
 def main_job() -> int:
     """The authors' experiment in small under the logged human, printed as a brief table with a
     sentence on what it shows; the full Table 1 and the report go to ``out/main``."""
-    from cobot_drake.experiment import AUTHORS_PROACTIVE_MODEL
+    from cobot_drake.study import AUTHORS_PROACTIVE_MODEL
     job = MAIN_JOB
     conditions = [c for c in job["conditions"] if c != "authors_proactive" or AUTHORS_PROACTIVE_MODEL.is_file()]
     if len(conditions) < len(job["conditions"]):
@@ -335,7 +335,7 @@ def main_job() -> int:
 
 
 def experiment(argv, brief: bool = False) -> int:
-    from cobot_drake.experiment import CONDITIONS, conditions_from, output_folder, run_experiment
+    from cobot_drake.study import CONDITIONS, conditions_from, output_folder, run_experiment
     prog = f"{PROG} experiment"
     args = _experiment_parser().parse_args(argv)
     _check_counts(args, prog)
@@ -361,7 +361,7 @@ def experiment(argv, brief: bool = False) -> int:
     elapsed = time.perf_counter() - start
     if brief:
         import textwrap
-        from cobot_drake.experiment import brief_table, check_claims, headline, read_per_task
+        from cobot_drake.study import brief_table, check_claims, headline, read_per_task
         table = json.loads((args.out / "table1.json").read_text())
         claims = check_claims(read_per_task(args.out / "per_task.csv"), base.tasks)
         print(f"{args.scenarios} scenarios x {base.tasks} tasks, seeds {base.seed}-{base.seed + args.scenarios - 1}, "
@@ -420,7 +420,7 @@ def _calibrate_parser():
 
 
 def calibrate(argv) -> int:
-    from cobot_drake.calibration import calibrate as run_calibration
+    from cobot_drake.study.calibration import calibrate as run_calibration
     prog = f"{PROG} calibrate"
     args = _calibrate_parser().parse_args(argv)
     for name in ("scenarios", "jobs"):

@@ -14,7 +14,7 @@ import dataclasses
 import tempfile
 from pathlib import Path
 
-from cobot_drake.collab.episode import ScenarioRunner
+from cobot_drake.cell import scenario_runner
 from cobot_drake.collab.human import default_human_types, despot_style
 from cobot_drake.pomdp import write_pomdpx
 from cobot_drake.scenario import ScenarioConfig
@@ -23,7 +23,7 @@ from cobot_drake.scenario import ScenarioConfig
 def success(cfg: ScenarioConfig, scenarios: int, human_type: str) -> tuple[float, int]:
     """The human type's success rate (and its tasks) over scenarios 0..n-1 with the reactive robot."""
     outcomes = [t.outcome == "success" for k in range(scenarios)
-                for t in ScenarioRunner.from_config(dataclasses.replace(cfg, seed=k)).run() if t.human_type == human_type]
+                for t in scenario_runner(dataclasses.replace(cfg, seed=k)).run() if t.human_type == human_type]
     return (sum(outcomes) / len(outcomes) if outcomes else float("nan")), len(outcomes)
 
 

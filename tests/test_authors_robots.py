@@ -55,7 +55,7 @@ def test_a_model_the_adapter_cannot_serve_is_refused_naming_file_and_count(tmp_p
 
 def test_the_experiment_takes_the_authors_proactive_condition(tmp_path):
     reference_file("proactive_robot_pomdp.pomdpx")
-    from cobot_drake.experiment import run_experiment
+    from cobot_drake.study import run_experiment
     table = run_experiment(ScenarioConfig(tasks=2), 1, tmp_path, jobs=2, conditions=("reactive", "authors_proactive"))
     assert 0.0 <= table["authors_proactive"]["success_rate"] <= 1.0
     md = (tmp_path / "table1.md").read_text()

@@ -1,13 +1,13 @@
 """The ceiling of what any robot could win (cobot_drake.ceiling)."""
 
 from cobot_drake.ceiling import ScriptedTakeover, scenario_ceiling, scripted_outcomes, share_of_gain
-from cobot_drake.collab.episode import ScenarioRunner
+from cobot_drake.cell import scenario_runner
 from cobot_drake.scenario import ScenarioConfig
 
 
 def test_no_script_is_the_human_alone_and_the_best_is_at_least_every_script():
     cfg = ScenarioConfig(reactions="logged", tasks=6, seed=7)
-    alone = [t.outcome == "success" for t in ScenarioRunner.from_config(
+    alone = [t.outcome == "success" for t in scenario_runner(
         ScenarioConfig(robot="none", reactions="logged", tasks=6, seed=7)).run()]
     assert scripted_outcomes(cfg, None) == alone  # her draws do not depend on a robot that never acts
     r = scenario_ceiling(cfg, max_decision=3)

@@ -86,7 +86,7 @@ def _table(conditions):
 
 
 def test_the_brief_table_fits_100_columns():
-    from cobot_drake.experiment import CONDITIONS, brief_table, headline
+    from cobot_drake.study import CONDITIONS, brief_table, headline
     four = _table(("proactive", "reactive", "human_alone", "authors_proactive"))
     text = brief_table(four)
     assert max(map(len, text.splitlines())) <= 100 and "Success rate" in text and "authors' proactive" in text

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from cobot_drake.executor import DaskExecutor, ExecutorError, LocalPool, make_executor
-from cobot_drake.experiment import run_experiment
+from cobot_drake.study import run_experiment
 from cobot_drake.scenario import ScenarioConfig
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")

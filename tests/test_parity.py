@@ -9,7 +9,7 @@ only part of the diagram the runner leaves out is the arm's physics, which no ru
 
 import pytest
 
-from cobot_drake.collab.episode import ScenarioRunner
+from cobot_drake.cell import scenario_runner
 from cobot_drake.scenario import ScenarioConfig
 from cobot_drake.station import build_station
 
@@ -23,7 +23,7 @@ CASES = [ScenarioConfig(robot="reactive", tasks=12, seed=0),
 
 @pytest.mark.parametrize("cfg", CASES, ids=lambda c: f"{c.robot}-{c.har}-seed{c.seed}")
 def test_runner_and_diagram_give_the_same_task_logs(cfg):
-    runner = ScenarioRunner.from_config(cfg).run()
+    runner = scenario_runner(cfg).run()
     diagram = build_station(cfg).run()
     assert len(runner) == len(diagram) == cfg.tasks
     for a, b in zip(runner, diagram):

@@ -42,14 +42,14 @@ def test_wilson_interval():
 
 
 def test_a_share_interval_stays_inside_0_and_100_percent():
-    from cobot_drake.experiment import _cell
+    from cobot_drake.study.report import _cell
     assert _cell(0.8, 2.541, pct=True) == "80.0 % [0.0–100.0]"
     assert _cell(0.95, 0.08, pct=True) == "95.0 % [87.0–100.0]"
     assert _cell(0.7, 0.05, pct=True) == "70.0 % ± 5.0" and _cell(2.5, 9.0) == "2.50 ± 9.00"
 
 
 def test_a_claim_too_few_scenarios_cannot_test_says_so():
-    from cobot_drake.experiment import _verdict
+    from cobot_drake.study.report import _verdict
     text = _verdict(0.2, +1, 0.5, 2)
     assert text.startswith("cannot be tested with 2 scenarios") and "supported" not in text
     assert "not in its direction" in _verdict(-0.2, +1, 0.5, 5)  # 5 scenarios: p >= 0.062

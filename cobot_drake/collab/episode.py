@@ -17,7 +17,7 @@ and release), so leaving it out changes nothing: on the same config the runner g
 diagram's task logs (``tests/test_parity.py``). Use it for tests and benchmarks that need many
 scenarios fast:
 
-    logs = ScenarioRunner.from_config(ScenarioConfig(robot="reactive", tasks=10, seed=3)).run()
+    logs = ScenarioRunner(make_cell(ScenarioConfig(robot="reactive", tasks=10, seed=3))).run()
 """
 
 from __future__ import annotations
@@ -31,13 +31,8 @@ from .task import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, Pl
 
 class ScenarioRunner:
     def __init__(self, cell):
-        """``cell``: the scenario's objects, from :func:`cobot_drake.cell.make_cell`."""
+        """``cell``: the scenario's objects (:func:`cobot_drake.cell.make_cell` makes them from a config)."""
         self.cell = cell
-
-    @classmethod
-    def from_config(cls, cfg) -> "ScenarioRunner":
-        from ..cell import make_cell
-        return cls(make_cell(cfg))
 
     def run(self, on_task=None) -> list[TaskLog]:
         """Every task of the scenario; ``on_task(log)`` is called as each one ends."""

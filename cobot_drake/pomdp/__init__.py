@@ -12,7 +12,9 @@ from .planners import PLANNERS, make_planner
 from .planning import ParticleBelief, PlanResult, SearchStats
 from .pomcp import POMCP, POMCPConfig
 from .cassandra import CassandraError, read_cassandra, write_cassandra
-from .pomdpx import POMDPXError, read_model, read_pomdpx, write_pomdpx
+from .files import read_model
+from .pomdpx import POMDPXError, read_pomdpx
+from .pomdpx_write import write_pomdpx
 from .sparse import SparsePOMDP
 
 __all__ = [

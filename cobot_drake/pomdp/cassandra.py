@@ -20,7 +20,7 @@ from typing import Sequence
 import numpy as np
 
 from .model import POMDP, ModelError, check_model_size
-from .pomdpx import MAX_VALUES, _fmt, _rows, _writable_names
+from .model_text import MAX_VALUES, check_writable_names, fmt_number, table_rows
 
 _KEYWORDS = {"discount", "values", "states", "actions", "observations", "start", "T", "O", "R"}
 _TOKEN = re.compile(r":|[^\s:]+")
@@ -32,30 +32,30 @@ class CassandraError(ModelError):
 
 def write_cassandra(model: POMDP, path) -> None:
     """Write ``model`` in Cassandra's ``.pomdp`` format; :func:`read_cassandra` reads it back."""
-    _writable_names(model, "Cassandra", ":#", reserved=("*",))
+    check_writable_names(model, "Cassandra", ":#", reserved=("*",))
     for kind, names in (("state", model.states), ("action", model.actions), ("observation", model.observations)):
         if len(names) == 1 and names[0].isdigit():  # 'states: 3' is a count of three
             raise ModelError(f"model '{model.name}': a lone {kind} name {names[0]!r} reads as a count in Cassandra format")
     lines = [
         f"# {model.name}, written by cobot_drake",
-        f"discount: {_fmt(model.discount)}",
+        f"discount: {fmt_number(model.discount)}",
         "values: reward",
         "states: " + " ".join(model.states),
         "actions: " + " ".join(model.actions),
         "observations: " + " ".join(model.observations),
-        "start: " + " ".join(_fmt(x) for x in model.initial_belief),
+        "start: " + " ".join(fmt_number(x) for x in model.initial_belief),
         "",
     ]
     for i, a in enumerate(model.actions):
-        lines += [f"T: {a}", _rows(model.T[i]), ""]
+        lines += [f"T: {a}", table_rows(model.T[i]), ""]
     for i, a in enumerate(model.actions):
-        lines += [f"O: {a}", _rows(model.O[i]), ""]
+        lines += [f"O: {a}", table_rows(model.O[i]), ""]
     for i, a in enumerate(model.actions):
         for s, sn in enumerate(model.states):
             for t, tn in enumerate(model.states):
                 r = model.R[i, s, t]
                 if r != 0.0 and not math.isnan(r):
-                    lines.append(f"R: {a} : {sn} : {tn} : * {_fmt(r)}")
+                    lines.append(f"R: {a} : {sn} : {tn} : * {fmt_number(r)}")
     Path(path).write_text("\n".join(lines) + "\n")
 
 

@@ -18,7 +18,7 @@ from .offline import solve
 from .planners import PLANNERS, SettingError, make_planner
 from .policy import PolicyFile, write_policy
 from .sparse import SparsePOMDP
-from .pomdpx import read_model
+from .files import read_model
 
 # flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
 _SETTING_OF_FLAG = {"scenarios": "scenarios", "trials": "trials", "budget_ms": "budget_ms",

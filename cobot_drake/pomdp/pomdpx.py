@@ -1,4 +1,5 @@
-"""Read and write POMDPX (the XML format of APPL/SARSOP and DESPOT); Cassandra ``.pomdp`` is :mod:`.cassandra`.
+"""Read POMDPX (the XML format of APPL/SARSOP and DESPOT); :mod:`.pomdpx_write` writes it, :mod:`.files`
+reads any model file (POMDPX or Cassandra ``.pomdp``, :mod:`.cassandra`).
 
 Reading supports TBL parameters with ``-`` (enumerate) and ``*`` (same for all) wildcards, the
 ``identity`` and ``uniform`` shorthands, ``NumValues`` or ``ValueEnum`` variables, fully observed
@@ -9,70 +10,16 @@ space (first variable most significant; joint names join the values with ``|``).
 from __future__ import annotations
 
 import logging
-import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
-from .model import POMDP, ROW_TOLERANCE, ModelError, check_model_size, max_model_bytes, model_bytes
+from .model import POMDP, ROW_TOLERANCE, check_model_size
+from .pomdpx_vars import JOINT_SEPARATOR, POMDPXError, Var, joint_values, parse_numbers, values_of
 
 log = logging.getLogger(__name__)
-
-JOINT_SEPARATOR = "|"
-
-
-class POMDPXError(ModelError):
-    """The file cannot be parsed; the message names the file, the element and the reason."""
-
-
-@dataclass(frozen=True)
-class _Var:
-    name: str
-    values: tuple[str, ...]
-    kind: str  # "prev", "curr", "obs", "action"
-    index: int = 0  # position among the state variables
-    fully_observed: bool = False
-
-    def value_index(self, token: str, where: str) -> int:
-        if token in self.values:
-            return self.values.index(token)
-        prefix = {"prev": "s", "curr": "s", "obs": "o", "action": "a"}[self.kind]
-        digits = token[1:] if token.startswith(prefix) else token
-        if digits.isdigit() and int(digits) < len(self.values):
-            return int(digits)
-        raise POMDPXError(f"{where}: '{token}' is not a value of variable '{self.name}' ({list(self.values)})")
-
-
-MAX_VALUES = 1_000_000  # values of one variable (its names are made before any table)
-
-
-def _values_of(elem: ET.Element, kind: str, where: str) -> tuple[str, ...]:
-    enum = elem.find("ValueEnum")
-    num = elem.find("NumValues")
-    if enum is not None and enum.text and enum.text.split():
-        return tuple(enum.text.split())
-    if num is not None and num.text:
-        try:
-            n = int(num.text.strip())
-        except ValueError:
-            raise POMDPXError(f"{where}: <NumValues> is not an integer: {num.text.strip()!r}") from None
-        if n <= 0:
-            raise POMDPXError(f"{where}: <NumValues> must be positive, got {n}")
-        if n > MAX_VALUES:
-            raise POMDPXError(f"{where}: <NumValues> {n} is over the {MAX_VALUES:,} values a variable may have")
-        prefix = "s" if kind in ("prev", "curr") else kind[0]
-        return tuple(f"{prefix}{i}" for i in range(n))
-    raise POMDPXError(f"{where}: needs <ValueEnum> or <NumValues>")
-
-
-def _numbers(text: str | None, where: str) -> list[float]:
-    try:
-        return [float(x) for x in (text or "").split()]
-    except ValueError as exc:
-        raise POMDPXError(f"{where}: not a number ({exc})") from None
 
 
 class _Reader:
@@ -97,11 +44,11 @@ class _Reader:
         var_el = self.root.find("Variable")
         if var_el is None:
             raise POMDPXError(f"{self.where('pomdpx')}: missing <Variable>")
-        self.vars: dict[str, _Var] = {}
-        self.state_prev: list[_Var] = []
-        self.state_curr: list[_Var] = []
-        self.obs_vars: list[_Var] = []
-        self.action_var: _Var | None = None
+        self.vars: dict[str, Var] = {}
+        self.state_prev: list[Var] = []
+        self.state_curr: list[Var] = []
+        self.obs_vars: list[Var] = []
+        self.action_var: Var | None = None
         self.reward_vars: list[str] = []  # the total reward is the sum of their Funcs
         for el in var_el:
             w = self.where("Variable", el.tag)
@@ -109,24 +56,24 @@ class _Reader:
                 prev, curr = el.get("vnamePrev"), el.get("vnameCurr")
                 if not prev or not curr:
                     raise POMDPXError(f"{w}: needs vnamePrev and vnameCurr attributes")
-                values = _values_of(el, "curr", f"{w} '{curr}'")
+                values = values_of(el, "curr", f"{w} '{curr}'")
                 fo = (el.get("fullyObs") or "false").strip().lower() == "true"
                 k = len(self.state_curr)
-                self._add(_Var(prev, values, "prev", k, fo), w)
-                self._add(_Var(curr, values, "curr", k, fo), w)
+                self._add(Var(prev, values, "prev", k, fo), w)
+                self._add(Var(curr, values, "curr", k, fo), w)
                 self.state_prev.append(self.vars[prev])
                 self.state_curr.append(self.vars[curr])
             elif el.tag == "ObsVar":
                 name = el.get("vname")
                 if not name:
                     raise POMDPXError(f"{w}: needs a vname attribute")
-                self._add(_Var(name, _values_of(el, "obs", f"{w} '{name}'"), "obs"), w)
+                self._add(Var(name, values_of(el, "obs", f"{w} '{name}'"), "obs"), w)
                 self.obs_vars.append(self.vars[name])
             elif el.tag == "ActionVar":
                 name = el.get("vname")
                 if not name or self.action_var is not None:
                     raise POMDPXError(f"{w}: exactly one <ActionVar> with a vname is supported")
-                self._add(_Var(name, _values_of(el, "action", f"{w} '{name}'"), "action"), w)
+                self._add(Var(name, values_of(el, "action", f"{w} '{name}'"), "action"), w)
                 self.action_var = self.vars[name]
             elif el.tag == "RewardVar":
                 self.reward_vars.append(el.get("vname"))
@@ -137,13 +84,13 @@ class _Reader:
         if self.action_var is None:
             raise POMDPXError(f"{self.where('Variable')}: no <ActionVar>")
 
-    def _add(self, var: _Var, where: str) -> None:
+    def _add(self, var: Var, where: str) -> None:
         if var.name in self.vars:
             raise POMDPXError(f"{where}: variable name '{var.name}' used twice")
         self.vars[var.name] = var
 
     # -- tables ----------------------------------------------------------------------
-    def _table(self, elem: ET.Element, where: str, *, with_var: bool) -> tuple[list[_Var], np.ndarray, list[_Var]]:
+    def _table(self, elem: ET.Element, where: str, *, with_var: bool) -> tuple[list[Var], np.ndarray, list[Var]]:
         """Parse a CondProb/Func into a dense array over (parents..., vars...)."""
         var_el, par_el = elem.find("Var"), elem.find("Parent")
         if var_el is None or not (var_el.text or "").split():
@@ -208,7 +155,7 @@ class _Reader:
                 m = np.eye(shape[dash_dims[0]])
                 values = m.reshape(value_shape)
             else:
-                nums = np.array(_numbers(text, f"{ew}/<{table_tag}>"))
+                nums = np.array(parse_numbers(text, f"{ew}/<{table_tag}>"))
                 expected = int(np.prod([value_shape[i] for i in range(len(value_shape))])) if value_shape else 1
                 if nums.size != expected:
                     raise POMDPXError(f"{ew}/<{table_tag}>: has {nums.size} numbers, expected {expected}")
@@ -216,12 +163,12 @@ class _Reader:
             full[tuple(index)] = values
         return parents, full, out_vars
 
-    def _var(self, name: str, where: str) -> _Var:
+    def _var(self, name: str, where: str) -> Var:
         if name not in self.vars:
             raise POMDPXError(f"{where}: unknown variable '{name}'")
         return self.vars[name]
 
-    def _check_cond(self, full: np.ndarray, parents: list[_Var], out: list[_Var], where: str) -> np.ndarray:
+    def _check_cond(self, full: np.ndarray, parents: list[Var], out: list[Var], where: str) -> np.ndarray:
         n_out = len(out)
         sums = full.sum(axis=tuple(range(full.ndim - n_out, full.ndim)))
         bad = np.argwhere(np.abs(sums - 1.0) > ROW_TOLERANCE)
@@ -240,7 +187,7 @@ class _Reader:
         return full
 
     @staticmethod
-    def _expand(full: np.ndarray, have: list[_Var], target: list[_Var], where: str) -> np.ndarray:
+    def _expand(full: np.ndarray, have: list[Var], target: list[Var], where: str) -> np.ndarray:
         """Reorder ``full``'s axes (variables ``have``) into ``target`` order, size-1 where absent."""
         for v in have:
             if v not in target:
@@ -351,7 +298,7 @@ class _Reader:
             z = part.shape[-1]
             part = np.broadcast_to(part, [A] + sizes + [z]).reshape(A, S, z)
             O = (O[:, :, :, None] * part[:, :, None, :]).reshape(A, S, -1)
-        return O, [JOINT_SEPARATOR.join(c) for c in _product(obs_names)], fully_observable
+        return O, [JOINT_SEPARATOR.join(c) for c in joint_values(obs_names)], fully_observable
 
     def reward_tables(self) -> list[np.ndarray]:
         """Each reward Func over [action] + previous + current variables (size 1 where it does
@@ -365,7 +312,7 @@ class _Reader:
         return tables
 
     def state_names(self) -> list[str]:
-        return [JOINT_SEPARATOR.join(c) for c in _product([v.values for v in self.state_curr])]
+        return [JOINT_SEPARATOR.join(c) for c in joint_values([v.values for v in self.state_curr])]
 
     def build(self, name: str, terminal_states: Sequence[str]) -> POMDP:
         S, A, Z = self.sizes()
@@ -401,119 +348,8 @@ class _Reader:
         return el
 
 
-def _product(value_lists: list[tuple[str, ...]]) -> list[tuple[str, ...]]:
-    combos: list[tuple[str, ...]] = [()]
-    for values in value_lists:
-        combos = [c + (v,) for c in combos for v in values]
-    return combos
-
-
 def read_pomdpx(path, terminal_states: Sequence[str] = (), *, normalize: bool = False, name: str | None = None) -> POMDP:
     """Load a POMDPX file; ``terminal_states`` become absorbing zero-reward states."""
     path = Path(path)
     reader = _Reader(path, normalize)
     return reader.build(name or path.stem, terminal_states)
-
-
-def _fmt(x: float) -> str:
-    if float(x).is_integer() and abs(x) < 1e15:
-        return str(int(x))
-    return repr(float(x))
-
-
-def _rows(matrix: np.ndarray) -> str:
-    return "\n".join(" ".join(_fmt(x) for x in row) for row in matrix)
-
-
-def _writable_names(model: POMDP, fmt: str, forbidden: str, reserved=()) -> None:
-    """Refuse names the format cannot carry: empty, with whitespace (names are space-separated
-    lists) or unprintable characters (XML 1.0 has no control characters), with one of
-    ``forbidden``, or one of the format's ``reserved`` words."""
-    for kind, names in (("state", model.states), ("action", model.actions), ("observation", model.observations)):
-        bad = [n for n in names if not n or n in reserved or
-               any(c.isspace() or not c.isprintable() or c in forbidden for c in n)]
-        if bad:
-            raise ModelError(f"model '{model.name}': {kind} names {bad} cannot be written in {fmt} format")
-
-
-def write_pomdpx(model: POMDP, path) -> None:
-    """Write ``model`` as a flat (one state variable) POMDPX file; reading it back gives identical
-    arrays. Names with whitespace, or the wildcards ``*`` and ``-``, are refused (ModelError)."""
-    _writable_names(model, "POMDPX", "", reserved=("*", "-", "null", "uniform", "identity"))
-    path = Path(path)
-    root = ET.Element("pomdpx", version="0.1", id=model.name)
-    ET.SubElement(root, "Description").text = f"{model.name}, written by cobot_drake"
-    ET.SubElement(root, "Discount").text = _fmt(model.discount)
-    var = ET.SubElement(root, "Variable")
-    sv = ET.SubElement(var, "StateVar", vnamePrev="state_0", vnameCurr="state_1",
-                       fullyObs="true" if model.fully_observable else "false")
-    ET.SubElement(sv, "ValueEnum").text = " ".join(model.states)
-    if not model.fully_observable:
-        ov = ET.SubElement(var, "ObsVar", vname="obs")
-        ET.SubElement(ov, "ValueEnum").text = " ".join(model.observations)
-    av = ET.SubElement(var, "ActionVar", vname="action")
-    ET.SubElement(av, "ValueEnum").text = " ".join(model.actions)
-    ET.SubElement(var, "RewardVar", vname="reward")
-
-    def cond(parent_el, var_name, parents, entries):
-        cp = ET.SubElement(parent_el, "CondProb")
-        ET.SubElement(cp, "Var").text = var_name
-        ET.SubElement(cp, "Parent").text = parents
-        param = ET.SubElement(cp, "Parameter", type="TBL")
-        for inst, table in entries:
-            e = ET.SubElement(param, "Entry")
-            ET.SubElement(e, "Instance").text = inst
-            ET.SubElement(e, "ProbTable").text = "\n" + table + "\n"
-
-    cond(ET.SubElement(root, "InitialStateBelief"), "state_0", "null", [("-", _rows(model.initial_belief[None]))])
-    cond(ET.SubElement(root, "StateTransitionFunction"), "state_1", "action state_0",
-         [(f"{a} - -", _rows(model.T[i])) for i, a in enumerate(model.actions)])
-    if not model.fully_observable:
-        cond(ET.SubElement(root, "ObsFunction"), "obs", "action state_1",
-             [(f"{a} - -", _rows(model.O[i])) for i, a in enumerate(model.actions)])
-
-    rf = ET.SubElement(root, "RewardFunction")
-    fn = ET.SubElement(rf, "Func")
-    ET.SubElement(fn, "Var").text = "reward"
-    R = model.R
-    if np.all(R == R[:, :, :1]):  # R(s, a)
-        parents, tables = "action state_0", [(f"{a} -", _rows(R[i, :, 0][None])) for i, a in enumerate(model.actions)]
-    elif np.all(R == R[:, :1, :]):  # R(a, s')
-        parents, tables = "action state_1", [(f"{a} -", _rows(R[i, 0, :][None])) for i, a in enumerate(model.actions)]
-    else:
-        parents, tables = "action state_0 state_1", [(f"{a} - -", _rows(R[i])) for i, a in enumerate(model.actions)]
-    ET.SubElement(fn, "Parent").text = parents
-    param = ET.SubElement(fn, "Parameter", type="TBL")
-    for inst, table in tables:
-        e = ET.SubElement(param, "Entry")
-        ET.SubElement(e, "Instance").text = inst
-        ET.SubElement(e, "ValueTable").text = table
-
-    ET.indent(root)
-    path.write_text('<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n")
-
-
-def read_model(path, terminal_states: Sequence[str] = (), *, normalize: bool = False, sparse: bool | None = None):
-    """A POMDP from a POMDPX or a Cassandra ``.pomdp`` file, told apart by the suffix (``.pomdp``)
-    or, for any other suffix, by whether the file starts as XML. A POMDPX file is read into the
-    sparse model (:mod:`.factored`) when ``sparse``, or, by default, when its dense tables would
-    not fit (:func:`~.model.max_model_bytes`)."""
-    from .cassandra import read_cassandra
-    path = Path(path)
-    if path.suffix.lower() == ".pomdp":
-        return read_cassandra(path, terminal_states, normalize=normalize)
-    if path.suffix.lower() not in (".pomdpx", ".xml"):
-        try:
-            with path.open("rb") as f:
-                head = f.read(256).lstrip()
-        except OSError as exc:
-            raise POMDPXError(f"{path}: cannot read: {exc.strerror}") from None
-        if not head.startswith(b"<"):
-            return read_cassandra(path, terminal_states, normalize=normalize)
-    reader = _Reader(path, normalize)
-    if sparse is None:
-        sparse = model_bytes(*reader.sizes()) > max_model_bytes()
-    if sparse:
-        from .factored import sparse_from
-        return sparse_from(reader, path.stem, terminal_states)
-    return reader.build(path.stem, terminal_states)

@@ -62,11 +62,11 @@ def test_the_loop_sees_the_calibrated_error():
     error per gesture, averaged over the gestures, is the calibrated 10 % (measured: 8.6 % over
     784 steps of 4 scenarios)."""
     from collections import defaultdict
-    from cobot_drake.collab.episode import ScenarioRunner
+    from cobot_drake.cell import scenario_runner
     from cobot_drake.scenario import ScenarioConfig
     wrong = defaultdict(list)
     for seed in range(4):
-        for t in ScenarioRunner.from_config(ScenarioConfig(robot="reactive", tasks=40, seed=seed)).run():
+        for t in scenario_runner(ScenarioConfig(robot="reactive", tasks=40, seed=seed)).run():
             for d in t.decisions:
                 wrong[d.human_action].append(d.observation.split("|")[0] != d.human_action)
     assert set(wrong) == set(GESTURES)

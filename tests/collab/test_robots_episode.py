@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from cobot_drake.cell import make_cell
+from cobot_drake.cell import make_cell, scenario_runner
 from cobot_drake.collab.episode import ScenarioRunner
 from cobot_drake.collab.metrics import scenario_metrics
 from cobot_drake.collab.config import ConfigError
@@ -154,7 +154,7 @@ def test_reference_proactive_model_runs_a_scenario():
 
 def _runner(kind, seed, tasks, trials=15):
     planner = PlannerConfig("despot", (("scenarios", 100), ("trials", trials)))
-    return ScenarioRunner.from_config(ScenarioConfig(robot=kind, tasks=tasks, seed=seed, planner=planner))
+    return scenario_runner(ScenarioConfig(robot=kind, tasks=tasks, seed=seed, planner=planner))
 
 
 @pytest.mark.parametrize("kind", ["none", "reactive", "proactive"])

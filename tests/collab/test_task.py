@@ -117,12 +117,12 @@ def test_the_robot_sees_her_step_after_the_perception_delay():
 
 
 def test_fixed_step_lengths_stay_available():
-    from cobot_drake.collab.episode import ScenarioRunner
+    from cobot_drake.cell import scenario_runner
     from cobot_drake.scenario import ScenarioConfig
     timing = load_timing()
     medians = {timing.human_duration(a, ok, st) for a in ("idle", "lookAround", "walkAway", "warnRobot")
                for ok in (False,) for st in ("TaskHuman", "Evaluating", "FailedToGrasp", "NoAttention")}
     medians |= {timing.grasp_success, timing.grasp_failed}
-    logs = ScenarioRunner.from_config(ScenarioConfig(robot="none", tasks=6, seed=1, step_lengths="fixed")).run()
+    logs = scenario_runner(ScenarioConfig(robot="none", tasks=6, seed=1, step_lengths="fixed")).run()
     ended = [d for t in logs for _, _, _, d in t.human_steps[:-1]]  # the last step ends with the task
     assert ended and all(any(abs(d - m) < 1e-9 for m in medians) for d in ended)

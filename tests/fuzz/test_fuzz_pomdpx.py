@@ -10,7 +10,7 @@ from hypothesis import given, strategies as st
 from cobot_drake.pomdp import read_pomdpx
 from cobot_drake.pomdp.model import POMDP, ModelError
 from cobot_drake.pomdp.cassandra import read_cassandra, write_cassandra
-from cobot_drake.pomdp.pomdpx import write_pomdpx
+from cobot_drake.pomdp import write_pomdpx
 from cobot_drake.pomdp.problems import tiger
 from tests.conftest import HRI2018
 from tests.fuzz.mutate import BAD_TEXT, mutated_xml

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cobot_drake.collab.metrics import METRICS, Decision, Metric, TaskLog
-from cobot_drake.experiment import aggregate, run_experiment
+from cobot_drake.study import aggregate, run_experiment
 from cobot_drake.stats import paired_permutation_p as permutation_test, smallest_p
 from cobot_drake.scenario import ScenarioConfig
 
@@ -27,7 +27,7 @@ def test_permutation_test_by_hand():
 
 
 def test_breakdown_by_human_type_and_true_situation():
-    from cobot_drake.experiment import breakdown_markdown
+    from cobot_drake.study.report import breakdown_markdown
 
     def task(ty, ok, decisions=()):
         return TaskLog(1, ty, "success" if ok else "fail", decisions=[Decision(0.0, "x", t, e, "proactive", "o", "idle",
@@ -114,7 +114,7 @@ def test_noise_calibration_hits_the_target_error():
 
 def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     import csv
-    from cobot_drake.experiment import run_ablation
+    from cobot_drake.study import run_ablation
     axes = {"har_error": (0.0, 0.2), "trust": (1.0,), "t_max_s": (20.0,), "despot_trials": (5.0,)}
     path = run_ablation(ScenarioConfig(tasks=2), axes, 1, tmp_path, jobs=2)
     rows = list(csv.DictReader(path.open()))
@@ -185,8 +185,8 @@ def test_every_condition_meets_the_same_human_types(small_experiment):
 
 
 def test_the_type_sequence_does_not_depend_on_the_robot():
-    from cobot_drake.collab.episode import ScenarioRunner
-    types = {robot: [t.human_type for t in ScenarioRunner.from_config(ScenarioConfig(robot=robot, tasks=30,
+    from cobot_drake.cell import scenario_runner
+    types = {robot: [t.human_type for t in scenario_runner(ScenarioConfig(robot=robot, tasks=30,
                                                                                       seed=7)).run()]
              for robot in ("none", "reactive")}
     assert types["none"] == types["reactive"] and len(set(types["none"])) > 1

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from cobot_drake.experiment import OutputError, output_folder, run_dir
+from cobot_drake.study import OutputError, output_folder, run_dir
 
 REPO = Path(__file__).resolve().parents[2]
 # a small experiment on the plant-free runner (the same task logs as the diagram)

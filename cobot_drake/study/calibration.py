@@ -30,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .collab.human import WALKS_AWAY_FROM
-from .scenario import ScenarioConfig
-from .stats import wilson_interval
+from ..collab.human import WALKS_AWAY_FROM
+from ..scenario import ScenarioConfig
+from ..stats import wilson_interval
 
 BINS = ((1, 10), (11, 20), (21, 30), (31, 40))
 # the authors' types, read as ours (their default mood ran their stubborn file and behaves like our normal
@@ -99,13 +99,13 @@ def _share_row(name, ours_k, ours_n, k, n):
 
 
 def _run(cfg, robot):
-    from .collab.episode import ScenarioRunner
-    return ScenarioRunner.from_config(dataclasses.replace(cfg, robot=robot)).run()
+    from ..cell import scenario_runner
+    return scenario_runner(dataclasses.replace(cfg, robot=robot)).run()
 
 
 def _runs(base: ScenarioConfig, robot: str, scenarios: int, jobs: int, cluster=None, progress=True):
     """The task logs of scenarios 0..n-1 with ``robot``, in scenario order, whatever the executor."""
-    from .executor import make_executor
+    from ..executor import make_executor
     todo = [(dataclasses.replace(base, seed=base.seed + k, tasks=40), robot) for k in range(scenarios)]
     if jobs <= 1 and cluster is None:
         return [_run(*a) for a in todo]
@@ -289,8 +289,8 @@ def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, pr
     """Every calibration row for the human of ``base`` (its reactions, types, timing); writes
     ``calibration.json`` and ``calibration.md`` to ``out``. ``jobs`` local processes or the Dask
     ``cluster`` (:func:`cobot_drake.executor.make_executor`)."""
-    from .experiment import output_folder, write_atomic
-    from .provenance import provenance
+    from .folders import output_folder, write_atomic
+    from ..provenance import provenance
     with output_folder(out):
         report = _calibrate(base, scenarios, jobs, progress, cluster)
         report["provenance"] = provenance(base)

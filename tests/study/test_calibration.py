@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from cobot_drake.calibration import calibrate
+from cobot_drake.study.calibration import calibrate
 from cobot_drake.stats import wilson_interval as wilson
 from cobot_drake.scenario import ScenarioConfig
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def test_wilson_interval_by_hand():

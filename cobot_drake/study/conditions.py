@@ -1,0 +1,93 @@
+"""The conditions of a study: Table 1's columns, each a name, a label, a colour and how it changes the shared scenario config."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from ..scenario import ScenarioConfig
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One column of Table 1: a name, a label, how it changes the shared scenario config, and
+    which of the authors' robots it reproduces (``paper``: the condition key of each metric's
+    ``references``)."""
+
+    name: str
+    label: str
+    configure: Callable[[ScenarioConfig], ScenarioConfig]
+    paper: str | None = None
+
+    def config(self, base: ScenarioConfig, k: int) -> ScenarioConfig:
+        """Scenario ``k`` of this condition: seed ``base.seed + k`` (the study's first seed plus k)."""
+        return dataclasses.replace(self.configure(base), seed=base.seed + k)
+
+    def robot(self, base: ScenarioConfig) -> str:
+        return self.configure(base).robot
+
+
+# the authors' proactive robot (GPL data beside the checkout, never copied into the project)
+AUTHORS_PROACTIVE_MODEL = Path(__file__).resolve().parents[2].parent / "shared" / "reference" / "hri2018" / \
+    "proactive_robot_pomdp.pomdpx"
+
+
+def _robot(kind):
+    """Our robot of ``kind`` (a ``robot_model`` in the shared config is for the authors' condition)."""
+    return lambda cfg: dataclasses.replace(cfg, robot=kind, robot_model=None)
+
+
+def _authors_proactive(cfg: ScenarioConfig) -> ScenarioConfig:
+    model = cfg.robot_model or str(AUTHORS_PROACTIVE_MODEL)
+    if not Path(model).is_file():
+        raise ValueError(f"the authors_proactive condition needs the authors' model: {model} is missing; "
+                         f"give one with --robot-model FILE.pomdpx")
+    return dataclasses.replace(cfg, robot="proactive", robot_model=model)
+
+
+CONDITIONS: dict[str, Condition] = {c.name: c for c in (
+    Condition("proactive", "proactive", _robot("proactive"), paper="proactive"),
+    Condition("reactive", "reactive", _robot("reactive"), paper="reactive"),
+    Condition("human_alone", "human alone", _robot("none")),
+    # the proactive POMDP acting on its offline alpha-vector policy
+    Condition("proactive_offline", "proactive, offline policy",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), planner=dataclasses.replace(
+                  cfg.planner, kind="offline", settings=()))),
+    # the authors' own proactive POMDP (or any --robot-model) in the same world, with our planner
+    Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive"),
+    # the designs not chosen, beside the chosen one (our timed model, learning her answers)
+    Condition("proactive_no_learning", "proactive, no learning",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="off")),
+    Condition("proactive_unseen_accepted", "proactive, unseen answers accepted",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="unseen-accepted")),
+    Condition("proactive_late_hazard", "proactive, late hazard only",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), hazards="late")),
+    Condition("proactive_no_last_chance", "proactive, no last-chance decision",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), last_chance="off")),
+    Condition("proactive_v2", "proactive v2 (typed clock)",
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), proactive_model="v2", learning="off")),
+)}
+
+
+DEFAULT_CONDITIONS = ("proactive", "reactive", "human_alone")
+
+
+PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its order
+
+
+COLOURS = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray",
+           "proactive_offline": "tab:green", "authors_proactive": "tab:purple", "proactive_no_learning": "tab:cyan", "proactive_unseen_accepted": "tab:red",
+           "proactive_late_hazard": "tab:olive", "proactive_no_last_chance": "tab:pink", "proactive_v2": "tab:brown"}
+
+
+FIGURE_CONDITIONS = ("proactive", "reactive", "human_alone", "authors_proactive")
+
+
+def conditions_from(names) -> tuple[str, ...]:
+    """Condition names checked against :data:`CONDITIONS` (ValueError names the unknown one)."""
+    for n in names:
+        if n not in CONDITIONS:
+            raise ValueError(f"unknown condition {n!r}; known: {', '.join(CONDITIONS)}")
+    return tuple(names)
