@@ -385,15 +385,13 @@ def _claim(prog: str, args, name: str, settings: dict, record: dict) -> None:
     """Claim ``args.out`` for these settings in its record file ``name``
     (:func:`cobot_drake.provenance.claim_folder`), redoing its runs when an input changed and
     ``--redo-changed`` asks for it; refusals are usage errors."""
-    from cobot_drake.provenance import FolderError, claim_folder
+    from cobot_drake.provenance import FolderError, claim_runs
     try:
-        changed = claim_folder(args.out / name, settings, record, args.redo_changed)
+        changed = claim_runs(args.out, name, settings, record, args.redo_changed)
     except FolderError as exc:
         raise UsageError(f"{prog}: {exc}") from None
     if changed:
         print(f"{changed}: its runs are redone", file=sys.stderr)
-        for runs in [args.out / "runs", *args.out.glob("*=*")]:
-            shutil.rmtree(runs, ignore_errors=True)
 
 
 def _add_redo_argument(p) -> None:
@@ -410,11 +408,12 @@ def _calibrate_parser():
     p = _Parser(prog=f"{PROG} calibrate", description="the simulated human against the authors' logs: "
                 "calibration.md/.json")
     _add_size_arguments(p, scenarios=30, tasks=None, out="out/calibration",
-                        what="a rerun recomputes it, 40 tasks a scenario")
+                        what="a rerun resumes its runs, 40 tasks a scenario")
     _add_seed_argument(p)
     _add_executor_arguments(p)
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml", help="scenario YAML with the shared settings "
                    "(flags override it)")
+    _add_redo_argument(p)
     schema.add_arguments(p, EXPERIMENT_FIELDS)
     return p
 
@@ -427,8 +426,13 @@ def calibrate(argv) -> int:
         if getattr(args, name) < 1:
             raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
     base = dataclasses.replace(_config(args, prog, EXPERIMENT_FIELDS), seed=args.first_seed)
+    from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster)
+    try:
+        report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster,
+                                 redo_changed=args.redo_changed)
+    except FolderError as exc:
+        raise UsageError(f"{prog}: {exc}") from None
     print((args.out / "calibration.md").read_text())
     print(f"{report['passed']} of {report['total']} rows pass ({time.perf_counter() - start:.0f} s); "
           f"{args.out}/calibration.md, calibration.json")

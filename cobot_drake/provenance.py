@@ -102,6 +102,18 @@ def claim_folder(meta: Path, settings: dict, record: dict, redo_changed: bool) -
     return changed
 
 
+def claim_runs(out: Path, name: str, settings: dict, record: dict, redo_changed: bool) -> str | None:
+    """:func:`claim_folder` for the record file ``out/name`` of a study's folder; when an input
+    changed and ``redo_changed`` asks for it, the runs made from the old inputs are removed, so
+    they are redone. Returns the change (one line) or None."""
+    changed = claim_folder(out / name, settings, record, redo_changed)
+    if changed:
+        import shutil
+        for runs in [out / "runs", *out.glob("*=*")]:
+            shutil.rmtree(runs, ignore_errors=True)
+    return changed
+
+
 def _write_json(path: Path, data: dict) -> None:
     import json
     tmp = path.with_name(path.name + ".tmp")

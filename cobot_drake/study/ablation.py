@@ -80,7 +80,8 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
     points = [(axis, v, out / f"{axis}={v:g}", ABLATION_AXES[axis].apply(base_cfg, v))
               for axis, values in axes.items() for v in values]
     with output_folder(out):
-        run_all([(c, k, cfg, folder) for axis, _, folder, cfg in points for c in ABLATION_AXES[axis].conditions
+        run_all([(c, k, CONDITIONS[c].config(cfg, k), folder) for axis, _, folder, cfg in points
+                 for c in ABLATION_AXES[axis].conditions
                  for k in range(scenarios)], jobs, progress, cluster=cluster, desc="ablation")
         rows = []
         for axis, value, folder, cfg in points:

@@ -33,6 +33,8 @@ import numpy as np
 from ..collab.human import WALKS_AWAY_FROM
 from ..scenario import ScenarioConfig
 from ..stats import wilson_interval
+from .folders import output_folder, write_atomic
+from .runs import load_runs, run_all
 
 BINS = ((1, 10), (11, 20), (21, 30), (31, 40))
 # the authors' types, read as ours (their default mood ran their stubborn file and behaves like our normal
@@ -98,21 +100,18 @@ def _share_row(name, ours_k, ours_n, k, n):
                 f"95 % Wilson interval of {k}/{n}", ours_n)
 
 
-def _run(cfg, robot):
-    from ..cell import scenario_runner
-    return scenario_runner(dataclasses.replace(cfg, robot=robot)).run()
+# the calibration's runs: the human alone and with each robot, each a folder of its own
+CALIBRATION_RUNS = {"human_alone": "none", "reactive": "reactive", "proactive": "proactive"}
 
 
-def _runs(base: ScenarioConfig, robot: str, scenarios: int, jobs: int, cluster=None, progress=True):
-    """The task logs of scenarios 0..n-1 with ``robot``, in scenario order, whatever the executor."""
-    from ..executor import make_executor
-    todo = [(dataclasses.replace(base, seed=base.seed + k, tasks=40), robot) for k in range(scenarios)]
-    if jobs <= 1 and cluster is None:
-        return [_run(*a) for a in todo]
-    with make_executor(jobs, cluster) as executor:
-        done = {item[0].seed: logs for item, logs in executor.imap_unordered(
-            _run, todo, desc=f"calibration ({robot})", progress=progress)}
-    return [done[base.seed + k] for k in range(scenarios)]
+def _runs(base: ScenarioConfig, scenarios: int, out: Path, jobs: int, cluster=None, progress=True) -> dict:
+    """The task logs of scenarios 0..n-1 for each run kind, on the runner: every run a folder of
+    ``out`` made the way every study makes them (:func:`.runs.run_all`), so a rerun resumes."""
+    cfgs = {(name, k): dataclasses.replace(base, robot=robot, seed=base.seed + k, tasks=40)
+            for name, robot in CALIBRATION_RUNS.items() for k in range(scenarios)}
+    run_all([(name, k, cfg, out) for (name, k), cfg in cfgs.items()], jobs, progress, "runner", cluster,
+            desc="calibration")
+    return {name: [t for _, tasks in load_runs(out, name, scenarios) for t in tasks] for name in CALIBRATION_RUNS}
 
 
 def human_rows(tasks) -> list[dict]:
@@ -285,30 +284,33 @@ def refusal_rows(tasks, robot: str) -> list[dict]:
 
 
 def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, progress=True,
-              cluster: str | None = None) -> dict:
+              cluster: str | None = None, redo_changed: bool = False) -> dict:
     """Every calibration row for the human of ``base`` (its reactions, types, timing); writes
     ``calibration.json`` and ``calibration.md`` to ``out``. ``jobs`` local processes or the Dask
-    ``cluster`` (:func:`cobot_drake.executor.make_executor`)."""
-    from .folders import output_folder, write_atomic
-    from ..provenance import provenance
+    ``cluster`` (:func:`cobot_drake.executor.make_executor`). The runs stay in ``out/runs``, so a
+    rerun resumes; the folder is claimed for these settings and inputs
+    (:func:`cobot_drake.provenance.claim_runs`: a change is refused unless ``redo_changed``)."""
+    from ..provenance import claim_runs, provenance
+    record = provenance(base)
+    settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed", "tasks")},
+                "first_seed": base.seed}
     with output_folder(out):
-        report = _calibrate(base, scenarios, jobs, progress, cluster)
-        report["provenance"] = provenance(base)
+        claim_runs(out, "calibration_runs.json", settings, record, redo_changed)
+        report = _calibrate(base, scenarios, out, jobs, progress, cluster)
+        report["provenance"] = record
         write_atomic(out / "calibration.json", json.dumps(report, indent=2) + "\n")
         write_atomic(out / "calibration.md", calibration_markdown(report))
     return report
 
 
-def _calibrate(base: ScenarioConfig, scenarios: int, jobs: int, progress, cluster) -> dict:
-    alone = [t for run in _runs(base, "none", scenarios, jobs, cluster, progress) for t in run]
+def _calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int, progress, cluster) -> dict:
+    logs = _runs(base, scenarios, out, jobs, cluster, progress)
+    alone = logs["human_alone"]
     rows = human_rows(alone)
-    everyone, by_robot = list(alone), {}
     for robot in ("reactive", "proactive"):
-        tasks = by_robot[robot] = [t for run in _runs(base, robot, scenarios, jobs, cluster, progress) for t in run]
-        everyone += tasks
-        rows += refusal_rows(tasks, robot)
-    rows += step_rows(everyone)
-    rows += world_rows(by_robot["reactive"], alone)
+        rows += refusal_rows(logs[robot], robot)
+    rows += step_rows([t for tasks in logs.values() for t in tasks])
+    rows += world_rows(logs["reactive"], alone)
     world = [r for r in rows if r["name"].startswith("world:")]
     report = {"reactions": base.reactions, "scenarios": scenarios, "rows": rows,
               "passed": sum(r["pass"] for r in rows), "total": len(rows),

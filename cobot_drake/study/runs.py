@@ -42,8 +42,9 @@ def run_dir(out: Path, condition: str, k: int) -> Path:
 ENGINES = ("diagram", "runner")  # the Drake diagram, or the plant-free runner (the same task logs)
 
 
-def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path, engine: str = "diagram") -> str:
-    """Run condition ``condition`` on scenario ``k`` on ``engine``; write its folder atomically."""
+def run_folder(condition: str, k: int, cfg: ScenarioConfig, out: Path, engine: str = "diagram") -> str:
+    """Run scenario ``k`` of ``condition`` (its config ``cfg``) on ``engine`` and write its folder,
+    ``run_dir(out, condition, k)``, atomically: the one record of a run for every study."""
     os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
     final = run_dir(out, condition, k)
     if (final / "summary.json").is_file():
@@ -51,7 +52,6 @@ def run_one(condition: str, k: int, base_cfg: ScenarioConfig, out: Path, engine:
     tmp = final.with_name(final.name + ".partial")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
-    cfg = CONDITIONS[condition].config(base_cfg, k)
     if engine == "runner":
         from ..cell import scenario_runner
         logs, simulated = scenario_runner(cfg).run(), None
@@ -89,13 +89,15 @@ def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: in
     for c in conditions:  # a condition that cannot be configured fails here, before any run
         CONDITIONS[c].config(base_cfg, 0)
     with output_folder(out):
-        run_all([(c, k, base_cfg, out) for c, k in product(conditions, range(scenarios))], jobs, progress, engine,
+        run_all([(c, k, CONDITIONS[c].config(base_cfg, k), out) for c, k in product(conditions, range(scenarios))],
+                jobs, progress, engine,
                 cluster, desc="experiment")
         return aggregate(out, scenarios, base_cfg, conditions)
 
 
 def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs") -> None:
-    """Run each ``(condition, scenario, config, out)`` of ``runs`` whose folder is not complete yet."""
+    """Run each ``(condition, scenario, its config, out)`` of ``runs`` whose folder is not complete yet
+    (:func:`run_folder`); every study's runs go this one way."""
     from ..executor import make_executor
     todo = [(c, k, cfg, out) for c, k, cfg, out in runs if not (run_dir(out, c, k) / "summary.json").is_file()]
     for out in {r[3] for r in runs}:
@@ -103,7 +105,7 @@ def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc
     if not todo:
         return
     with make_executor(jobs, cluster) as executor:
-        for _ in executor.imap_unordered(run_one, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
+        for _ in executor.imap_unordered(run_folder, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
                                          initial=len(runs) - len(todo), total=len(runs)):
             pass
 
