@@ -17,8 +17,11 @@ import numpy as np
 
 from .collab.config import ConfigError
 from .collab.har import ActivityRecognizer, HARConfig, Person
-from .collab.human import HUMAN_ACTIONS, WORKING_STATES, Human, HumanType, Schedule, load_human_type_pomdpx, \
-    load_human_types, load_reactions, load_schedule, model_file, reactions_file
+from .collab.human_types import HUMAN_ACTIONS, WORKING_STATES, HumanType, load_human_type_pomdpx, load_human_types
+from .collab.human import Human
+from .collab.schedule import Schedule, load_schedule
+from .collab.reactions import load_reactions, reactions_file
+from .collab.config import model_file
 from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
     load_reactive_model, reactive_help_timeout

@@ -254,13 +254,14 @@ class ScenarioConfig:
     def __post_init__(self):
         for name, spec in FIELDS.items():
             object.__setattr__(self, name, spec.check(getattr(self, name)))
-        from .collab.human import reaction_models
+        from .collab.reactions import reaction_models
         known_reactions = reaction_models(self.models_dir)
         if self.reactions not in known_reactions:
             raise ConfigError(SOURCE, "reactions", self.reactions, "no such reaction model; available: "
                               f"{', '.join(known_reactions)} (files reactions_NAME.yaml)")
         if self.human_models:
-            from .collab.human import load_schedule, model_file
+            from .collab.schedule import load_schedule
+            from .collab.config import model_file
             known = load_schedule(model_file("schedule.yaml", self.models_dir)).type_names
             for type_name, file, _ in self.human_models:
                 if type_name not in known:

@@ -28,7 +28,7 @@ from pydrake.common.value import AbstractValue
 
 from .cell import make_cell
 from .collab.arm_motion import ArmPoses
-from .collab.human import HUMAN_ACTIONS, HUMAN_STATES
+from .collab.human_types import HUMAN_ACTIONS, HUMAN_STATES
 from .collab.messages import Decision, Recognized
 from .collab.task import ExecutorProcess, HumanProcess, Product, RecognizerProcess
 from .resources import make_parser, models_dir

@@ -3,7 +3,7 @@
     python examples/human_from_pomdpx.py [--file FILE.pomdpx] [--type stubborn] [--scenarios 3] [--tasks 10]
 
 Without --file, the shipped type is written the way a DESPOT user writes an MDP (no terminal
-state; an absorbing GlobalSuccess that pays on every step, cobot_drake.collab.human.despot_style)
+state; an absorbing GlobalSuccess that pays on every step, cobot_drake.collab.human_types.despot_style)
 and read back as its file defines it. The type enters the scenario through
 ScenarioConfig.human_models, as `--human-model TYPE=FILE` does on the command line; the plant-free
 runner (the same task logs as the diagram) keeps the comparison quick.
@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 from cobot_drake.cell import scenario_runner
-from cobot_drake.collab.human import default_human_types, despot_style
+from cobot_drake.collab.human_types import default_human_types, despot_style
 from cobot_drake.pomdp import write_pomdpx
 from cobot_drake.scenario import ScenarioConfig
 

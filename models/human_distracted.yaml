@@ -1,4 +1,4 @@
-# A human type: an MDP over the human states and actions (cobot_drake.collab.human).
+# A human type: an MDP over the human states and actions (cobot_drake.collab.human_types).
 # Every number is [value, "reason"]. 'rewards' are paid on reaching a state from another one;
 # 'action_costs' on every use of the action. Rows map next states to probabilities; 'rest' spreads
 # what is left over the unlisted states; '*' is the row for actions not listed.

@@ -2,7 +2,7 @@
 # from the published logs of Görür et al., GPL-3.0; numbers cited, no file copied). Each number is
 # [value, "reason"]. This calibrates the simulated human, never a robot.
 kind: logged
-description: Reactions of the human in the authors' logs (cobot_drake.collab.human.LoggedReactions).
+description: Reactions of the human in the authors' logs (cobot_drake.collab.reactions.LoggedReactions).
 # P(stop gesture | a take-over she can see), by when the take-over began (seconds into the task)
 warn_by_time:
   0s: [0.92, "AUTHORS-LOGS §4, reactive grasps at 10-15 s: 11/12 refused (none came earlier)"]

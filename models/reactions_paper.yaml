@@ -1,5 +1,5 @@
 # How the simulated human answers the robot (paper §4.1); each number [value, "reason"].
-description: Reaction rules of cobot_drake.collab.human.Reactions.
+description: Reaction rules of cobot_drake.collab.reactions.Reactions.
 warn_when_not_needed: [0.9, "still grasping, evaluating or only briefly distracted: she nearly always stops the robot"]
 approve_when_tired: [0.95, "the intervention is right when she is tired or walking away to recover (paper §4.1)"]
 distraction_steps_for_full_approval: [4.0, "approval grows with time distracted; after ~4 steps (~15 s) she welcomes help"]

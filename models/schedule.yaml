@@ -4,7 +4,7 @@
 # order (default type first, then the bands) is the order in which a task's type is drawn.
 # Default preset: the authors' mood table (reference §6), with their thinker column read as our
 # stubborn type (both stall and retry) and their default column as our normal type.
-description: Type schedule and grasp-failure bands (cobot_drake.collab.human.Schedule).
+description: Type schedule and grasp-failure bands (cobot_drake.collab.schedule.Schedule).
 default_type: normal
 types:
   stubborn:

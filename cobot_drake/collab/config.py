@@ -208,3 +208,11 @@ def probability_row(file, field: str, row: Any, outcomes: Sequence[str]) -> list
         raise ConfigError(file, field, {k: (v[0] if isinstance(v, list) else v) for k, v in row.items()},
                           f"probabilities sum to {total:.6g}, not 1")
     return probs
+
+
+def model_file(name: str, models_dir=None) -> Path:
+    """``name`` in ``models_dir`` where it is there, else the shipped model file of that name
+    (``models_dir`` overlays the shipped models: :func:`~.config.model_files`)."""
+    if models_dir is not None and (Path(models_dir) / name).is_file():
+        return Path(models_dir) / name
+    return model_path(name)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import threading
 from dataclasses import dataclass, field
 
-from .human import HUMAN_ACTIONS
+from .human_types import HUMAN_ACTIONS
 
 FALLBACKS = ("idle", "policy")
 # the buttons of the operator panel: label (its key shown in it), action, keyboard shortcut (a JavaScript key code)

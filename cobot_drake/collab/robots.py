@@ -388,7 +388,7 @@ def load_timing(path=None) -> Timing:
         raise ConfigError(path, "task.perception_delay", t.perception_delay,
                           f"the delay must lie in (0, t_max = {t_max:g} s)")
     if f.has("human_by_state"):
-        from .human import HUMAN_ACTIONS, HUMAN_STATES
+        from .human_types import HUMAN_ACTIONS, HUMAN_STATES
         table = f.sub("human_by_state", HUMAN_STATES)
         pairs = []
         for state in table.data:

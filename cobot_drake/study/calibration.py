@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..collab.human import WALKS_AWAY_FROM
+from ..collab.human_types import WALKS_AWAY_FROM
 from ..scenario import ScenarioConfig
 from ..stats import wilson_interval
 from .folders import output_folder, write_atomic

@@ -37,7 +37,8 @@ def per_bin_markdown(rows, n_tasks: int) -> str:
 
 
 def _type_order(cfg: ScenarioConfig) -> tuple[str, ...]:
-    from ..collab.human import load_schedule, model_file
+    from ..collab.schedule import load_schedule
+    from ..collab.config import model_file
     return load_schedule(model_file("schedule.yaml", cfg.models_dir)).type_names
 
 

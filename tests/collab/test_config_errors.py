@@ -3,7 +3,9 @@
 import pytest
 
 from cobot_drake.collab.config import ConfigError
-from cobot_drake.collab.human import load_human_type, load_reactions, load_schedule
+from cobot_drake.collab.human_types import load_human_type
+from cobot_drake.collab.reactions import load_reactions
+from cobot_drake.collab.schedule import load_schedule
 from cobot_drake.collab.robot_models import load_proactive_model
 
 from ..conftest import edited_model

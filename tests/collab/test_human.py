@@ -3,8 +3,10 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from cobot_drake.collab.human import (HUMAN_ACTIONS, HUMAN_STATES, Counters, Human, Reactions,
-                                      default_human_types, load_reactions, load_schedule)
+from cobot_drake.collab.human_types import HUMAN_ACTIONS, HUMAN_STATES, default_human_types
+from cobot_drake.collab.human import Counters, Human
+from cobot_drake.collab.reactions import Reactions, load_reactions
+from cobot_drake.collab.schedule import load_schedule
 
 
 @pytest.fixture(scope="module")
@@ -177,7 +179,7 @@ def test_first_task_is_always_normal(types):
 
 
 def test_a_type_loads_from_a_pomdpx_mdp(tmp_path, types):
-    from cobot_drake.collab.human import load_human_type_pomdpx
+    from cobot_drake.collab.human_types import load_human_type_pomdpx
     from cobot_drake.pomdp import write_pomdpx
     path = tmp_path / "tired.pomdpx"
     write_pomdpx(types["tired"].mdp, path)
@@ -208,7 +210,7 @@ def _models_copy(tmp_path):
 
 def test_the_registry_is_the_schedule_and_the_type_files(tmp_path):
     from cobot_drake.collab.config import ConfigError
-    from cobot_drake.collab.human import load_human_types
+    from cobot_drake.collab.human_types import load_human_types
     assert tuple(load_human_types()) == load_schedule().type_names == ("normal", "stubborn", "distracted", "tired")
     folder = _models_copy(tmp_path)
     (folder / "human_sleepy.yaml").write_text((folder / "human_tired.yaml").read_text().replace("type: tired",
@@ -225,7 +227,8 @@ def test_the_registry_is_the_schedule_and_the_type_files(tmp_path):
 def test_a_models_folder_overlays_the_shipped_models(tmp_path):
     """A folder holding only human_tired.yaml replaces that file and keeps every other shipped one."""
     from cobot_drake.collab.config import model_files, model_path
-    from cobot_drake.collab.human import load_human_types, reaction_models
+    from cobot_drake.collab.human_types import load_human_types
+    from cobot_drake.collab.reactions import reaction_models
     (tmp_path / "human_tired.yaml").write_text(model_path("human_tired.yaml").read_text().replace(
         "temperature: [0.4,", "temperature: [0.9,"))
     types = load_human_types(tmp_path)
@@ -265,7 +268,7 @@ def test_exhaustion_sets_in_no_earlier_than_her_onset_step(types):
                                           ("2", "reason")])
 def test_a_bad_onset_names_the_file_and_the_field(tmp_path, value, match):
     from cobot_drake.collab.config import ConfigError, model_path
-    from cobot_drake.collab.human import load_human_type
+    from cobot_drake.collab.human_types import load_human_type
     text = model_path("human_tired.yaml").read_text()
     start = text.index("  Tired: [3,")
     path = tmp_path / "human_tired.yaml"

@@ -10,8 +10,7 @@ import pytest
 
 from cobot_drake.cell import HumanModelWarning, make_cell
 from cobot_drake.collab.config import ConfigError
-from cobot_drake.collab.human import (HUMAN_ACTIONS, HUMAN_STATES, WORKING_STATES, default_human_types, despot_style,
-                                      load_human_type_pomdpx)
+from cobot_drake.collab.human_types import (HUMAN_ACTIONS, HUMAN_STATES, WORKING_STATES, default_human_types, despot_style, load_human_type_pomdpx)
 from cobot_drake.pomdp import read_pomdpx, value_iteration, write_pomdpx
 from cobot_drake.scenario import ScenarioConfig
 
@@ -97,7 +96,7 @@ def test_the_plausibility_check_refuses_a_type_that_grasps_but_never_finishes():
 
 def test_a_pomdpx_type_picks_its_actions_as_the_type_it_replaces(tmp_path):
     """The file holds the MDP; her decision noise is the registered type's (softmax at 0.4)."""
-    from cobot_drake.collab.human import default_human_types, despot_style
+    from cobot_drake.collab.human_types import default_human_types, despot_style
     from cobot_drake.pomdp import write_pomdpx
     ours = default_human_types()["stubborn"]
     path = tmp_path / "stubborn.pomdpx"

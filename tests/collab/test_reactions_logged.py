@@ -10,8 +10,10 @@ import pytest
 
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.config import Z75
-from cobot_drake.collab.human import Counters, Human, default_human_types, load_reactions, load_schedule, \
-    reaction_models, reactions_file
+from cobot_drake.collab.human import Counters, Human
+from cobot_drake.collab.human_types import default_human_types
+from cobot_drake.collab.reactions import load_reactions, reaction_models, reactions_file
+from cobot_drake.collab.schedule import load_schedule
 from cobot_drake.collab.robots import load_timing
 from cobot_drake.collab.task import HumanProcess, HumanState
 from cobot_drake.collab.har import Person

@@ -7,7 +7,10 @@ import numpy as np
 import pytest
 
 from cobot_drake.collab.har import ActivityRecognizer, Person
-from cobot_drake.collab.human import Human, default_human_types, load_reactions, load_schedule, reactions_file
+from cobot_drake.collab.human import Human
+from cobot_drake.collab.human_types import default_human_types
+from cobot_drake.collab.reactions import load_reactions, reactions_file
+from cobot_drake.collab.schedule import load_schedule
 from cobot_drake.collab.messages import ArmStatus, BodyView, HumanStep, TaskInfo
 from cobot_drake.collab.robots import load_timing
 from cobot_drake.collab.task import HumanProcess, HumanState, RecognizerProcess, RecognizerState

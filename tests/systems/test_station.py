@@ -205,7 +205,7 @@ def test_bad_scenario_file_names_file_key_and_value(tmp_path):
 
 
 def test_cli_human_model_from_pomdpx(tmp_path):
-    from cobot_drake.collab.human import default_human_types
+    from cobot_drake.collab.human_types import default_human_types
     from cobot_drake.pomdp import write_pomdpx
     path = tmp_path / "normal.pomdpx"
     write_pomdpx(default_human_types()["normal"].mdp, path)
