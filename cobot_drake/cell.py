@@ -25,7 +25,8 @@ from .collab.config import model_file
 from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
     load_reactive_model, reactive_help_timeout
-from .collab.robots import ProactiveRobot, ReactiveRobot, Timing, load_timing
+from .collab.robots import ProactiveRobot, ReactiveRobot
+from .collab.timing import Timing, load_timing
 from .collab.task import TaskRules
 from .scenario import ScenarioConfig
 

@@ -7,7 +7,7 @@
     HumanSimulator → ground_truth, resolved_steps → ScenarioLogger, [MeshcatDisplay] (never the robot)
 
 Systems are added with AddNamedSystem and connected by port name only. Each system runs a process
-of :mod:`cobot_drake.collab.task` on the objects of :func:`cobot_drake.cell.make_cell`, exactly
+of :mod:`cobot_drake.collab.processes` on the objects of :func:`cobot_drake.cell.make_cell`, exactly
 as the plant-free runner (:mod:`cobot_drake.collab.episode`) does.
 
     station = build_station(ScenarioConfig(robot="reactive", tasks=5, seed=1))
@@ -30,7 +30,8 @@ from .cell import make_cell
 from .collab.arm_motion import ArmPoses
 from .collab.human_types import HUMAN_ACTIONS, HUMAN_STATES
 from .collab.messages import Decision, Recognized
-from .collab.task import ExecutorProcess, HumanProcess, Product, RecognizerProcess
+from .collab.processes import ExecutorProcess, HumanProcess, RecognizerProcess
+from .collab.task import Product
 from .resources import make_parser, models_dir
 from .scenario import ScenarioConfig
 from .systems.activity_recognizer import ActivityRecognizer

@@ -15,8 +15,8 @@ from pydrake.systems.analysis import Simulator  # noqa: E402
 from pydrake.systems.framework import EventStatus  # noqa: E402
 
 from cobot_drake.collab.messages import ProductStatus  # noqa: E402
-from cobot_drake.collab.robots import Timing  # noqa: E402
-from cobot_drake.collab.task import TaskRules  # noqa: E402
+from cobot_drake.collab.timing import Timing
+from cobot_drake.collab.task import TaskRules
 from cobot_drake.systems.task_scheduler import TaskScheduler  # noqa: E402
 
 

@@ -2,7 +2,7 @@
 # A step of hers is {median, iqr, why}: each step's length is drawn from the log-normal with that
 # median whose quartiles fit the logged inter-quartile range (sigma = ln(q3/q1) / 1.349); the
 # scenario option step_lengths: fixed uses the medians. A fixed number is [value, "reason"].
-description: Timing of cobot_drake.collab.episode.
+description: The world's timing (cobot_drake.collab.timing).
 # The human's steps last what the authors' logged steps lasted from one step to the next
 # (AUTHORS-LOGS §3, medians and quartiles over all conditions): their human waited for the
 # robot's answer between steps, so each step is longer than its MORSE animation.

@@ -1,4 +1,4 @@
-"""ActivityRecognizer (HAR): the recognizer process (cobot_drake.collab.task.RecognizerProcess)
+"""ActivityRecognizer (HAR): the recognizer process (cobot_drake.collab.processes.RecognizerProcess)
 at its own rate. It reads what a camera sees, the joints and the ``body`` view; an oracle
 recognizer (HAR out of the loop) also reads the performed gesture from ``ground_truth``."""
 
@@ -10,7 +10,7 @@ from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.har import JOINTS
 from cobot_drake.collab.messages import BodyView, HumanStep, Recognized
-from cobot_drake.collab.task import RecognizerProcess, RecognizerState
+from cobot_drake.collab.processes import RecognizerProcess, RecognizerState
 
 from ._ports import abstract_input, abstract_output, process_update, read
 

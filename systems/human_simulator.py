@@ -1,4 +1,4 @@
-"""HumanSimulator: the simulated worker (cobot_drake.collab.task.HumanProcess) on the simulator clock.
+"""HumanSimulator: the simulated worker (cobot_drake.collab.processes.HumanProcess) on the simulator clock.
 
 Outputs what a camera sees (``body``: a step began, she is there, she placed the product; and the
 ``joints``, 45 numbers, the skeleton in the worker's frame) apart from the ground truth
@@ -13,7 +13,7 @@ from pydrake.systems.framework import LeafSystem
 from cobot_drake.collab.har import JOINTS
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.messages import ArmStatus, BodyView, HumanStep, TaskInfo
-from cobot_drake.collab.task import HumanProcess, HumanState
+from cobot_drake.collab.processes import HumanProcess, HumanState
 
 from ._ports import abstract_input, abstract_output, process_update, read, state_vector_output
 

@@ -1,4 +1,4 @@
-"""RobotExecutor: turns robot decisions into arm motion (cobot_drake.collab.task.ExecutorProcess)
+"""RobotExecutor: turns robot decisions into arm motion (cobot_drake.collab.processes.ExecutorProcess)
 and reports what was executed, whether the gripper holds the product and when it was released."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.messages import ArmStatus, Decision, Recognized, TaskInfo
-from cobot_drake.collab.task import ExecutorProcess
+from cobot_drake.collab.processes import ExecutorProcess
 
 from ._ports import abstract_input, abstract_output, process_update, read, state_vector_output
 

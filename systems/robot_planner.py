@@ -1,5 +1,5 @@
 """RobotPlanner: the proactive (POMDP belief + a planner) or reactive (rules + MDP) robot
-(cobot_drake.collab.task.PlannerProcess). Once per recognised human step it folds in the
+(cobot_drake.collab.processes.PlannerProcess). Once per recognised human step it folds in the
 observation and picks an action; outputs the decision, the belief and the decisions of the task."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.messages import ArmStatus, Decision, ProductStatus, Recognized, TaskInfo
-from cobot_drake.collab.task import PlannerProcess, PlannerState
+from cobot_drake.collab.processes import PlannerProcess, PlannerState
 
 from ._ports import abstract_input, abstract_output, process_update, read, state_vector_output
 

@@ -3,7 +3,7 @@
 Closed-form inverse kinematics for the arm's geometry (pan, then a planar lift-elbow-wrist chain
 with the gripper pointing down) gives key poses at the places of the cell layout
 (:mod:`.layout`); each action is a piecewise-linear path through them, timed by
-:class:`~cobot_drake.collab.robots.Timing`.
+:class:`~cobot_drake.collab.timing.Timing`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .layout import Layout, load_layout
-from .robots import Timing
+from .timing import Timing
 
 SHOULDER_HEIGHT = 0.2
 UPPER, FORE, TOOL = 0.4, 0.35, 0.21  # link lengths; tool = wrist pitch joint to the fingertips

@@ -2,7 +2,7 @@
 the plant.
 
 The Drake station (:func:`cobot_drake.station.build_station`) runs each process of
-:mod:`.task` inside a LeafSystem; this runner calls the very same processes on the very same
+:mod:`.processes` inside a LeafSystem; this runner calls the very same processes on the very same
 objects (:func:`cobot_drake.cell.make_cell`) and mimics how Drake's Simulator orders them:
 
 * every process ticks at the scheduler's period, HAR at its own rate (times k·period, as Drake
@@ -25,8 +25,8 @@ from __future__ import annotations
 from .arm_motion import ArmPoses
 from .messages import Decision, ProductStatus, Recognized
 from .metrics import TaskLog
-from .task import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, Product,
-                   RecognizerProcess, RecognizerState, Scheduler, SchedulerState, logged_through, task_log)
+from .processes import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, RecognizerProcess, RecognizerState)
+from .task import Product, Scheduler, SchedulerState, logged_through, task_log
 
 
 class ScenarioRunner:

@@ -1,7 +1,7 @@
 """The proactive model whose time-dependent numbers come from the world's timing, and the
 answers it learns. Pure Python.
 
-:func:`derive` computes every time-dependent number of the model from :class:`.robots.Timing`
+:func:`derive` computes every time-dependent number of the model from :class:`.timing.Timing`
 (``models/timing.yaml``), each by a formula that is its reason (:attr:`Derived.reasons`);
 :func:`load_timed_proactive_model` builds the POMDP from ``models/proactive_timed.yaml`` (the
 numbers that are not about time) and those. :class:`AnswerLearner` keeps a Beta posterior of
@@ -23,7 +23,7 @@ from .observation import CONTEXT_OBSERVATIONS, PHASES, TaskClock
 from .robot_models import (PROACTIVE_ACTIONS, PROACTIVE_STATES, SITUATION_SEPARATOR, TERMINAL, _create,
                            observation_and_rewards, phase_flow, phased_states, situation, situation_rows,
                            spread_over_phases)
-from .robots import Timing
+from .timing import Timing
 
 # the step the robot sees her doing, by its HAR label: (her action, her state) of its length in timing.yaml
 STEP_OF_GESTURE = {"idle": ("idle", "Evaluating"), "lookAround": ("lookAround", "NoAttention"),

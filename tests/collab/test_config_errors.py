@@ -89,7 +89,7 @@ def test_phase_row_typo_and_bad_advance(tmp_path):
 def test_timing_distributions_and_delay_are_checked(tmp_path, old, new, field):
     """A step length with a non-positive median or spread, a step longer than the task and a
     perception delay outside (0, t_max) are refused with the file, the field and the value."""
-    from cobot_drake.collab.robots import load_timing
+    from cobot_drake.collab.timing import load_timing
     path = edited_model(tmp_path, "timing.yaml", old, new)
     with pytest.raises(ConfigError) as err:
         load_timing(path)

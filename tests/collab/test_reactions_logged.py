@@ -14,8 +14,8 @@ from cobot_drake.collab.human import Counters, Human
 from cobot_drake.collab.human_types import default_human_types
 from cobot_drake.collab.reactions import load_reactions, reaction_models, reactions_file
 from cobot_drake.collab.schedule import load_schedule
-from cobot_drake.collab.robots import load_timing
-from cobot_drake.collab.task import HumanProcess, HumanState
+from cobot_drake.collab.timing import load_timing
+from cobot_drake.collab.processes import HumanProcess, HumanState
 from cobot_drake.collab.har import Person
 from cobot_drake.scenario import ScenarioConfig, load_scenario
 

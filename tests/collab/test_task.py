@@ -12,8 +12,8 @@ from cobot_drake.collab.human_types import default_human_types
 from cobot_drake.collab.reactions import load_reactions, reactions_file
 from cobot_drake.collab.schedule import load_schedule
 from cobot_drake.collab.messages import ArmStatus, BodyView, HumanStep, TaskInfo
-from cobot_drake.collab.robots import load_timing
-from cobot_drake.collab.task import HumanProcess, HumanState, RecognizerProcess, RecognizerState
+from cobot_drake.collab.timing import load_timing
+from cobot_drake.collab.processes import HumanProcess, HumanState, RecognizerProcess, RecognizerState
 
 TYPES = default_human_types()
 INFO = TaskInfo(index=5, start_s=100.0, running=True)

@@ -9,8 +9,9 @@ import pytest
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.messages import ArmStatus, Decision, ProductStatus, Recognized, TaskInfo
 from cobot_drake.collab.observation import Observation
-from cobot_drake.collab.robots import ProactiveRobot, load_timing
-from cobot_drake.collab.task import PlannerProcess, PlannerState
+from cobot_drake.collab.robots import ProactiveRobot
+from cobot_drake.collab.timing import load_timing
+from cobot_drake.collab.processes import PlannerProcess, PlannerState
 from cobot_drake.collab.timed_model import (AnswerLearner, Prior, answer_probability, derive,
                                             load_timed_proactive_model)
 from cobot_drake.pomdp.planners import make_planner

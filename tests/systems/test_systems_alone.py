@@ -10,8 +10,10 @@ from cobot_drake.collab.human import Human
 from cobot_drake.collab.messages import (ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized,
                                          TaskInfo)
 from cobot_drake.collab.robot_models import load_proactive_model, load_reactive_model
-from cobot_drake.collab.robots import ProactiveRobot, ReactiveRobot, Timing
-from cobot_drake.collab.task import ExecutorProcess, HumanProcess, RecognizerProcess, TaskRules
+from cobot_drake.collab.robots import ProactiveRobot, ReactiveRobot
+from cobot_drake.collab.timing import Timing
+from cobot_drake.collab.processes import ExecutorProcess, HumanProcess, RecognizerProcess
+from cobot_drake.collab.task import TaskRules
 from cobot_drake.pomdp import DESPOT, DESPOTConfig
 from systems.activity_recognizer import ActivityRecognizer
 from systems.human_simulator import HumanSimulator
