@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from cobot_drake import __version__, cli
+from cobot_drake import __version__, cli, cli_args, cli_run, cli_study
 
 REPO = Path(__file__).resolve().parents[1]
-PARSERS = {"run": cli._parser, "experiment": cli._experiment_parser, "ablation": cli._ablation_parser,
-           "calibrate": cli._calibrate_parser}
+PARSERS = {"run": cli_run.run_parser, "experiment": cli_study._experiment_parser,
+           "ablation": cli_study._ablation_parser, "calibrate": cli_study._calibrate_parser}
 
 
 @pytest.mark.parametrize("command", PARSERS)
@@ -34,8 +34,8 @@ def test_every_flag_of_the_pomdp_command_has_help_and_shows_its_default():
 
 
 def test_the_usage_line_names_every_command():
-    usage = cli._parser().format_usage()
-    for command in cli.COMMANDS:
+    usage = cli_run.run_parser().format_usage()
+    for command in cli_args.COMMANDS:
         assert command in usage, command
 
 
@@ -102,8 +102,8 @@ def test_the_brief_table_fits_100_columns():
 @pytest.mark.slow
 def test_the_main_job_prints_no_line_over_100_columns(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setitem(cli.MAIN_JOB, "scenarios", 1)
-    monkeypatch.setitem(cli.MAIN_JOB, "tasks", 3)
+    monkeypatch.setitem(cli_study.MAIN_JOB, "scenarios", 1)
+    monkeypatch.setitem(cli_study.MAIN_JOB, "tasks", 3)
     assert cli.main([]) == 0
     out = capsys.readouterr().out
     assert max(map(len, out.splitlines())) <= 100, out

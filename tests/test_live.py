@@ -128,9 +128,9 @@ def test_meshcat_host_beyond_localhost_warns(tmp_path):
 
 
 def test_meshcat_host_default_is_localhost_without_warning():
-    from cobot_drake import cli as run_scenario
-    assert run_scenario._parser().parse_args(["--robot", "none"]).meshcat_host == "localhost"
-    assert run_scenario.meshcat_host_warning("localhost") is None
-    assert run_scenario.meshcat_host_warning("127.0.0.1") is None
-    assert "anyone who can reach" in run_scenario.meshcat_host_warning("192.168.1.5")
+    from cobot_drake import cli as run_scenario, cli_run
+    assert cli_run.run_parser().parse_args(["--robot", "none"]).meshcat_host == "localhost"
+    assert cli_run.meshcat_host_warning("localhost") is None
+    assert cli_run.meshcat_host_warning("127.0.0.1") is None
+    assert "anyone who can reach" in cli_run.meshcat_host_warning("192.168.1.5")
     assert run_scenario.main(["--robot", "none", "--meshcat-host", "0.0.0.0"]) == 2  # without --meshcat: misuse

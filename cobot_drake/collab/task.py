@@ -12,9 +12,8 @@ cell's processes (:mod:`.processes`) and the plant-free runner (:mod:`.episode`)
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from .ground_truth import reactive_truth
 from .messages import ArmStatus, BodyView, ProductStatus, TaskInfo
 from .metrics import Decision as LoggedDecision, TaskLog
 from .timing import Timing

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..pomdp.model import POMDP
 from .config import ConfigError, Fields, load_yaml, model_path
-from .observation import CONTEXT_OBSERVATIONS, PHASES, TaskClock
+from .observation import CONTEXT_OBSERVATIONS, TaskClock
 from .robot_models import (PROACTIVE_ACTIONS, PROACTIVE_STATES, SITUATION_SEPARATOR, TERMINAL, _create,
                            observation_and_rewards, phase_flow, phased_states, situation, situation_rows,
                            spread_over_phases)

@@ -295,11 +295,11 @@ def test_a_single_run_never_replaces_an_earlier_run_unless_asked(tmp_path):
 
 
 def test_an_interrupted_single_run_does_not_promise_a_resume(monkeypatch, tmp_path, capsys):
-    from cobot_drake import cli as run_scenario
+    from cobot_drake import cli as run_scenario, cli_run
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
-    monkeypatch.setattr(run_scenario, "run_one", interrupted)
+    monkeypatch.setattr(cli_run, "run_single", interrupted)
     assert run_scenario.main(["--robot", "none", "--tasks", "1", "--out", str(tmp_path)]) == 130
     err = capsys.readouterr().err
     assert "cannot resume" in err and "resume" not in err.replace("cannot resume", "")

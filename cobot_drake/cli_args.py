@@ -1,0 +1,120 @@
+"""The command's shared pieces: its name, its usage errors, the scenario fields it takes as flags,
+and the arguments several subcommands share."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import os
+import sys
+from pathlib import Path
+from cobot_drake.collab.config import ConfigError
+from cobot_drake import scenario as schema
+
+
+
+# the command's name in its messages: the checkout's script, or the installed command
+PROG = "run_scenario.py" if Path(sys.argv[0]).name == "run_scenario.py" else "cobot-drake"
+
+
+COMMANDS = ("run", "experiment", "calibrate", "ablation", "pomdp")
+
+
+RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "reactions", "har_noise_m",
+              "trust_probability", "t_max_s", "step_lengths", "proactive_model", "learning", "prior_weight", "hazards",
+              "last_chance", "pace", "models_dir", "human_models", "strict", "human", "operator_fallback")
+
+
+# all but robot, tasks and seed, which the experiment sets, and the operator's fields
+EXPERIMENT_FIELDS = tuple(f for f in RUN_FIELDS if f not in ("robot", "tasks", "seed", "human", "operator_fallback"))
+
+
+ABLATION_FIELDS = ("reactions", "models_dir")  # the shared settings an ablation takes from the command line
+
+
+class UsageError(Exception):
+    pass
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def scenario_config(args, prog: str, names, base=None):
+    """The scenario YAML (if any) over ``base``, then the command-line flags; a bad flag is a usage error."""
+    cfg = schema.load_scenario(args.scenario, base or schema.ScenarioConfig()) if args.scenario else \
+        (base or schema.ScenarioConfig())
+    try:
+        return schema.apply_arguments(cfg, args, names)
+    except ConfigError as exc:
+        raise UsageError(f"{prog}: argument {exc.field}: {exc.reason} (value: {exc.value!r})") from None
+
+
+def add_size_arguments(p, scenarios: int, tasks: int | None, out: str,
+                        what: str = "a rerun with the same settings resumes it") -> None:
+    p.add_argument("--scenarios", type=int, default=scenarios, metavar="N",
+                   help=f"scenarios per condition, each on its own seed (default: {scenarios})")
+    if tasks is not None:
+        p.add_argument("--tasks", type=int, default=tasks, metavar="N", help=f"tasks per scenario (default: {tasks})")
+    p.add_argument("--out", type=Path, default=Path(out), metavar="DIR",
+                   help=f"the output folder; {what} (default: {out})")
+
+
+def add_seed_argument(p) -> None:
+    p.add_argument("--first-seed", type=int, default=0, metavar="N",
+                   help="scenario k runs on seed N + k (default 0), so a study can use seeds nobody tuned on")
+
+
+def add_executor_arguments(p) -> None:
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local worker processes (default: one a core)")
+    p.add_argument("--cluster", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (tcp://host:8786), "
+                   "or on a Dask LocalCluster with 'local' or 'local:N'; the files are the same as with --jobs")
+
+
+def parse_floats(text: str, name: str):
+    try:
+        return tuple(float(x) for x in text.split(",") if x.strip())
+    except ValueError:
+        raise UsageError(f"{PROG} ablation: argument --{name}: expected comma-separated numbers, "
+                         f"got {text!r}") from None
+
+
+def check_counts(args, prog: str) -> None:
+    for name in ("scenarios", "tasks", "jobs"):
+        if getattr(args, name) < 1:
+            raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
+
+
+def claim_out(prog: str, args, name: str, settings: dict, record: dict) -> None:
+    """Claim ``args.out`` for these settings in its record file ``name``
+    (:func:`cobot_drake.provenance.claim_folder`), redoing its runs when an input changed and
+    ``--redo-changed`` asks for it; refusals are usage errors."""
+    from cobot_drake.provenance import FolderError, claim_runs
+    try:
+        changed = claim_runs(args.out, name, settings, record, args.redo_changed)
+    except FolderError as exc:
+        raise UsageError(f"{prog}: {exc}") from None
+    if changed:
+        print(f"{changed}: its runs are redone", file=sys.stderr)
+
+
+def add_redo_argument(p) -> None:
+    p.add_argument("--redo-changed", action="store_true",
+                   help="redo the runs in --out if a model file or the code changed since they were made "
+                        "(without it, such an --out is refused)")
+
+
+def show_warning(message, category, *args, **kwargs):
+    print(f"warning: {message}", file=sys.stderr)
+
+
+def stacks_on_request() -> None:
+    """``kill -USR1 PID`` prints every thread's stack to stderr: where a run that does not answer is."""
+    import faulthandler
+    import signal
+    if hasattr(signal, "SIGUSR1"):
+        try:
+            faulthandler.register(signal.SIGUSR1, all_threads=True)
+        except (ValueError, RuntimeError, io.UnsupportedOperation, AttributeError):  # no usable stderr
+            pass
