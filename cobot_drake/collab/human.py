@@ -12,35 +12,12 @@ import numpy as np
 
 from .config import lognormal_draw
 from .human_types import ACTION_INDEX, HUMAN_ACTIONS, HUMAN_STATES, OUTCOME_STATES, ROBOT_INTERVENTIONS, STATE_INDEX, \
-    HumanType, default_human_types
+    Counters, HumanType, default_human_types
 from .reactions import Reactions, load_reactions
 from .schedule import Schedule, load_schedule
 
 
 # --- the running human -----------------------------------------------------------------------
-@dataclass
-class Counters:
-    """Steps spent in each state of the current episode of trouble (reference §3); all reset
-    when the human is back at TaskHuman or TaskRobot and at every new task."""
-
-    evaluating: int = 0
-    no_attention: int = 0
-    failed: int = 0
-    tired: int = 0
-
-    def observe(self, state: str) -> None:
-        if state in ("TaskHuman", "TaskRobot"):
-            self.evaluating = self.no_attention = self.failed = self.tired = 0
-        elif state == "Evaluating":
-            self.evaluating += 1
-        elif state == "NoAttention":
-            self.no_attention += 1
-        elif state == "FailedToGrasp":
-            self.failed += 1
-        elif state == "Tired":
-            self.tired += 1
-
-
 @dataclass
 class StepOutcome:
     action: str  # the human's action this step

@@ -270,3 +270,26 @@ def load_human_types(models_dir=None, schedule: "Schedule | None" = None) -> dic
 
 def default_human_types() -> dict[str, HumanType]:
     return load_human_types()
+
+
+@dataclass
+class Counters:
+    """Steps spent in each state of the current episode of trouble (reference §3); all reset
+    when the human is back at TaskHuman or TaskRobot and at every new task."""
+
+    evaluating: int = 0
+    no_attention: int = 0
+    failed: int = 0
+    tired: int = 0
+
+    def observe(self, state: str) -> None:
+        if state in ("TaskHuman", "TaskRobot"):
+            self.evaluating = self.no_attention = self.failed = self.tired = 0
+        elif state == "Evaluating":
+            self.evaluating += 1
+        elif state == "NoAttention":
+            self.no_attention += 1
+        elif state == "FailedToGrasp":
+            self.failed += 1
+        elif state == "Tired":
+            self.tired += 1

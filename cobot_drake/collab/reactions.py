@@ -11,7 +11,7 @@ from .config import ConfigError, Fields, duration, load_yaml, model_file, model_
 from .human_types import HUMAN_STATES
 
 if TYPE_CHECKING:
-    from .human import Counters
+    from .human_types import Counters
 
 
 class ReactionModel(Protocol):

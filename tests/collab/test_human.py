@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from cobot_drake.collab.human_types import HUMAN_ACTIONS, HUMAN_STATES, default_human_types
-from cobot_drake.collab.human import Counters, Human
+from cobot_drake.collab.human import Human
+from cobot_drake.collab.human_types import Counters
 from cobot_drake.collab.reactions import Reactions, load_reactions
 from cobot_drake.collab.schedule import load_schedule
 

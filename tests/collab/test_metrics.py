@@ -1,7 +1,7 @@
 import pytest
 
 from cobot_drake.collab.ground_truth import TruthProfile, proactive_truth, reactive_truth
-from cobot_drake.collab.human import Counters
+from cobot_drake.collab.human_types import Counters
 from cobot_drake.collab.human_types import load_human_types
 from cobot_drake.collab.metrics import METRICS, Decision, TaskLog, scenario_metrics, task_columns, task_row
 

@@ -10,7 +10,8 @@ import pytest
 
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.config import Z75
-from cobot_drake.collab.human import Counters, Human
+from cobot_drake.collab.human import Human
+from cobot_drake.collab.human_types import Counters
 from cobot_drake.collab.human_types import default_human_types
 from cobot_drake.collab.reactions import load_reactions, reaction_models, reactions_file
 from cobot_drake.collab.schedule import load_schedule
