@@ -94,7 +94,8 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
     """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner
     (our timed model derived from ``timing``, our v2 model, or a POMDPX file), learning her answers
     where ``cfg.learning`` says so (our models only)."""
-    from .collab.timed_model import AnswerLearner, Prior, load_timed_proactive_model
+    from .collab.prior import Prior
+    from .collab.timed_model import AnswerLearner, load_timed_proactive_model
     from .pomdp.planners import make_planner
     models = cfg.models_dir
     rewards = model_file("robot_rewards.yaml", models)

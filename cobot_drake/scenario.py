@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from .collab.config import ConfigError, load_yaml
-from .collab.timed_model import Prior
+from .collab.prior import Prior
 from .pomdp.planners import PLANNERS, SettingError, planner_kind
 
 ROBOTS = ("proactive", "reactive", "none")
@@ -232,7 +232,7 @@ class ScenarioConfig:
     reactions: str = "paper"  # models/reactions_<name>.yaml
     proactive_model: str = "timed"  # timed | v2
     learning: str = "on"  # on | off | unseen-accepted: our proactive robot learns her answers
-    prior_weight: float = Prior.weight  # its reason: cobot_drake.collab.timed_model.Prior
+    prior_weight: float = Prior.weight  # its reason: cobot_drake.collab.prior.Prior
     hazards: str = "phases"  # phases | late (the timed model)
     last_chance: str = "on"  # on | off: the timed robot decides at its last chance too
     pace: float = 1.0  # her step lengths, scaled

@@ -75,6 +75,16 @@ def test_checking_a_scenario_imports_no_pydrake(tmp_path):
     assert proc.returncode == 0, proc.stderr
 
 
+def test_the_schema_is_light():
+    """Checking a scenario config loads neither pydrake, numba nor SciPy (the planners load when one is made)."""
+    code = ("import sys; from cobot_drake.scenario import ScenarioConfig, load_scenario; "
+            "ScenarioConfig(planner=ScenarioConfig().planner.with_settings(trials=5)); "
+            "heavy = sorted({m.split('.')[0] for m in sys.modules} & {'pydrake', 'numba', 'scipy', 'matplotlib'}); "
+            "assert not heavy, heavy")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+
+
 def test_the_flags_come_from_the_schema():
     proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--help"], capture_output=True, text=True,
                           timeout=120)

@@ -20,6 +20,7 @@ import numpy as np
 from ..pomdp.model import POMDP
 from .config import ConfigError, Fields, load_yaml, model_path
 from .observation import CONTEXT_OBSERVATIONS, TaskClock
+from .prior import Prior
 from .robot_models import (PROACTIVE_ACTIONS, PROACTIVE_STATES, SITUATION_SEPARATOR, TERMINAL, _create,
                            observation_and_rewards, phase_flow, phased_states, situation, situation_rows,
                            spread_over_phases)
@@ -182,19 +183,6 @@ def with_answers(model: POMDP, refusals: dict[tuple[str, str], float]) -> POMDP:
         row[warned] *= p / w
         row[~warned] *= (1.0 - p) / (1.0 - w)
     return model.with_tables(T=T)
-
-
-@dataclass(frozen=True)
-class Prior:
-    """The designed answers' weight, in observations: how many of her answers they count for."""
-
-    weight: float = 2.0
-    reason: str = ("the designed rows are guesses from the task, written without data (the paper's rule): "
-                   "two of her own answers count as much as they do, so she overrules them within a few tasks")
-
-    def __post_init__(self):
-        if not (isinstance(self.weight, (int, float)) and math.isfinite(self.weight) and self.weight > 0):
-            raise ConfigError("answers", "prior_weight", self.weight, "the prior's weight must be > 0 observations")
 
 
 class AnswerLearner:

@@ -2,20 +2,20 @@
 filter, value iteration, DESPOT, POMCP and an HSVI-style offline solver. Pure Python + numpy, with
 numba-compiled kernels (no pydrake)."""
 
-from .belief import ImpossibleObservation, Recovery, update
-from .despot import DESPOT, DESPOTConfig
-from .evaluate import evaluate
-from .mdp import MDPSolution, value_iteration
-from .model import POMDP, ModelError
-from .offline import AlphaVectorPolicy, OfflineSolution, solve
-from .planners import PLANNERS, make_planner
-from .planning import ParticleBelief, PlanResult, SearchStats
-from .pomcp import POMCP, POMCPConfig
-from .cassandra import CassandraError, read_cassandra, write_cassandra
-from .files import read_model
-from .pomdpx import POMDPXError, read_pomdpx
-from .pomdpx_write import write_pomdpx
-from .sparse import SparsePOMDP
+from .evaluate import evaluate  # (a name of a module of its own too: bound now, so the module never shadows it)
+
+# every other name is loaded from its module on first use, so importing one light module of the
+# engine (the planner registry, the model) does not load the numba-compiled planners
+_WHERE = {
+    "AlphaVectorPolicy": "offline", "CassandraError": "cassandra", "DESPOT": "despot", "DESPOTConfig": "despot",
+    "ImpossibleObservation": "belief", "MDPSolution": "mdp", "ModelError": "model", "OfflineSolution":
+    "offline", "PLANNERS": "planners", "POMCP": "pomcp", "POMCPConfig": "pomcp", "POMDP": "model",
+    "POMDPXError": "pomdpx", "ParticleBelief": "planning", "PlanResult": "planning", "Recovery": "belief",
+    "SearchStats": "planning", "SparsePOMDP": "sparse", "make_planner": "planners",
+    "read_cassandra": "cassandra", "read_model": "files", "read_pomdpx": "pomdpx", "solve": "offline", "update":
+    "belief", "value_iteration": "mdp", "write_cassandra": "cassandra", "write_pomdpx": "pomdpx_write",
+}
+
 
 __all__ = [
     "AlphaVectorPolicy", "CassandraError", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
@@ -24,3 +24,16 @@ __all__ = [
     "read_pomdpx", "solve", "update", "value_iteration",
     "write_cassandra", "write_pomdpx",
 ]
+
+
+def __getattr__(name: str):
+    if name in _WHERE:
+        import importlib
+        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(__all__)

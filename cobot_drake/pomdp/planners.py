@@ -17,15 +17,13 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
-import numpy as np
+if TYPE_CHECKING:  # the registry itself is light: each planner's module is loaded when one is made
+    import numpy as np
 
-from .despot import DESPOT, DESPOTConfig
-from .model import POMDP
-from .offline import AlphaVectorPolicy, solve
-from .planning import Planner
-from .pomcp import POMCP, POMCPConfig
+    from .model import POMDP
+    from .planning import Planner
 
 
 class SettingError(ValueError):
@@ -82,6 +80,24 @@ def _budget_s(settings: dict) -> float | None:
 _BUDGET = Setting("budget_ms", float, None, 0.1, 3.6e6, "wall-clock time per decision (default 1000 without trials)")
 _DEPTH = Setting("depth", int, 90, 1, 10_000, "search depth (the authors' DESPOT default)")
 
+def _despot(m, rng, s, clock):
+    from .despot import DESPOT, DESPOTConfig
+    return DESPOT(m, rng, DESPOTConfig(scenarios=s["scenarios"], depth=s["depth"], xi=s["xi"],
+                                       regularization=s["regularization"], budget_s=_budget_s(s),
+                                       max_trials=s["trials"]), clock=clock)
+
+
+def _pomcp(m, rng, s, clock):
+    from .pomcp import POMCP, POMCPConfig
+    return POMCP(m, rng, POMCPConfig(depth=s["depth"], budget_s=_budget_s(s), max_simulations=s["trials"]),
+                 clock=clock)
+
+
+def _offline(m, rng, s, clock):
+    from .offline import AlphaVectorPolicy, solve
+    return AlphaVectorPolicy(solve(m, time_limit=s["solve_time_s"], target_gap=s["target_gap"], clock=clock))
+
+
 PLANNERS: dict[str, PlannerKind] = {p.name: p for p in (
     PlannerKind("despot", "anytime DESPOT (Somani et al. 2013), a fresh search from each belief", (
         Setting("scenarios", int, 500, 1, 100_000, "K, sampled scenarios (the authors' default 500)"),
@@ -90,20 +106,16 @@ PLANNERS: dict[str, PlannerKind] = {p.name: p for p in (
         _BUDGET,
         Setting("regularization", float, 0.0, 0.0, 1e3, "λ, the penalty per policy-tree node"),
         Setting("xi", float, 0.95, 0.0, 1.0, "ξ, the target gap ratio"),
-    ), lambda m, rng, s, clock: DESPOT(m, rng, DESPOTConfig(scenarios=s["scenarios"], depth=s["depth"], xi=s["xi"],
-                                                            regularization=s["regularization"], budget_s=_budget_s(s),
-                                                            max_trials=s["trials"]), clock=clock)),
+    ), _despot),
     PlannerKind("pomcp", "POMCP (Silver & Veness 2010), UCT over histories with a blind-policy leaf value", (
         _DEPTH,
         Setting("trials", int, None, 1, 10_000_000, "simulation cap per decision"),
         _BUDGET,
-    ), lambda m, rng, s, clock: POMCP(m, rng, POMCPConfig(depth=s["depth"], budget_s=_budget_s(s),
-                                                          max_simulations=s["trials"]), clock=clock)),
+    ), _pomcp),
     PlannerKind("offline", "the alpha-vector policy of the HSVI-style offline solver, solved once", (
         Setting("solve_time_s", float, 60.0, 0.01, 86_400.0, "offline solve time"),
         Setting("target_gap", float, 1e-3, 1e-9, 10.0, "stop once (upper - lower) / max(1, |lower|) is below this"),
-    ), lambda m, rng, s, clock: AlphaVectorPolicy(solve(m, time_limit=s["solve_time_s"], target_gap=s["target_gap"],
-                                                        clock=clock))),
+    ), _offline),
 )}
 
 

@@ -12,8 +12,8 @@ from cobot_drake.collab.observation import Observation
 from cobot_drake.collab.robots import ProactiveRobot
 from cobot_drake.collab.timing import load_timing
 from cobot_drake.collab.processes import PlannerProcess, PlannerState
-from cobot_drake.collab.timed_model import (AnswerLearner, Prior, answer_probability, derive,
-                                            load_timed_proactive_model)
+from cobot_drake.collab.prior import Prior
+from cobot_drake.collab.timed_model import AnswerLearner, answer_probability, derive, load_timed_proactive_model
 from cobot_drake.pomdp.planners import make_planner
 from cobot_drake.scenario import ScenarioConfig
 
