@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     if proc.returncode != 0:
         print(proc.stdout[-3000:])
 
-    from tests.fuzz.test_fuzz_solvers import random_pomdp, random_walk
+    from cobot_drake.pomdp.random_models import random_pomdp, random_walk
     rng = np.random.default_rng(args.seed)
     t0, total, impossible = time.perf_counter(), 0, 0
     for k in range(args.models):

@@ -7,28 +7,10 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from cobot_drake.pomdp.belief import ImpossibleObservation, Recovery, update
+from cobot_drake.pomdp.belief import Recovery
 from cobot_drake.pomdp.model import POMDP
 from cobot_drake.pomdp.planners import make_planner
-
-
-def sparse_rows(rng, shape, zero_share):
-    """Random probability rows over the last axis, some entries exactly 0 (never a whole row)."""
-    x = rng.dirichlet(np.ones(shape[-1]), size=shape[:-1])
-    mask = rng.random(shape) < zero_share
-    mask[..., 0] &= ~np.all(mask, axis=-1)  # keep one entry of every row
-    x = np.where(mask, 0.0, x)
-    return x / x.sum(axis=-1, keepdims=True)
-
-
-def random_pomdp(rng, S: int, A: int, Z: int, zero: float, reward_scale: float = 1.0, discount: float = 0.95,
-                 terminal=()) -> POMDP:
-    """A valid random POMDP with S states, A actions and Z observations, a share ``zero`` of
-    its probabilities exactly 0 (so some observations are impossible), rewards N(0, scale)."""
-    return POMDP.create(name="random", states=[f"s{i}" for i in range(S)], actions=[f"a{i}" for i in range(A)],
-                        observations=[f"o{i}" for i in range(Z)], T=sparse_rows(rng, (A, S, S), zero),
-                        O=sparse_rows(rng, (A, S, Z), zero), R=rng.normal(0, reward_scale, (A, S)), discount=discount,
-                        initial_belief=sparse_rows(rng, (S,), zero), terminal_states=terminal)
+from cobot_drake.pomdp.random_models import random_pomdp, random_walk, sparse_rows
 
 
 @st.composite
@@ -39,22 +21,6 @@ def random_pomdps(draw, max_states=6, max_actions=3, max_observations=4):
     terminal = [f"s{i}" for i in range(S) if S > 1 and i > 0 and draw(st.booleans()) and draw(st.booleans())]
     return random_pomdp(rng, S, A, Z, draw(st.sampled_from([0.0, 0.3, 0.7])), draw(st.sampled_from([1.0, 100.0])),
                         draw(st.sampled_from([0.5, 0.9, 0.95, 0.99])), terminal)
-
-
-def random_walk(model: POMDP, rng, steps: int, recovery=Recovery.RAISE) -> tuple[int, int]:
-    """``steps`` updates with random actions and observations (not sampled from the model, so
-    impossible ones come up); returns (updates, impossible observations)."""
-    b, impossible = model.initial_belief.copy(), 0
-    for _ in range(steps):
-        a, o = int(rng.integers(model.n_actions)), int(rng.integers(model.n_observations))
-        try:
-            b2 = update(model, b, a, o, recovery)
-        except ImpossibleObservation:
-            impossible += 1
-            continue
-        assert not np.any(np.isnan(b2)) and np.all(b2 >= 0) and abs(b2.sum() - 1.0) < 1e-9
-        b = b2
-    return steps, impossible
 
 
 @given(model=random_pomdps(), seed=st.integers(0, 2 ** 32 - 1), likelihood=st.booleans())
