@@ -1,17 +1,4 @@
-"""cobot-drake: the inspection cell of Görür et al. (HRI 2018) on Drake, with a simulated worker.
-
-    cobot-drake                   the main job: the authors' experiment in small (the logged human;
-                                  proactive, reactive, human alone and the authors' proactive robot)
-    cobot-drake run --robot R     one run: DIR/tasks.csv, steps.csv, summary.json ("run" may be left out)
-    cobot-drake experiment        Table 1 and Figures 6-7: table1.md/.json, fig6.png, fig7.png, report.md;
-                                  reruns resume
-    cobot-drake calibrate         the simulated human against the authors' logs: calibration.md/.json
-    cobot-drake ablation          one setting at a time: ablation.csv and a plot per axis
-    cobot-drake pomdp             solve, simulate and evaluate POMDP files (.pomdpx, .pomdp)
-
-The same command is `python -m cobot_drake` and, in a checkout, `python run_scenario.py`.
-`cobot-drake COMMAND --help` lists a command's flags with their defaults.
-"""
+"""The command's entry: it dispatches to the subcommands (:data:`.cli_args.OVERVIEW`)."""
 
 from __future__ import annotations
 
@@ -27,7 +14,8 @@ from cobot_drake.executor import ExecutorError  # noqa: E402
 from cobot_drake.pomdp.model import ModelError  # noqa: E402
 
 from . import cli_run  # noqa: E402
-from .cli_args import COMMANDS, PROG, RUN_FIELDS, UsageError, scenario_config, show_warning, stacks_on_request  # noqa: E402
+from .cli_args import (COMMANDS, PROG, RUN_FIELDS, UsageError, scenario_config, show_warning,  # noqa: E402
+                       stacks_on_request)
 from .cli_study import ablation, calibrate, experiment, main_job  # noqa: E402
 
 

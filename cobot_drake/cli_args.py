@@ -13,6 +13,21 @@ from cobot_drake import scenario as schema
 
 
 
+OVERVIEW = """cobot-drake: the inspection cell of Görür et al. (HRI 2018) on Drake, with a simulated worker.
+
+    cobot-drake                   the main job: the authors' experiment in small (the logged human;
+                                  proactive, reactive, human alone and the authors' proactive robot)
+    cobot-drake run --robot R     one run: DIR/tasks.csv, steps.csv, summary.json ("run" may be left out)
+    cobot-drake experiment        Table 1 and Figures 6-7: table1.md/.json, fig6.png, fig7.png, report.md;
+                                  reruns resume
+    cobot-drake calibrate         the simulated human against the authors' logs: calibration.md/.json
+    cobot-drake ablation          one setting at a time: ablation.csv and a plot per axis
+    cobot-drake pomdp             solve, simulate and evaluate POMDP files (.pomdpx, .pomdp)
+
+The same command is `python -m cobot_drake` and, in a checkout, `python run_scenario.py`.
+`cobot-drake COMMAND --help` lists a command's flags with their defaults.
+"""  # the command's help, for `cobot-drake --help`
+
 # the command's name in its messages: the checkout's script, or the installed command
 PROG = "run_scenario.py" if Path(sys.argv[0]).name == "run_scenario.py" else "cobot-drake"
 

@@ -12,14 +12,14 @@ from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_summary
 from cobot_drake import scenario as schema
 
-from .cli_args import PROG, RUN_FIELDS, Parser, UsageError
+from .cli_args import OVERVIEW, PROG, RUN_FIELDS, Parser, UsageError
 
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
 
 
 def run_parser():
-    p = Parser(prog=f"{PROG} run", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+    p = Parser(prog=f"{PROG} run", description=OVERVIEW, formatter_class=argparse.RawDescriptionHelpFormatter,
                 usage=f"{PROG} [run] [options] | {PROG} {{experiment,calibrate,ablation,pomdp}} ... (see below)")
     schema.add_arguments(p, RUN_FIELDS)
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml",

@@ -44,20 +44,31 @@ def _ablation_parser():
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml", help="scenario YAML with the shared settings "
                    "(flags override it)")
     schema.add_arguments(p, ABLATION_FIELDS)
+    from cobot_drake.study import DEFAULT_CONDITIONS
+    p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS), metavar="C,C,...",
+                   help=f"the conditions; each axis varies those whose robot it touches (default: "
+                        f"{','.join(DEFAULT_CONDITIONS)})")
     for axis in ABLATION_AXES.values():
         default = ",".join(f"{v:g}" for v in axis.values)
+        robots = ", ".join("the human alone" if r == "none" else r for r in axis.robots)
         p.add_argument(axis.cli, dest=axis.name, default=default, metavar="V,V,...",
-                       help=f"values of {axis.name}, comma-separated, '' for none (conditions: "
-                            f"{', '.join(axis.conditions)}; default: {default})")
+                       help=f"values of {axis.name}, comma-separated, '' for none (for: {robots}; "
+                            f"default: {default})")
     return p
 
 
 def ablation(argv) -> int:
-    from cobot_drake.study import ABLATION_AXES, run_ablation
+    from cobot_drake.study import ABLATION_AXES, CONDITIONS, conditions_from, run_ablation
     prog = f"{PROG} ablation"
     args = _ablation_parser().parse_args(argv)
     check_counts(args, prog)
     base = dataclasses.replace(scenario_config(args, prog, ABLATION_FIELDS), tasks=args.tasks, seed=args.first_seed)
+    try:
+        conditions = conditions_from([c.strip() for c in args.conditions.split(",") if c.strip()])
+        for c in conditions:
+            CONDITIONS[c].config(base, 0)
+    except ValueError as exc:
+        raise UsageError(f"{prog}: argument --conditions: {exc}") from None
     axes = {}
     for name, axis in ABLATION_AXES.items():
         values = parse_floats(getattr(args, name), name)
@@ -69,10 +80,12 @@ def ablation(argv) -> int:
             axes[name] = values
     from cobot_drake.study import output_folder
     from cobot_drake.provenance import provenance
-    settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}, "first_seed": base.seed}
+    settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}, "first_seed": base.seed,
+                "conditions": list(conditions)}
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "ablation.json", settings, provenance(base))
-        csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster)
+        csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
+                                conditions=conditions)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
     return 0
 

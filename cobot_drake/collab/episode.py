@@ -25,7 +25,8 @@ from __future__ import annotations
 from .arm_motion import ArmPoses
 from .messages import Decision, ProductStatus, Recognized
 from .metrics import TaskLog
-from .processes import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, RecognizerProcess, RecognizerState)
+from .processes import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, RecognizerProcess,
+                        RecognizerState)
 from .task import Product, Scheduler, SchedulerState, logged_through, task_log
 
 

@@ -11,7 +11,7 @@ from typing import Callable
 from ..collab.metrics import METRICS, scenario_metrics
 from ..scenario import FIELDS, ScenarioConfig
 from ..stats import mean_ci95
-from .conditions import COLOURS, CONDITIONS, DEFAULT_CONDITIONS
+from .conditions import CONDITIONS, DEFAULT_CONDITIONS
 from .folders import output_folder, replacing, save_figure
 from .runs import load_runs, run_all
 
@@ -19,17 +19,22 @@ from .runs import load_runs, run_all
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
 @dataclass(frozen=True)
 class Axis:
-    """One ablation axis: its default values, the conditions it touches, how a value changes the
-    scenario config, and the values it accepts (from the scenario schema where it is one field)."""
+    """One ablation axis: its default values, the robots whose conditions it touches, how a value
+    changes the scenario config, and the values it accepts (from the scenario schema where it is
+    one field)."""
 
     name: str
     values: tuple[float, ...]
-    conditions: tuple[str, ...]
+    robots: tuple[str, ...]  # it touches a condition whose robot is one of these ("none": the human alone)
     apply: Callable[[ScenarioConfig, float], ScenarioConfig]
     low: float
     high: float
     whole: bool = False  # only whole numbers
     flag: str = ""  # its command-line flag (default --name-with-dashes)
+
+    def conditions(self, conditions, cfg: ScenarioConfig) -> tuple[str, ...]:
+        """Those of ``conditions`` this axis touches."""
+        return tuple(c for c in conditions if CONDITIONS[c].robot(cfg) in self.robots)
 
     @property
     def cli(self) -> str:
@@ -55,13 +60,14 @@ def _trials_setting():
 
 
 ROBOTS_ONLY = ("proactive", "reactive")  # HAR and trust do not touch the human alone
+EVERYONE = ("proactive", "reactive", "none")
 
 
 ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
     Axis("har_error", (0.0, 0.1, 0.2, 0.3), ROBOTS_ONLY, _har_error, 0.0, 0.5),
     Axis("trust", (0.0, 0.5, 1.0), ROBOTS_ONLY, lambda c, v: dataclasses.replace(c, trust_probability=v),
          FIELDS["trust_probability"].low, FIELDS["trust_probability"].high, flag="--trust-probability"),
-    Axis("t_max_s", (20.0, 30.0, 40.0), DEFAULT_CONDITIONS, lambda c, v: dataclasses.replace(c, t_max_s=v),
+    Axis("t_max_s", (20.0, 30.0, 40.0), EVERYONE, lambda c, v: dataclasses.replace(c, t_max_s=v),
          FIELDS["t_max_s"].low, FIELDS["t_max_s"].high),
     # the online planning budget: the proactive robot only
     Axis("despot_trials", (5.0, 30.0, 100.0), ("proactive",),
@@ -71,21 +77,22 @@ ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
 
 
 def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=True,
-                 cluster: str | None = None) -> Path:
-    """Vary one setting at a time (the others at their defaults) for the conditions each axis
-    touches (:data:`ABLATION_AXES`). Every point's runs go to one executor at once (``jobs``
+                 cluster: str | None = None, conditions=DEFAULT_CONDITIONS) -> Path:
+    """Vary one setting at a time (the others at their defaults) for those of ``conditions`` each
+    axis touches (:data:`ABLATION_AXES`). Every point's runs go to one executor at once (``jobs``
     local processes or the Dask ``cluster``), each point in its folder ``out/AXIS=VALUE``.
     Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
     import csv
     points = [(axis, v, out / f"{axis}={v:g}", ABLATION_AXES[axis].apply(base_cfg, v))
               for axis, values in axes.items() for v in values]
+    touched = {axis: ABLATION_AXES[axis].conditions(conditions, base_cfg) for axis in axes}
     with output_folder(out):
         run_all([(c, k, CONDITIONS[c].config(cfg, k), folder) for axis, _, folder, cfg in points
-                 for c in ABLATION_AXES[axis].conditions
-                 for k in range(scenarios)], jobs, progress, cluster=cluster, desc="ablation")
+                 for c in touched[axis] for k in range(scenarios)], jobs, progress, cluster=cluster,
+                desc="ablation")
         rows = []
         for axis, value, folder, cfg in points:
-            for c in ABLATION_AXES[axis].conditions:
+            for c in touched[axis]:
                 with_robot = CONDITIONS[c].robot(cfg) != "none"
                 for summary, tasks in load_runs(folder, c, scenarios):
                     rows.append({"axis": axis, "value": value, "condition": c, "scenario": summary["scenario"],
@@ -98,13 +105,16 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
     return out / "ablation.csv"
 
 
-def _ablation_plots(rows, axes, out: Path) -> None:
+def _ablation_plots(rows, axes, out: Path) -> dict[str, list[str]]:
+    """A plot per axis, a line per condition of its rows; returns the conditions each drew."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     shown = [k for k, m in METRICS.items() if m.plot]
-    colours = {c: COLOURS[c] for c in DEFAULT_CONDITIONS}
+    drawn = {}
     for axis, values in axes.items():
+        colours = {c: CONDITIONS[c].colour for c in dict.fromkeys(r["condition"] for r in rows if r["axis"] == axis)}
+        drawn[axis] = list(colours)
         fig, panels = plt.subplots(1, len(shown), figsize=(16, 3.6))
         for ax, m in zip(panels, shown):
             for c in colours:
@@ -128,3 +138,4 @@ def _ablation_plots(rows, axes, out: Path) -> None:
         fig.tight_layout()
         save_figure(fig, out / f"ablation_{axis}.png", dpi=100)
         plt.close(fig)
+    return drawn

@@ -1,4 +1,6 @@
-"""The conditions of a study: Table 1's columns, each a name, a label, a colour and how it changes the shared scenario config."""
+"""The conditions of a study: Table 1's columns, each a name, a label, a colour and how it
+changes the shared scenario config. Adding a condition is one entry of :data:`CONDITIONS`: the
+tables, the report, the figures and the ablations read it."""
 
 from __future__ import annotations
 
@@ -20,6 +22,8 @@ class Condition:
     label: str
     configure: Callable[[ScenarioConfig], ScenarioConfig]
     paper: str | None = None
+    colour: str = "tab:gray"  # of its lines in every figure
+    in_figures: bool = True  # drawn in Figure 7 (a design not chosen is in the tables only)
 
     def config(self, base: ScenarioConfig, k: int) -> ScenarioConfig:
         """Scenario ``k`` of this condition: seed ``base.seed + k`` (the study's first seed plus k)."""
@@ -48,41 +52,37 @@ def _authors_proactive(cfg: ScenarioConfig) -> ScenarioConfig:
 
 
 CONDITIONS: dict[str, Condition] = {c.name: c for c in (
-    Condition("proactive", "proactive", _robot("proactive"), paper="proactive"),
-    Condition("reactive", "reactive", _robot("reactive"), paper="reactive"),
-    Condition("human_alone", "human alone", _robot("none")),
+    Condition("proactive", "proactive", _robot("proactive"), paper="proactive", colour="tab:blue"),
+    Condition("reactive", "reactive", _robot("reactive"), paper="reactive", colour="tab:orange"),
+    Condition("human_alone", "human alone", _robot("none"), colour="tab:gray"),
     # the proactive POMDP acting on its offline alpha-vector policy
     Condition("proactive_offline", "proactive, offline policy",
               lambda cfg: dataclasses.replace(_robot("proactive")(cfg), planner=dataclasses.replace(
-                  cfg.planner, kind="offline", settings=()))),
+                  cfg.planner, kind="offline", settings=())), colour="tab:green", in_figures=False),
     # the authors' own proactive POMDP (or any --robot-model) in the same world, with our planner
-    Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive"),
+    Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive",
+              colour="tab:purple"),
     # the designs not chosen, beside the chosen one (our timed model, learning her answers)
     Condition("proactive_no_learning", "proactive, no learning",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="off")),
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="off"),
+              colour="tab:cyan", in_figures=False),
     Condition("proactive_unseen_accepted", "proactive, unseen answers accepted",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="unseen-accepted")),
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="unseen-accepted"),
+              colour="tab:red", in_figures=False),
     Condition("proactive_late_hazard", "proactive, late hazard only",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), hazards="late")),
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), hazards="late"),
+              colour="tab:olive", in_figures=False),
     Condition("proactive_no_last_chance", "proactive, no last-chance decision",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), last_chance="off")),
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), last_chance="off"),
+              colour="tab:pink", in_figures=False),
     Condition("proactive_v2", "proactive v2 (typed clock)",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), proactive_model="v2", learning="off")),
+              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), proactive_model="v2", learning="off"),
+              colour="tab:brown", in_figures=False),
 )}
 
 
 DEFAULT_CONDITIONS = ("proactive", "reactive", "human_alone")
-
-
 PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its order
-
-
-COLOURS = {"proactive": "tab:blue", "reactive": "tab:orange", "human_alone": "tab:gray",
-           "proactive_offline": "tab:green", "authors_proactive": "tab:purple", "proactive_no_learning": "tab:cyan", "proactive_unseen_accepted": "tab:red",
-           "proactive_late_hazard": "tab:olive", "proactive_no_last_chance": "tab:pink", "proactive_v2": "tab:brown"}
-
-
-FIGURE_CONDITIONS = ("proactive", "reactive", "human_alone", "authors_proactive")
 
 
 def conditions_from(names) -> tuple[str, ...]:

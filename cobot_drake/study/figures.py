@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..collab.metrics import METRICS
-from .conditions import COLOURS, CONDITIONS, DEFAULT_CONDITIONS, FIGURE_CONDITIONS
+from .conditions import CONDITIONS
 from .folders import save_figure
 from .report import _task_column
 
@@ -24,15 +24,16 @@ FIG7_PANELS = (("mean_reward", "cumulative", "(a) cumulative reward", True),
                ("mean_task_duration_s", "moving", "(d) task duration, s (moving avg, 5)", False))
 
 
-def figures(rows, runs, out: Path, n_tasks: int) -> None:
-    """Figure 6 (time per human state over the task index, from the task logs) and Figure 7 (its
-    panels from the metric registry, :data:`FIG7_PANELS`, plus the proactive robot's estimation
-    accuracy, from the rows of ``per_task.csv``)."""
+def figures(rows, runs, out: Path, n_tasks: int) -> dict[str, list[str]]:
+    """Figure 6 (time per human state over the task index, from the task logs of every condition)
+    and Figure 7 (its panels from the metric registry, :data:`FIG7_PANELS`, plus the robots'
+    estimation accuracy, from the rows of ``per_task.csv``) for the conditions of ``runs`` that
+    are drawn (:attr:`.conditions.Condition.in_figures`). Returns the conditions each drew."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     idx = np.arange(1, n_tasks + 1)
-    shown = [c for c in FIGURE_CONDITIONS if c in runs]
+    shown = [c for c in runs if CONDITIONS[c].in_figures]
 
     def per_task(cond, column):
         by_scenario = _task_column(rows, cond, column)
@@ -46,7 +47,7 @@ def figures(rows, runs, out: Path, n_tasks: int) -> None:
     states = ["Evaluating", "NoAttention", "FailedToGrasp", "Tired", "Recovery", "WarningTheRobot"]
     unexpected = ["NoAttention", "FailedToGrasp", "Tired", "Recovery"]
     fig, ax = plt.subplots(figsize=(9, 5))
-    all_runs = [r for c in DEFAULT_CONDITIONS if c in runs for r in runs[c]]
+    all_runs = [r for c in runs for r in runs[c]]
     for s in states + ["sum of unexpected behaviours"]:
         m = np.full((len(all_runs), n_tasks), np.nan)
         for i, (_, tasks) in enumerate(all_runs):
@@ -77,13 +78,13 @@ def figures(rows, runs, out: Path, n_tasks: int) -> None:
             values = per_task(cond, METRICS[key].task_column)
             y = np.nanmean(np.nancumsum(values, axis=1), axis=0) if how == "cumulative" else \
                 _moving(np.nanmean(values, axis=0))
-            ax.plot(idx, y, color=COLOURS.get(cond), label=CONDITIONS[cond].label)
+            ax.plot(idx, y, color=CONDITIONS[cond].colour, label=CONDITIONS[cond].label)
         ax.set_title(title, fontsize=10)
 
     for cond in shown:
         if cond in with_robot:
             a = np.nanmean(per_task(cond, METRICS["estimation_accuracy"].task_column), axis=0)
-            axes[-1].plot(idx, _moving(a), color=COLOURS.get(cond), label=CONDITIONS[cond].label)
+            axes[-1].plot(idx, _moving(a), color=CONDITIONS[cond].colour, label=CONDITIONS[cond].label)
     axes[-1].set_title("(e) estimation accuracy (moving avg, 5)", fontsize=10)
     for ax in axes:
         ax.set_xlabel("task index")
@@ -93,6 +94,7 @@ def figures(rows, runs, out: Path, n_tasks: int) -> None:
     fig.tight_layout()
     save_figure(fig, out / "fig7.png", dpi=100)
     plt.close(fig)
+    return {"fig6": list(runs), "fig7": shown}
 
 
 LEARNING_FIGURE = "fig_learning.png"

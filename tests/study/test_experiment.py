@@ -252,3 +252,33 @@ def test_an_ablation_folder_records_its_inputs_and_refuses_a_changed_one(tmp_pat
     assert redone.returncode == 0 and "its runs are redone" in redone.stderr, redone.stderr
     other = subprocess.run([*cmd[:6], "2", *cmd[7:]], capture_output=True, text=True, timeout=300)  # --tasks 2
     assert other.returncode == 2 and "other settings" in other.stderr
+
+
+def test_a_condition_added_in_one_place_appears_in_every_table_and_figure(tmp_path, monkeypatch):
+    """One entry of the registry: Table 1, the report, Figures 6-7 and the ablation plots show it."""
+    import dataclasses
+    from cobot_drake.study import CONDITIONS, Condition, run_ablation
+    from cobot_drake.study import ablation as ablation_module, figures as figures_module, runs as runs_module
+    label = "reactive, a condition added in one place"
+    added = Condition("reactive_added", label, lambda cfg: dataclasses.replace(cfg, robot="reactive", robot_model=None),
+                      colour="tab:red")
+    monkeypatch.setitem(CONDITIONS, added.name, added)
+    drawn = {}
+
+    def recording(function, key):
+        def wrapped(*args, **kwargs):
+            drawn[key] = function(*args, **kwargs)
+            return drawn[key]
+        return wrapped
+    monkeypatch.setattr(runs_module, "figures", recording(figures_module.figures, "figures"))
+    monkeypatch.setattr(ablation_module, "_ablation_plots", recording(ablation_module._ablation_plots, "ablation"))
+    base = ScenarioConfig(tasks=2, step_lengths="fixed")
+    run_experiment(base, scenarios=1, out=tmp_path / "exp", jobs=1, progress=False, engine="runner",
+                   conditions=("reactive", "reactive_added"))
+    assert label in (tmp_path / "exp" / "table1.md").read_text()
+    assert label in (tmp_path / "exp" / "report.md").read_text()
+    assert "reactive_added" in drawn["figures"]["fig6"] and "reactive_added" in drawn["figures"]["fig7"]
+    run_ablation(base, {"t_max_s": [30.0]}, 1, tmp_path / "abl", 1, progress=False,
+                 conditions=("reactive", "reactive_added"))
+    assert drawn["ablation"]["t_max_s"] == ["reactive", "reactive_added"]
+    assert "reactive_added" in (tmp_path / "abl" / "ablation.csv").read_text()
