@@ -43,6 +43,11 @@ def _robot(kind):
     return lambda cfg: dataclasses.replace(cfg, robot=kind, robot_model=None)
 
 
+def _proactive(**changes):
+    """Our proactive robot with ``changes`` to its design (a design not chosen)."""
+    return lambda cfg: dataclasses.replace(_robot("proactive")(cfg), **changes)
+
+
 def _authors_proactive(cfg: ScenarioConfig) -> ScenarioConfig:
     model = cfg.robot_model or str(AUTHORS_PROACTIVE_MODEL)
     if not Path(model).is_file():
@@ -63,20 +68,15 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
     Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive",
               colour="tab:purple"),
     # the designs not chosen, beside the chosen one (our timed model, learning her answers)
-    Condition("proactive_no_learning", "proactive, no learning",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="off"),
+    Condition("proactive_no_learning", "proactive, no learning", _proactive(learning="off"),
               colour="tab:cyan", in_figures=False),
-    Condition("proactive_unseen_accepted", "proactive, unseen answers accepted",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), learning="unseen-accepted"),
+    Condition("proactive_unseen_accepted", "proactive, unseen answers accepted", _proactive(learning="unseen-accepted"),
               colour="tab:red", in_figures=False),
-    Condition("proactive_late_hazard", "proactive, late hazard only",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), hazards="late"),
+    Condition("proactive_late_hazard", "proactive, late hazard only", _proactive(hazards="late"),
               colour="tab:olive", in_figures=False),
-    Condition("proactive_no_last_chance", "proactive, no last-chance decision",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), last_chance="off"),
+    Condition("proactive_no_last_chance", "proactive, no last-chance decision", _proactive(last_chance="off"),
               colour="tab:pink", in_figures=False),
-    Condition("proactive_v2", "proactive v2 (typed clock)",
-              lambda cfg: dataclasses.replace(_robot("proactive")(cfg), proactive_model="v2", learning="off"),
+    Condition("proactive_v2", "proactive v2 (typed clock)", _proactive(proactive_model="v2", learning="off"),
               colour="tab:brown", in_figures=False),
 )}
 

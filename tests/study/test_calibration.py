@@ -62,31 +62,12 @@ def _calibrate_cli(out: Path, *extra) -> list[str]:
             "--out", str(out), *extra]
 
 
-def _files(root: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
-            if p.is_file() and p.name != ".lock"}
-
-
 def test_a_killed_calibration_resumes_to_the_files_of_an_uninterrupted_one(tmp_path):
-    import os
-    import signal
-    import time
+    from tests.study.killing import files as _files, kill_after_the_first_run
     whole = tmp_path / "whole"
     subprocess.run(_calibrate_cli(whole), check=True, capture_output=True, timeout=600)
     out = tmp_path / "killed"
-    proc = subprocess.Popen(_calibrate_cli(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    deadline = time.monotonic() + 300
-    try:
-        while not list(out.glob("runs/*/scenario_*/summary.json")):
-            assert proc.poll() is None, "the calibration ended before it could be killed"
-            assert time.monotonic() < deadline, "no run completed in 300 s"
-            time.sleep(0.05)
-    finally:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-    done = list(out.glob("runs/*/scenario_*/summary.json"))
-    assert 1 <= len(done) < 6 and not (out / "calibration.json").exists()
+    assert 1 <= kill_after_the_first_run(_calibrate_cli(out), out) < 6 and not (out / "calibration.json").exists()
     resumed = subprocess.run(_calibrate_cli(out), capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
     assert _files(out) == _files(whole)

@@ -5,15 +5,14 @@ full --out is one line and exit 2."""
 import errno
 import os
 import shutil
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
 from cobot_drake.study import OutputError, output_folder, run_dir
+from tests.study.killing import files as _files, kill_after_the_first_run
 
 REPO = Path(__file__).resolve().parents[2]
 # a small experiment on the plant-free runner (the same task logs as the diagram)
@@ -28,12 +27,6 @@ def _env():
     return {**os.environ, "DRAKE_ALLOW_NETWORK": "meshcat"}
 
 
-def _files(root: Path) -> dict[str, bytes]:
-    """Every file under ``root`` but the lock, by relative path."""
-    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*"))
-            if p.is_file() and p.name != ".lock"}
-
-
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     out = tmp_path_factory.mktemp("whole") / "exp"
@@ -43,19 +36,7 @@ def uninterrupted(tmp_path_factory):
 
 def test_sigkill_after_the_first_run_then_resume_gives_identical_files(tmp_path, uninterrupted):
     out = tmp_path / "exp"
-    proc = subprocess.Popen(_cli(out), env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)  # its own process group: the kill reaches the workers too
-    deadline = time.monotonic() + 300
-    try:
-        while not list(out.glob("runs/*/scenario_*/summary.json")):
-            assert proc.poll() is None, "the experiment ended before it could be killed"
-            assert time.monotonic() < deadline, "no run completed in 300 s"
-            time.sleep(0.05)
-    finally:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-    complete = list(out.glob("runs/*/scenario_*/summary.json"))
-    assert 1 <= len(complete) < 6, "killed after the first run, before the last"
+    assert 1 <= kill_after_the_first_run(_cli(out), out, _env()) < 6, "killed after the first run, before the last"
     assert not (out / "table1.json").exists()
     # every folder under its final name is whole: its task logs beside its summary
     for folder in out.glob("runs/*/scenario_???"):
