@@ -352,6 +352,9 @@ EXPLANATIONS = (
      "as her type does (reactions_logged.yaml: goes_on_after_accepting), so a walk is not cut short by an accepted "
      "take-over. Over 90 scenarios this gives 4.5 % of tasks and 10 % of them before 15 s; 30 scenarios hold about "
      "40 tired tasks with a walk, so a block of seeds can fall outside the range."),
+    ("step duration: Tired / walkAway", "Her walk's length is drawn around the logged 11.9 s, but a step counts only when "
+     "another step of hers follows before the task's end. Her walks begin late, as logged (most after 15 s), so the long "
+     "ones are cut by the task's end and the median of those that count falls below the logged range."),
     ("alone: seconds per task in", "The time a type spends in a state late in the shift follows from its MDP and "
      "the type mix (schedule.yaml); the logs give the mean over 20 tasks of unknown types, so a miss here is within "
      "what the type mix of 20 tasks can shift."),
