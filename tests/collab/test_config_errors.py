@@ -43,13 +43,19 @@ def test_number_without_reason_and_unknown_key(tmp_path):
         load_human_type(path)
 
 
-def test_schedule_band_errors(tmp_path):
-    path = edited_model(tmp_path, "schedule.yaml", "{tasks: [12, 16], values: [0.04, 0.12]", "{tasks: [16, 12], values: [0.04, 0.12]")
-    with pytest.raises(ConfigError, match=r"field 'types.tired\[0\].tasks'.*\[16, 12\]"):
-        load_schedule(path)
-    path = edited_model(tmp_path, "schedule.yaml", "{tasks: [32, 200], values: [0.38, 0.38]", "{tasks: [32, 200], values: [0.90, 0.90]")
-    with pytest.raises(ConfigError, match="exceed 1"):
-        load_schedule(path)
+@pytest.mark.parametrize("name, old, new, match", [
+    ("schedule.yaml", "{tasks: [12, 16], values: [0.04, 0.12]", "{tasks: [16, 12], values: [0.04, 0.12]",
+     r"field 'types.tired\[0\].tasks'.*\[16, 12\]"),
+    ("schedule.yaml", "{tasks: [32, 200], values: [0.38, 0.38]", "{tasks: [32, 200], values: [0.90, 0.90]", "exceed 1"),
+    ("proactive_robot.yaml", '"*@early": {TaskHuman: [0.6,', '"*@erly": {TaskHuman: [0.6,',
+     r"field 'transitions.TaskHuman.\*@erly': unknown key; allowed: idle, idle@early"),
+    ("proactive_robot.yaml", '    early: [0.5, "her steps', '    early: [1.5, "her steps',
+     r"field 'clock.advance.early': must be <= 1.0 \(value: 1.5\)"),
+])
+def test_a_bad_schedule_band_or_robot_row_names_its_field(tmp_path, name, old, new, match):
+    load = load_schedule if name == "schedule.yaml" else load_proactive_model
+    with pytest.raises(ConfigError, match=match):
+        load(edited_model(tmp_path, name, old, new))
 
 
 def test_graspless_success_is_rejected(tmp_path):
@@ -66,15 +72,6 @@ def test_unreadable_and_invalid_yaml(tmp_path):
     bad.write_text("type: [normal\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_human_type(bad)
-
-
-def test_phase_row_typo_and_bad_advance(tmp_path):
-    path = edited_model(tmp_path, "proactive_robot.yaml", '"*@early": {TaskHuman: [0.6,', '"*@erly": {TaskHuman: [0.6,')
-    with pytest.raises(ConfigError, match=r"field 'transitions.TaskHuman.\*@erly': unknown key; allowed: idle, idle@early"):
-        load_proactive_model(path)
-    path = edited_model(tmp_path, "proactive_robot.yaml", '    early: [0.5, "her steps', '    early: [1.5, "her steps')
-    with pytest.raises(ConfigError, match=r"field 'clock.advance.early': must be <= 1.0 \(value: 1.5\)"):
-        load_proactive_model(path)
 
 
 @pytest.mark.parametrize("old, new, field", [
