@@ -34,7 +34,7 @@ import numpy as np
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
-from cobot_drake.resources import models_dir  # noqa: E402
+from cobot_drake.collab.config import shipped_models_dir  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.station import build_station  # noqa: E402
 
@@ -63,7 +63,7 @@ def machine_speed_s() -> float:
 def stretched_models(tasks: int, into: Path) -> Path:
     """A copy of the shipped models whose bands ending at the schedule's last task reach ``tasks``."""
     dst = into / "models"
-    shutil.copytree(models_dir(), dst)
+    shutil.copytree(shipped_models_dir(), dst)
     text = (dst / "schedule.yaml").read_text()
     last = max(int(m) for m in re.findall(r"tasks: \[\d+, (\d+)\]", text))
     (dst / "schedule.yaml").write_text(text.replace(f", {last}]", f", {max(tasks, last)}]"))

@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .collab.config import ConfigError
-from .collab.har import ActivityRecognizer, HARConfig, Person
+from .collab.har import GestureClassifier, HARConfig, Person
 from .collab.human_types import HUMAN_ACTIONS, WORKING_STATES, HumanType, load_human_type_pomdpx, load_human_types
 from .collab.human import Human
 from .collab.schedule import Schedule, load_schedule
@@ -39,7 +39,7 @@ class Cell:
     human: Human
     person: Person
     types: dict[str, HumanType]
-    recognizer: ActivityRecognizer | None  # None: no robot, nothing observes her
+    recognizer: GestureClassifier | None  # None: no robot, nothing observes her
     rng_har: np.random.Generator
     robot: ProactiveRobot | ReactiveRobot | None
 
@@ -79,7 +79,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     recognizer, robot = None, None
     if cfg.robot != "none":
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
-        recognizer = ActivityRecognizer(har, oracle=cfg.har == "oracle")
+        recognizer = GestureClassifier(har, oracle=cfg.har == "oracle")
         robot = make_robot(cfg, rng_planner, timing)
     return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
 

@@ -12,10 +12,10 @@ from cobot_drake import __version__  # noqa: E402
 from cobot_drake.collab.config import ConfigError  # noqa: E402
 from cobot_drake.executor import ExecutorError  # noqa: E402
 from cobot_drake.pomdp.model import ModelError  # noqa: E402
+from cobot_drake.pomdp.usage import UsageError  # noqa: E402
 
 from . import cli_run  # noqa: E402
-from .cli_args import (COMMANDS, PROG, RUN_FIELDS, UsageError, scenario_config, show_warning,  # noqa: E402
-                       stacks_on_request)
+from .cli_args import COMMANDS, PROG, RUN_FIELDS, scenario_config, show_warning, stacks_on_request  # noqa: E402
 from .cli_study import ablation, calibrate, experiment, main_job  # noqa: E402
 
 

@@ -3,12 +3,12 @@ and the arguments several subcommands share."""
 
 from __future__ import annotations
 
-import argparse
 import io
 import os
 import sys
 from pathlib import Path
 from cobot_drake.collab.config import ConfigError
+from cobot_drake.pomdp.usage import UsageError
 from cobot_drake import scenario as schema
 
 
@@ -45,15 +45,6 @@ EXPERIMENT_FIELDS = tuple(f for f in RUN_FIELDS if f not in ("robot", "tasks", "
 
 
 ABLATION_FIELDS = ("reactions", "models_dir")  # the shared settings an ablation takes from the command line
-
-
-class UsageError(Exception):
-    pass
-
-
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        raise UsageError(f"{self.prog}: {message}")
 
 
 def scenario_config(args, prog: str, names, base=None):

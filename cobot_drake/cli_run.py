@@ -12,7 +12,9 @@ from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_summary
 from cobot_drake import scenario as schema
 
-from .cli_args import OVERVIEW, PROG, RUN_FIELDS, Parser, UsageError
+from cobot_drake.pomdp.usage import Parser, UsageError
+
+from .cli_args import OVERVIEW, PROG, RUN_FIELDS
 
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]

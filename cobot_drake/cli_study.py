@@ -10,8 +10,10 @@ import time
 from pathlib import Path
 from cobot_drake import scenario as schema
 
-from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, Parser, UsageError, add_executor_arguments,
-    add_redo_argument, add_seed_argument, add_size_arguments, check_counts, claim_out, parse_floats, scenario_config)
+from cobot_drake.pomdp.usage import Parser, UsageError
+
+from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_executor_arguments, add_redo_argument,
+                       add_seed_argument, add_size_arguments, check_counts, claim_out, parse_floats, scenario_config)
 
 
 def _experiment_parser():

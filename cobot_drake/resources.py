@@ -17,18 +17,7 @@ import json
 import os
 from pathlib import Path
 
-MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
-
-
-def models_dir() -> Path:
-    try:
-        from importlib.resources import files
-        path = Path(str(files("cobot_drake.models")))
-        if (path / "package.xml").is_file():
-            return path
-    except ModuleNotFoundError:
-        pass
-    return MODELS_DIR
+from .collab.config import shipped_models_dir
 
 
 def _package_map_networking_allowed() -> bool:
@@ -68,5 +57,5 @@ def make_parser(plant):
     from pydrake.multibody.parsing import Parser
     with _offline_drake_models():
         parser = Parser(plant)
-    parser.package_map().AddPackageXml(str(models_dir() / "package.xml"))
+    parser.package_map().AddPackageXml(str(shipped_models_dir() / "package.xml"))
     return parser

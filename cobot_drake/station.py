@@ -32,7 +32,8 @@ from .collab.human_types import HUMAN_ACTIONS, HUMAN_STATES
 from .collab.messages import Decision, Recognized
 from .collab.processes import ExecutorProcess, HumanProcess, RecognizerProcess
 from .collab.task import Product
-from .resources import make_parser, models_dir
+from .collab.config import shipped_models_dir
+from .resources import make_parser
 from .scenario import ScenarioConfig
 from .systems.activity_recognizer import ActivityRecognizer
 from .systems.human_simulator import HumanSimulator
@@ -118,8 +119,8 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
     human_sim = builder.AddNamedSystem("human_simulator", HumanSimulator(HumanProcess(timing, cell.person),
                                                                          cell.human, p))
     palm = plant.GetBodyByName("palm", arm).index()
-    scene = builder.AddNamedSystem("scene", Scene(scene_graph, models_dir() / "products.sdf",
-                                                  models_dir() / "mannequin.sdf", Product(cell.rules), layout,
+    scene = builder.AddNamedSystem("scene", Scene(scene_graph, shipped_models_dir() / "products.sdf",
+                                                  shipped_models_dir() / "mannequin.sdf", Product(cell.rules), layout,
                                                   cell.person, p, palm, illustration=illustration))
     executor = builder.AddNamedSystem("robot_executor",
                                       RobotExecutor(ExecutorProcess(timing, ArmPoses.from_layout(layout)), p))

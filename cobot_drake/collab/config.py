@@ -15,7 +15,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import yaml
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
+CHECKOUT_MODELS = Path(__file__).resolve().parents[2] / "models"  # the shipped models, in a checkout
 
 
 class ConfigError(ValueError):
@@ -29,22 +29,28 @@ class ConfigError(ValueError):
         return ConfigError, (self.file, self.field, self.value, self.reason)
 
 
-def model_path(name: str) -> Path:
-    """A file shipped in ``models/`` (installed as package data of ``cobot_drake.models``)."""
+def shipped_models_dir() -> Path:
+    """The folder of the shipped models (installed as the package data of ``cobot_drake.models``,
+    or ``models/`` of the checkout): the one place that locates them."""
     try:
         from importlib.resources import files
-        path = Path(str(files("cobot_drake.models") / name))
-        if path.is_file():
+        path = Path(str(files("cobot_drake.models")))
+        if (path / "package.xml").is_file():
             return path
     except ModuleNotFoundError:
         pass
-    return MODELS_DIR / name
+    return CHECKOUT_MODELS
+
+
+def model_path(name: str) -> Path:
+    """A file shipped in ``models/``."""
+    return shipped_models_dir() / name
 
 
 def model_files(models_dir=None) -> dict[str, Path]:
     """The model files a run reads, by file name: the shipped ones, each replaced by the file of
     that name in ``models_dir`` where it has one (an overlay; a new name there is added)."""
-    shipped = model_path("schedule.yaml").parent
+    shipped = shipped_models_dir()
     files = {p.name: p for p in sorted(shipped.iterdir()) if p.is_file() and p.suffix != ".py"}
     if models_dir is not None:
         files.update({p.name: p for p in sorted(Path(models_dir).iterdir()) if p.is_file() and p.suffix != ".py"})

@@ -2,7 +2,7 @@
 
 :func:`pose` gives the 15 joints of a standing worker performing a gesture at a time into it,
 with per-person shape, per-repetition variation and sensor noise. The recognizer
-(:class:`ActivityRecognizer`) classifies a short window of joints into one of :data:`GESTURES`
+(:class:`GestureClassifier`) classifies a short window of joints into one of :data:`GESTURES`
 with a confidence: linear discriminant analysis on window features, trained on synthetic windows
 drawn from a fixed seed (cached per configuration). Grasping and the stop gesture both extend
 the right arm toward the belt, so they are the main confusion, as in the paper (§4.2).
@@ -161,7 +161,7 @@ class Recognition:
     confidence: float
 
 
-class ActivityRecognizer:
+class GestureClassifier:
     """LDA over window features. ``oracle=True`` passes true gestures through (HAR out of the loop)."""
 
     def __init__(self, config: HARConfig = HARConfig(), oracle: bool = False):
@@ -222,7 +222,7 @@ def noise_for_error(target_error: float, per_class: int = 200, seed: int = 11, i
         return 0.0
 
     def error(sigma):
-        return overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=sigma)).confusion(per_class, seed))
+        return overall_error(GestureClassifier(HARConfig(sensor_noise_m=sigma)).confusion(per_class, seed))
 
     low, high = 0.0, 0.4
     if error(high) < target_error:

@@ -37,7 +37,7 @@ from .robot_models import STAGE1, STAGE2
 
 
 @dataclass(frozen=True)
-class Decision:
+class DecisionRecord:
     """One robot decision (one human step)."""
 
     time_s: float
@@ -71,7 +71,7 @@ class TaskLog:
     who: str = "none"  # "human" | "robot" | "none"
     duration_s: float = 0.0
     warnings: int = 0
-    decisions: list[Decision] = field(default_factory=list)
+    decisions: list[DecisionRecord] = field(default_factory=list)
     state_time_s: dict[str, float] = field(default_factory=dict)  # time the human spent per state
     trust: bool = True
     takeovers: list[tuple[float, bool, str]] = field(default_factory=list)  # (start into the task, refused, her state)
@@ -91,7 +91,7 @@ class TaskLog:
     @classmethod
     def from_dict(cls, data: Mapping) -> "TaskLog":
         d = dict(data)
-        d["decisions"] = [Decision(**x) for x in d.get("decisions", ())]
+        d["decisions"] = [DecisionRecord(**x) for x in d.get("decisions", ())]
         d["takeovers"] = [tuple(x) for x in d.get("takeovers", ())]
         d["human_steps"] = [tuple(x) for x in d.get("human_steps", ())]
         return cls(**d)

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import arm_motion
 from .ground_truth import proactive_truth, reactive_truth
-from .har import JOINTS, ActivityRecognizer, Person, Repetition, pose
+from .har import JOINTS, GestureClassifier, Person, Repetition, pose
 from .human import Human
 from .messages import ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized, TaskInfo
 from .observation import Observation
@@ -156,7 +156,7 @@ class RecognizerProcess:
     reaches the robot ``delay_s`` after her step began (the world's perception delay), or when
     her next step begins if that comes first."""
 
-    def __init__(self, recognizer: ActivityRecognizer, delay_s: float = 0.0):
+    def __init__(self, recognizer: GestureClassifier, delay_s: float = 0.0):
         self.recognizer, self.delay_s = recognizer, delay_s
 
     @property

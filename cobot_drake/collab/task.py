@@ -15,7 +15,7 @@ import copy
 from dataclasses import dataclass
 
 from .messages import ArmStatus, BodyView, ProductStatus, TaskInfo
-from .metrics import Decision as LoggedDecision, TaskLog
+from .metrics import DecisionRecord, TaskLog
 from .timing import Timing
 
 
@@ -135,7 +135,7 @@ def task_log(finished: int, info: TaskInfo, product: ProductStatus, steps, decis
         action = executed.get(s.step, d.action)
         nxt = s.next_truth if robot_kind == "proactive" else s.next_reactive_truth
         own = s.truth if robot_kind == "proactive" else s.reactive_truth
-        log.decisions.append(LoggedDecision(d.time_s - info.start_s, s.state, s.truth, d.estimate, robot_kind,
+        log.decisions.append(DecisionRecord(d.time_s - info.start_s, s.state, s.truth, d.estimate, robot_kind,
                                             d.observation, action, reward_fn(action, nxt), s.action, own))
     log.takeovers = _takeovers(steps, decisions, executed, info.start_s)
     if decisions:

@@ -19,19 +19,11 @@ from .planners import PLANNERS, SettingError, make_planner
 from .policy import PolicyFile, write_policy
 from .sparse import SparsePOMDP
 from .files import read_model
+from .usage import Parser, UsageError
 
 # flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
 _SETTING_OF_FLAG = {"scenarios": "scenarios", "trials": "trials", "budget_ms": "budget_ms",
                     "offline_time": "solve_time_s"}
-
-
-class UsageError(Exception):
-    """Bad command-line input: reported in one line, exit code 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit code 2 (argparse prints usage too; keep it short)
-        raise UsageError(f"{self.prog}: {message}")
 
 
 def _positive(kind):
@@ -47,9 +39,9 @@ def _positive(kind):
 
 
 def _parser(prog: str = "python -m cobot_drake.pomdp") -> argparse.ArgumentParser:
-    p = _Parser(prog=prog, description=__doc__)
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    common = _Parser(add_help=False)
+    p = Parser(prog=prog, description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=Parser)
+    common = Parser(add_help=False)
     common.add_argument("model", help="the model: a POMDPX file, or Cassandra's .pomdp")
     common.add_argument("--terminal", default="", help="comma-separated terminal state names")
     common.add_argument("--normalize", action="store_true",

@@ -1,13 +1,13 @@
 import numpy as np
 import pytest
 
-from cobot_drake.collab.har import (GESTURES, JOINTS, ActivityRecognizer, HARConfig, overall_error, pose,
+from cobot_drake.collab.har import (GESTURES, JOINTS, GestureClassifier, HARConfig, overall_error, pose,
                                     sample_window)
 
 
 @pytest.fixture(scope="module")
 def recognizer():
-    return ActivityRecognizer()
+    return GestureClassifier()
 
 
 @pytest.fixture(scope="module")
@@ -39,20 +39,20 @@ def test_default_error_is_about_ten_percent_with_grasp_warn_the_main_confusion(c
 
 
 def test_noise_level_is_a_parameter():
-    quiet = overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=0.01)).confusion(150, seed=3))
-    loud = overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=0.08)).confusion(150, seed=3))
+    quiet = overall_error(GestureClassifier(HARConfig(sensor_noise_m=0.01)).confusion(150, seed=3))
+    loud = overall_error(GestureClassifier(HARConfig(sensor_noise_m=0.08)).confusion(150, seed=3))
     assert quiet < 0.06 < 0.12 < loud
 
 
 def test_training_is_reproducible_and_confidence_is_a_probability(recognizer):
-    again = ActivityRecognizer(HARConfig(train_per_class=400))
+    again = GestureClassifier(HARConfig(train_per_class=400))
     x = sample_window("warnRobot", np.random.default_rng(5), recognizer.config)
     a, b = recognizer.classify(x), again.classify(x)
     assert a == b and 0.0 < a.confidence <= 1.0
 
 
 def test_oracle_passes_true_gestures():
-    oracle = ActivityRecognizer(oracle=True)
+    oracle = GestureClassifier(oracle=True)
     assert oracle.classify(np.zeros((10, 15, 3)), "lookAround").gesture == "lookAround"
     assert np.allclose(oracle.confusion(20), np.eye(len(GESTURES)))
 

@@ -3,7 +3,7 @@ import pytest
 from cobot_drake.collab.ground_truth import TruthProfile, proactive_truth, reactive_truth
 from cobot_drake.collab.human_types import Counters
 from cobot_drake.collab.human_types import load_human_types
-from cobot_drake.collab.metrics import METRICS, Decision, TaskLog, scenario_metrics, task_columns, task_row
+from cobot_drake.collab.metrics import METRICS, DecisionRecord, TaskLog, scenario_metrics, task_columns, task_row
 
 C = Counters
 PROFILES = {name: t.truth for name, t in load_human_types().items()}  # each type's ground_truth section
@@ -71,7 +71,7 @@ def test_counters_reset_at_task_human_and_task_robot():
 
 
 def _d(truth, estimate, reward=0.0, robot="proactive"):
-    return Decision(0.0, "x", truth, estimate, robot, "o", "idle", reward)
+    return DecisionRecord(0.0, "x", truth, estimate, robot, "o", "idle", reward)
 
 
 def test_metric_formulas_on_a_hand_made_log():
@@ -98,7 +98,7 @@ def test_the_papers_rows_on_a_hand_made_log():
     """estimation_accuracy: per task, estimate == truth in the robot's own terms over all states,
     mean over tasks; help_accepted: take-overs not answered by a stop gesture."""
     def d(estimate, own):
-        return Decision(0.0, "x", "unused", estimate, "proactive", "o", "idle", 0.0, "idle", own)
+        return DecisionRecord(0.0, "x", "unused", estimate, "proactive", "o", "idle", 0.0, "idle", own)
     t1 = TaskLog(1, "normal", "success", "human", 9.0, decisions=[d("TaskHuman", "TaskHuman"), d("NoFocus", "MayBeTired")],
                  takeovers=[(12.0, True, "Evaluating"), (20.0, False, "Evaluating")])
     t2 = TaskLog(2, "tired", "success", "robot", 20.0, decisions=[d("NeedsHelp", "NeedsHelp")] * 3,

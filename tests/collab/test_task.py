@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from cobot_drake.collab.har import ActivityRecognizer, Person
+from cobot_drake.collab.har import GestureClassifier, Person
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.human_types import default_human_types
 from cobot_drake.collab.reactions import load_reactions, reactions_file
@@ -100,7 +100,7 @@ def test_her_step_lengths_are_drawn_per_task_from_their_own_stream():
 
 
 def test_the_robot_sees_her_step_after_the_perception_delay():
-    rec = RecognizerProcess(ActivityRecognizer(oracle=True), delay_s=2.7)
+    rec = RecognizerProcess(GestureClassifier(oracle=True), delay_s=2.7)
     s = RecognizerState(np.random.default_rng(0))
     body = BodyView(task=1, step=1, start_s=10.0)
     seen = None

@@ -15,7 +15,7 @@ from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.episode import ScenarioRunner
 from cobot_drake.collab.robot_models import load_proactive_clock, load_proactive_model
 from cobot_drake.pomdp.model import ModelError
-from cobot_drake.resources import models_dir
+from cobot_drake.collab.config import shipped_models_dir
 from cobot_drake.scenario import PlannerConfig, ScenarioConfig, load_scenario
 from tests.conftest import FUZZ_EXAMPLES
 from tests.fuzz.mutate import mutated_data
@@ -45,7 +45,7 @@ def _proactive(folder: Path, changed: Path):
 # how each model file is loaded: the cheapest whole-world check that reads it
 CHECKS = {"proactive_robot.yaml": _proactive, "robot_rewards.yaml": _proactive,
           "reactive_robot.yaml": _world("reactive")}
-FILES = sorted(p.name for p in models_dir().glob("*.yaml"))
+FILES = sorted(p.name for p in shipped_models_dir().glob("*.yaml"))
 
 
 def test_every_model_yaml_is_fuzzed():
@@ -55,7 +55,7 @@ def test_every_model_yaml_is_fuzzed():
 @pytest.fixture(scope="module")
 def models_copy(tmp_path_factory):
     folder = tmp_path_factory.mktemp("models") / "models"
-    shutil.copytree(models_dir(), folder)
+    shutil.copytree(shipped_models_dir(), folder)
     return folder
 
 
@@ -63,7 +63,7 @@ def models_copy(tmp_path_factory):
 @settings(max_examples=max(10, FUZZ_EXAMPLES // 3))  # each example loads a whole world: a third of the budget
 @given(data=st.data())
 def test_mutated_model_yaml_loads_or_is_a_typed_error(models_copy, name, data):
-    original = (models_dir() / name).read_text()
+    original = (shipped_models_dir() / name).read_text()
     mutated = data.draw(mutated_data(yaml.safe_load(original)))
     text = yaml.safe_dump(mutated, sort_keys=False) if data.draw(st.integers(0, 9)) else \
         original[:data.draw(st.integers(0, len(original)))]  # or the file cut short

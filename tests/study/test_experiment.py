@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cobot_drake.collab.metrics import METRICS, Decision, Metric, TaskLog
+from cobot_drake.collab.metrics import METRICS, DecisionRecord, Metric, TaskLog
 from cobot_drake.study import aggregate, run_experiment
 from cobot_drake.stats import paired_permutation_p as permutation_test, smallest_p
 from cobot_drake.scenario import ScenarioConfig
@@ -30,7 +30,7 @@ def test_breakdown_by_human_type_and_true_situation():
     from cobot_drake.study.report import breakdown_markdown
 
     def task(ty, ok, decisions=()):
-        return TaskLog(1, ty, "success" if ok else "fail", decisions=[Decision(0.0, "x", t, e, "proactive", "o", "idle",
+        return TaskLog(1, ty, "success" if ok else "fail", decisions=[DecisionRecord(0.0, "x", t, e, "proactive", "o", "idle",
                                                                                0.0) for t, e in decisions])
     runs = {"proactive": [({}, [task("normal", True, [("TaskHuman", "TaskHuman"), ("NeedsHelp", "MayNotBeCapable")]),
                                 task("stubborn", False, [("NeedsHelp", "NeedsHelp"), ("NeedsHelp", "MayNotBeCapable")])])],
@@ -103,9 +103,9 @@ def test_experiment_cli_and_settings_guard(tmp_path):
 
 
 def test_noise_calibration_hits_the_target_error():
-    from cobot_drake.collab.har import ActivityRecognizer, HARConfig, noise_for_error, overall_error
+    from cobot_drake.collab.har import GestureClassifier, HARConfig, noise_for_error, overall_error
     sigma = noise_for_error(0.2)
-    measured = overall_error(ActivityRecognizer(HARConfig(sensor_noise_m=sigma)).confusion(300, seed=21))
+    measured = overall_error(GestureClassifier(HARConfig(sensor_noise_m=sigma)).confusion(300, seed=21))
     assert abs(measured - 0.2) < 0.03 and noise_for_error(0.0) == 0.0
     assert noise_for_error(0.1) < sigma < noise_for_error(0.3)
     with pytest.raises(ValueError):

@@ -40,12 +40,12 @@ def test_inverse_kinematics_reaches_the_product():
 def test_the_cell_sdf_agrees_with_the_layout():
     """models/cell.sdf draws what models/layout.yaml says: containers, belt and pedestal."""
     import xml.etree.ElementTree as ET
-    from cobot_drake.resources import models_dir
+    from cobot_drake.collab.config import shipped_models_dir
     lay = load_layout()
     poses = {v.get("name"): np.array([float(x) for x in v.find("pose").text.split()[:3]])
-             for v in ET.parse(models_dir() / "cell.sdf").getroot().iter("visual")}
+             for v in ET.parse(shipped_models_dir() / "cell.sdf").getroot().iter("visual")}
     sizes = {v.get("name"): np.array([float(x) for x in v.find("geometry/box/size").text.split()])
-             for v in ET.parse(models_dir() / "cell.sdf").getroot().iter("visual")}
+             for v in ET.parse(shipped_models_dir() / "cell.sdf").getroot().iter("visual")}
     for name in ("green_human", "green_robot", "red"):
         floor = poses[f"{name}_floor"]
         assert np.allclose(floor[:2], getattr(lay, name)[:2]) and floor[2] < getattr(lay, name)[2], name

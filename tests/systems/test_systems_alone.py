@@ -5,7 +5,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 
-from cobot_drake.collab.har import GESTURES, JOINTS, ActivityRecognizer as Recognizer, Person, pose
+from cobot_drake.collab.har import GESTURES, JOINTS, GestureClassifier, Person, pose
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.messages import (ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized,
                                          TaskInfo)
@@ -84,7 +84,7 @@ def test_human_simulator_follows_the_outcome():
 
 @pytest.mark.parametrize("gesture", GESTURES)
 def test_activity_recognizer_labels_a_window(gesture):
-    rec = ActivityRecognizer(RecognizerProcess(Recognizer(oracle=True)), np.random.default_rng(0))
+    rec = ActivityRecognizer(RecognizerProcess(GestureClassifier(oracle=True)), np.random.default_rng(0))
     step = HumanStep(task=1, step=1, action=gesture, start_s=0.0, duration_s=5.0, present=gesture != "walkAway")
     sim, ctx = _advance(rec, 0.5, body=BodyView(1, 1, 0.0, gesture != "walkAway"), ground_truth=step,
                         joints=pose(gesture, 0.5).ravel())
@@ -148,7 +148,7 @@ def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
 
 def test_the_model_recognizer_reads_no_ground_truth():
     """Only an oracle recognizer has a ground-truth input; the model one sees the body and the joints."""
-    model = ActivityRecognizer(RecognizerProcess(Recognizer()), np.random.default_rng(0))
+    model = ActivityRecognizer(RecognizerProcess(GestureClassifier()), np.random.default_rng(0))
     ports = {model.get_input_port(i).get_name() for i in range(model.num_input_ports())}
     assert ports == {"joints", "body"}
     gesture = "graspAttempt"
