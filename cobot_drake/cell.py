@@ -25,7 +25,7 @@ from .collab.config import model_file
 from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
     load_reactive_model, reactive_help_timeout
-from .collab.robots import ProactiveRobot, ReactiveRobot
+from .collab.robots import ProactiveRobot, ReactiveRobot, Robot
 from .collab.timing import Timing, load_timing
 from .collab.task import TaskRules
 from .scenario import ScenarioConfig
@@ -41,7 +41,7 @@ class Cell:
     types: dict[str, HumanType]
     recognizer: GestureClassifier | None  # None: no robot, nothing observes her
     rng_har: np.random.Generator
-    robot: ProactiveRobot | ReactiveRobot | None
+    robot: Robot | None  # ProactiveRobot or ReactiveRobot
 
     @property
     def timing(self) -> Timing:

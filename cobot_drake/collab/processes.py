@@ -24,7 +24,7 @@ from .har import JOINTS, GestureClassifier, Person, Repetition, pose
 from .human import Human
 from .messages import ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized, TaskInfo
 from .observation import Observation
-from .robots import ArmSchedule
+from .robots import ArmSchedule, Robot
 from .task import CheapCopy
 from .timing import Timing
 
@@ -190,7 +190,7 @@ class RecognizerProcess:
 # --- the robot's decisions --------------------------------------------------------------------
 @dataclass
 class PlannerState(CheapCopy):
-    robot: object
+    robot: Robot
     task: int = 0
     decision: Decision = Decision()
     decisions: tuple[Decision, ...] = ()

@@ -9,7 +9,7 @@ the action durations and the rules of execution, shared by the pure runner and t
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -20,6 +20,47 @@ from ..pomdp.planning import Planner
 from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code, observable_code
 from .robot_models import SITUATION_SEPARATOR, situation
 from .timing import Timing
+
+
+@runtime_checkable
+class Robot(Protocol):
+    """What the cell asks of a robot (:class:`.processes.PlannerProcess`, the task log, the view):
+    it observes her recognised steps, decides, hears what the arm executed and what the task's end
+    was, and reports its estimate of her situation."""
+
+    kind: str  # "proactive" | "reactive": which ground truth its decisions are scored against
+    last_chance_s: float | None  # it also decides this far into a task, her step still going on (None: never)
+    situations: tuple[str, ...]  # what its estimate ranges over
+    planned: tuple[str, ...]  # the actions its last decision planned
+
+    def reset(self) -> None:
+        """A new task."""
+
+    def observe(self, obs: Observation, task_time_s: float) -> str:
+        """Fold in one recognised step; returns its estimate of her situation."""
+
+    def observe_again(self, task_time_s: float) -> str:
+        """Its estimate at a decision with no new step of hers (the last chance)."""
+
+    def decide(self) -> str:
+        """The action for its present estimate."""
+
+    def executed(self, action: str) -> None:
+        """What the arm executes of its decision."""
+
+    def task_ended(self, robot_placed: bool) -> None:
+        """The task's end: whether its own take-over placed the product."""
+
+    def reward(self, action: str, next_truth: str) -> float:
+        """Its model's reward for ``action`` when her situation turned out ``next_truth``."""
+
+    @property
+    def situation_belief(self) -> np.ndarray:
+        """Its belief over :attr:`situations`."""
+
+    @property
+    def learned(self):
+        """What it learned of her answers: (key, P(refused), answers counted) rows."""
 
 
 class ProactiveRobot:
@@ -229,6 +270,10 @@ class ReactiveRobot:
         self.taking_over = False
         self.code = 0  # the last observable code
         self.planned: tuple[str, ...] = ()
+
+    def observe_again(self, task_time_s: float) -> str:
+        """Nothing new to read between her steps: it decides once per step (:attr:`last_chance_s` is None)."""
+        return self.state
 
     def observe(self, obs: Observation, task_time_s: float) -> str:
         self.state = (self._authors if self.rules == "authors" else self._ours)(obs, task_time_s)

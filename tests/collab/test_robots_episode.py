@@ -189,3 +189,13 @@ def test_robots_help_over_a_long_scenario():
         warnings[kind] = sum(t.warnings for t in logs)
     assert rates["reactive"] > rates["none"] and rates["proactive"] > rates["none"]
     assert warnings["reactive"] > warnings["proactive"]
+
+
+@pytest.mark.parametrize("kind", ["proactive", "reactive"])
+def test_both_robots_are_robots(kind):
+    """The cell's seam: each robot the cell makes has every member of the Robot protocol."""
+    from cobot_drake.collab.robots import Robot
+    robot = make_cell(ScenarioConfig(robot=kind, tasks=1, seed=0)).robot
+    assert isinstance(robot, Robot) and robot.kind == kind
+    robot.reset()
+    assert robot.observe_again(1.0) in robot.situations
