@@ -38,13 +38,3 @@ def test_a_task_ends_when_the_product_reaches_a_green_container():
 
     simulator.AdvanceTo(1.5)  # past the settle time after the last task
     assert scheduler.monitor(context).severity() == EventStatus.Severity.kReachedTermination
-
-
-def test_the_belt_starts_at_t_max():
-    scheduler = TaskScheduler(TaskRules(n_tasks=1, timing=Timing(t_max=2.0)), period=0.05)
-    simulator = Simulator(scheduler)
-    scheduler.GetInputPort("product_status").FixValue(simulator.get_mutable_context(), ProductStatus())
-    simulator.AdvanceTo(1.9)
-    assert scheduler.GetOutputPort("belt_speed").Eval(simulator.get_context())[0] == 0.0
-    simulator.AdvanceTo(2.1)
-    assert scheduler.GetOutputPort("belt_speed").Eval(simulator.get_context())[0] > 0.0

@@ -20,7 +20,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.har import JOINTS, Person, pose
-from cobot_drake.collab.layout import Layout
+from cobot_drake.collab.layout import GRAVITY, Layout
 from cobot_drake.collab.messages import ArmStatus, BodyView, ProductStatus, TaskInfo
 from cobot_drake.collab.task import CheapCopy, Product
 
@@ -78,6 +78,7 @@ class Scene(LeafSystem):
         super().__init__()
         self.product, self.layout, self.gripper_body_index = product, layout, gripper_body_index
         self.t_max = product.rules.timing.t_max
+        self.belt_speed = layout.belt_speed(product.rules.timing.drop_after)  # the belt meets the drop time
         abstract_input(self, "task_info", TaskInfo())
         abstract_input(self, "body", BodyView())
         abstract_input(self, "arm_status", ArmStatus())
@@ -139,10 +140,10 @@ class Scene(LeafSystem):
                 x = lay.belt_start_x + (spot[0] - lay.belt_start_x) * max(0.0, since) / lay.arrival_s
                 return RigidTransform([x, 0.0, spot[2]])
             late = context.get_time() - (info.start_s + self.t_max)
-            x = spot[0] + max(0.0, late) * lay.belt_speed
+            x = spot[0] + max(0.0, late) * self.belt_speed
             if x > lay.belt_end_x:  # falling off the end toward the red container
-                fall = (x - lay.belt_end_x) / lay.belt_speed
-                return RigidTransform([min(x, red[0]), 0.0, max(red[2], spot[2] - 4.9 * fall ** 2)])
+                fall = (x - lay.belt_end_x) / self.belt_speed
+                return RigidTransform([min(x, red[0]), 0.0, max(red[2], spot[2] - 0.5 * GRAVITY * fall ** 2)])
             return RigidTransform([x, 0.0, spot[2]])
         if p.where == "gripper" and self.gripper_body_index is not None:
             poses = self.body_poses_port.Eval(context)

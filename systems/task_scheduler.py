@@ -1,16 +1,15 @@
 """TaskScheduler: the task rules' scheduler (cobot_drake.collab.task.Scheduler) on the simulator
-clock: task index, start time and outcome; the belt at t_max; its monitor ends the scenario."""
+clock: task index, start time and outcome; its monitor ends the scenario."""
 
 from __future__ import annotations
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import EventStatus, LeafSystem
 
 from cobot_drake.collab.messages import ProductStatus, TaskInfo
 from cobot_drake.collab.task import Scheduler, SchedulerState, TaskRules
 
-from ._ports import abstract_input, abstract_output, process_update, read, state_vector_output
+from ._ports import abstract_input, abstract_output, process_update, read
 
 
 class TaskScheduler(LeafSystem):
@@ -22,11 +21,6 @@ class TaskScheduler(LeafSystem):
         process_update(self, period, lambda ctx, s: self.process.update(s, read(self, ctx, "product_status"),
                                                                         ctx.get_time()))
         abstract_output(self, "task_info", TaskInfo(), lambda s: s.info)
-        state_vector_output(self, "belt_speed", 1, self._belt)
-
-    def _belt(self, context, output):
-        s = context.get_abstract_state(0).get_value()
-        output.SetFromVector(np.array([self.process.belt_speed(s, context.get_time())]))
 
     def monitor(self, context):
         """For Simulator.set_monitor: end the run cleanly once every task has ended."""

@@ -31,4 +31,4 @@ def test_human_from_pomdpx(tmp_path):
 
 def test_the_leafsystem_unit_test_example(tmp_path):
     out = _run("-m", "pytest", "-q", "-p", "no:cacheprovider", REPO / "examples" / "test_one_system.py", cwd=tmp_path)
-    assert "2 passed" in out
+    assert "1 passed" in out

@@ -18,7 +18,8 @@ import numpy as np
 from .config import ConfigError, Fields, check_number, load_yaml, model_path
 
 POINTS = ("arm_base", "product_spot", "green_human", "green_robot", "robot_release", "red", "worker_at", "hidden")
-SCALARS = ("belt_start_x", "belt_end_x", "belt_speed", "arrival_s")
+SCALARS = ("belt_start_x", "belt_end_x", "arrival_s")
+GRAVITY = 9.81  # m/s²
 
 
 @dataclass(frozen=True, eq=False)
@@ -33,8 +34,21 @@ class Layout:
     hidden: np.ndarray
     belt_start_x: float
     belt_end_x: float
-    belt_speed: float
     arrival_s: float
+
+    def fall_s(self) -> float:
+        """How long a product falls from the belt's end into the red container: sqrt(2 h / g)."""
+        return float(np.sqrt(2.0 * (self.product_spot[2] - self.red[2]) / GRAVITY))
+
+    def belt_speed(self, drop_after_s: float) -> float:
+        """The belt's speed once t_max has passed, from the task's drop time: the product at the
+        workspace reaches the belt's end and falls into the red container ``drop_after_s`` after
+        t_max, so v = (belt_end_x - product_spot_x) / (drop_after_s - fall time)."""
+        travel_s = drop_after_s - self.fall_s()
+        if not travel_s > 0.0:
+            raise ConfigError("timing.yaml", "task.drop_after", drop_after_s, f"a product falls {self.fall_s():.2f} s "
+                              "from the belt's end into the red container, so it cannot arrive sooner")
+        return float((self.belt_end_x - self.product_spot[0]) / travel_s)
 
     def place(self, where: str) -> np.ndarray:
         """Where a product rests in ``where`` (green_human, green_robot, red); hidden otherwise."""
@@ -58,7 +72,7 @@ def _load(path: Path) -> Layout:
     f = Fields(path, "", data, ("description",) + POINTS + SCALARS)
     values = {k: _point(path, f, k) for k in POINTS}
     values.update(belt_start_x=f.number("belt_start_x"), belt_end_x=f.number("belt_end_x"),
-                  belt_speed=f.number("belt_speed", low=1e-3), arrival_s=f.number("arrival_s", low=0.0))
+                  arrival_s=f.number("arrival_s", low=0.0))
     if not values["belt_start_x"] < values["product_spot"][0] < values["belt_end_x"]:
         raise ConfigError(path, "product_spot", list(values["product_spot"]), "must lie on the belt")
     return Layout(**values)

@@ -38,13 +38,12 @@ class CheapCopy:
 
 @dataclass(frozen=True)
 class TaskRules:
-    """The numbers of the task: how many tasks, the timing (t_max, drop time), the pause between
-    tasks and the belt's speed once t_max has passed."""
+    """The numbers of the task: how many tasks, the timing (t_max, drop time) and the pause between
+    tasks."""
 
     n_tasks: int
     timing: Timing
     gap_s: float = 1.0
-    belt_speed: float = 0.5
 
     def drop_time(self, start_s: float) -> float:
         """When an unattended product reaches the red container."""
@@ -74,9 +73,6 @@ class Scheduler:
             s.info = TaskInfo(index=info.index + 1, start_s=t, running=True)
             s.ended_at = None
 
-    def belt_speed(self, s: SchedulerState, t: float) -> float:
-        late = s.info.running and t >= s.info.start_s + self.rules.timing.t_max
-        return self.rules.belt_speed if late else 0.0
 
     def finished(self, s: SchedulerState, t: float) -> bool:
         """Every task has ended, and the last one has settled (the human and the logger see its

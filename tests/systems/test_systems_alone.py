@@ -39,7 +39,6 @@ def test_task_scheduler_starts_ends_and_monitors():
     sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
     info = sched.GetOutputPort("task_info").Eval(ctx)
     assert (info.index, info.running, info.outcome) == (1, True, None)
-    assert sched.GetOutputPort("belt_speed").Eval(ctx)[0] == 0.0
     sched.GetInputPort("product_status").FixValue(ctx, ProductStatus(1, "green_robot", "success", 0.25))
     sim.AdvanceTo(0.4)
     info = sched.GetOutputPort("task_info").Eval(ctx)
@@ -50,10 +49,19 @@ def test_task_scheduler_starts_ends_and_monitors():
     assert status.severity() == EventStatus.Severity.kReachedTermination and "tasks ended" in status.message()
 
 
-def test_task_scheduler_runs_the_belt_at_t_max():
-    sched = TaskScheduler(TaskRules(1, Timing(t_max=2.0)), period=P)
-    sim, ctx = _advance(sched, 2.1, product_status=ProductStatus())
-    assert sched.GetOutputPort("belt_speed").Eval(ctx)[0] > 0.0
+def test_the_belt_carries_the_product_into_the_red_container_at_the_drop_time():
+    """The belt's speed is derived from the drop time and the layout: the drawn product is at the
+    belt's end one fall before the drop, and in the red container at it."""
+    import pytest
+    from cobot_drake.collab.layout import load_layout
+    from cobot_drake.collab.timing import load_timing
+    from cobot_drake.collab.config import ConfigError
+    lay, drop = load_layout(), load_timing().drop_after
+    v = lay.belt_speed(drop)
+    assert lay.product_spot[0] + v * (drop - lay.fall_s()) == pytest.approx(lay.belt_end_x)
+    assert 0.5 * 9.81 * lay.fall_s() ** 2 == pytest.approx(lay.product_spot[2] - lay.red[2])
+    with pytest.raises(ConfigError, match="drop_after"):
+        lay.belt_speed(0.2)
 
 
 def test_human_simulator_steps_and_poses(tmp_path):
