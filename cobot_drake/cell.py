@@ -56,7 +56,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
         timing = replace(timing, t_max=cfg.t_max_s)
     timing = replace(timing.scaled(cfg.pace), drawn=timing.drawn and cfg.step_lengths == "drawn")
     layout = load_layout(model_file("layout.yaml", models))
-    rules = TaskRules(cfg.tasks, timing)
+    rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed(timing))
     rng_human, rng_har, rng_planner, rng_person = (np.random.default_rng(s)
                                                    for s in np.random.SeedSequence(cfg.seed).spawn(4))
     schedule = load_schedule(model_file("schedule.yaml", models))

@@ -81,9 +81,8 @@ def ablation(argv) -> int:
         if values:
             axes[name] = values
     from cobot_drake.study import output_folder
-    from cobot_drake.provenance import provenance
-    settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}, "first_seed": base.seed,
-                "conditions": list(conditions)}
+    from cobot_drake.provenance import provenance, study_settings
+    settings = study_settings(base, conditions=list(conditions))
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "ablation.json", settings, provenance(base))
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
@@ -125,11 +124,8 @@ def experiment(argv, brief: bool = False) -> int:
             CONDITIONS[c].config(base, 0)
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
-    from cobot_drake.provenance import provenance
-    settings = {k: v for k, v in base.as_dict().items() if k not in ("robot", "seed")}
-    settings["first_seed"] = base.seed
-    settings["conditions"] = list(conditions)
-    settings["engine"] = args.engine
+    from cobot_drake.provenance import provenance, study_settings
+    settings = study_settings(base, conditions=list(conditions), engine=args.engine)
     start = time.perf_counter()
     record = provenance(base)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards

@@ -102,6 +102,13 @@ def claim_folder(meta: Path, settings: dict, record: dict, redo_changed: bool) -
     return changed
 
 
+def study_settings(base, ignored=(), **extra) -> dict:
+    """The settings a study folder's runs are made with, for its record file: the shared config of
+    ``base`` but the robot and the seed (each run sets them) and ``ignored``, its first seed, then ``extra``."""
+    skipped = ("robot", "seed", *ignored)
+    return {**{k: v for k, v in base.as_dict().items() if k not in skipped}, "first_seed": base.seed, **extra}
+
+
 def claim_runs(out: Path, name: str, settings: dict, record: dict, redo_changed: bool) -> str | None:
     """:func:`claim_folder` for the record file ``out/name`` of a study's folder; when an input
     changed and ``redo_changed`` asks for it, the runs made from the old inputs are removed, so

@@ -78,7 +78,7 @@ class Scene(LeafSystem):
         super().__init__()
         self.product, self.layout, self.gripper_body_index = product, layout, gripper_body_index
         self.t_max = product.rules.timing.t_max
-        self.belt_speed = layout.belt_speed(product.rules.timing.drop_after)  # the belt meets the drop time
+        self.belt_speed = product.rules.belt_speed  # derived by the cell: the belt meets the drop time
         abstract_input(self, "task_info", TaskInfo())
         abstract_input(self, "body", BodyView())
         abstract_input(self, "arm_status", ArmStatus())

@@ -70,7 +70,8 @@ class HumanType:
         """Her next state's probabilities; with ``step`` (her step of the task, from 1), states whose
         onset comes later are not reached and their share stays where she is."""
         p = self.mdp.T[ACTION_INDEX[action], STATE_INDEX[state]]
-        late = [STATE_INDEX[s] for s, k in self.onset if step is not None and step < k and p[STATE_INDEX[s]] > 0 and s != state]
+        late = [STATE_INDEX[s] for s, k in self.onset
+                if step is not None and step < k and s != state and p[STATE_INDEX[s]] > 0]
         if not late:
             return p
         p = p.copy()
@@ -116,13 +117,14 @@ def load_human_type(path) -> HumanType:
     costs = f.sub("action_costs", HUMAN_ACTIONS) if f.has("action_costs") else None
     r_act = np.array([costs.number(a) if costs is not None and costs.has(a) else 0.0 for a in HUMAN_ACTIONS])
 
-    onset = ()
-    if f.has("onset"):
-        on = f.sub("onset", HUMAN_STATES)
-        onset = tuple((s, int(on.number(s, low=1, high=100))) for s in HUMAN_STATES if on.has(s))
-        for s, k in onset:
-            if float(k) != on.number(s):
-                raise ConfigError(path, f"onset.{s}", on.number(s), "a step of the task is a whole number, from 1")
+    onset = []
+    on = f.sub("onset", HUMAN_STATES) if f.has("onset") else None
+    for s in HUMAN_STATES:
+        if on is not None and on.has(s):
+            k = on.number(s, low=1, high=100)
+            if k != int(k):
+                raise ConfigError(path, f"onset.{s}", k, "a step of the task is a whole number, from 1")
+            onset.append((s, int(k)))
     trans = f.sub("transitions", HUMAN_STATES)
     S, A = len(HUMAN_STATES), len(HUMAN_ACTIONS)
     T = np.zeros((A, S, S))
@@ -154,7 +156,7 @@ def load_human_type(path) -> HumanType:
     except ModelError as exc:
         raise ConfigError(path, "transitions", None, str(exc)) from None
     return HumanType(name, mdp, _policy_from(mdp, kind, temperature), scale, str(path), truth, colour, kind,
-                     temperature, onset)
+                     temperature, tuple(onset))
 
 
 def _truth_profile(path, f: Fields) -> TruthProfile:

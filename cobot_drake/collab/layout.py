@@ -40,14 +40,16 @@ class Layout:
         """How long a product falls from the belt's end into the red container: sqrt(2 h / g)."""
         return float(np.sqrt(2.0 * (self.product_spot[2] - self.red[2]) / GRAVITY))
 
-    def belt_speed(self, drop_after_s: float) -> float:
-        """The belt's speed once t_max has passed, from the task's drop time: the product at the
-        workspace reaches the belt's end and falls into the red container ``drop_after_s`` after
-        t_max, so v = (belt_end_x - product_spot_x) / (drop_after_s - fall time)."""
-        travel_s = drop_after_s - self.fall_s()
+    def belt_speed(self, timing) -> float:
+        """The belt's speed once t_max has passed, from the task's drop time (a
+        :class:`~.timing.Timing`): the product at the workspace reaches the belt's end and falls into
+        the red container ``drop_after`` after t_max, so v = (belt_end_x - product_spot_x) /
+        (drop_after - fall time). A drop sooner than the fall is refused, naming the timing file."""
+        travel_s = timing.drop_after - self.fall_s()
         if not travel_s > 0.0:
-            raise ConfigError("timing.yaml", "task.drop_after", drop_after_s, f"a product falls {self.fall_s():.2f} s "
-                              "from the belt's end into the red container, so it cannot arrive sooner")
+            raise ConfigError(timing.source, "task.drop_after", timing.drop_after, f"a product falls "
+                              f"{self.fall_s():.2f} s from the belt's end into the red container, so it cannot arrive "
+                              "sooner")
         return float((self.belt_end_x - self.product_spot[0]) / travel_s)
 
     def place(self, where: str) -> np.ndarray:

@@ -38,12 +38,14 @@ class CheapCopy:
 
 @dataclass(frozen=True)
 class TaskRules:
-    """The numbers of the task: how many tasks, the timing (t_max, drop time) and the pause between
-    tasks."""
+    """The numbers of the task: how many tasks, the timing (t_max, drop time), the pause between
+    tasks and the belt's speed once t_max has passed (the cell derives it from the layout and the
+    drop time: :meth:`.layout.Layout.belt_speed`)."""
 
     n_tasks: int
     timing: Timing
     gap_s: float = 1.0
+    belt_speed: float | None = None  # m/s; only the drawn product moves with it
 
     def drop_time(self, start_s: float) -> float:
         """When an unattended product reaches the red container."""

@@ -6,24 +6,23 @@ from .evaluate import evaluate  # (a name of a module of its own too: bound now,
 
 # every other name is loaded from its module on first use, so importing one light module of the
 # engine (the planner registry, the model) does not load the numba-compiled planners
-_WHERE = {
-    "AlphaVectorPolicy": "offline", "CassandraError": "cassandra", "DESPOT": "despot", "DESPOTConfig": "despot",
-    "ImpossibleObservation": "belief", "MDPSolution": "mdp", "ModelError": "model", "OfflineSolution":
-    "offline", "PLANNERS": "planners", "POMCP": "pomcp", "POMCPConfig": "pomcp", "POMDP": "model",
-    "POMDPXError": "pomdpx", "ParticleBelief": "planning", "PlanResult": "planning", "Recovery": "belief",
-    "SearchStats": "planning", "SparsePOMDP": "sparse", "make_planner": "planners",
-    "read_cassandra": "cassandra", "read_model": "files", "read_pomdpx": "pomdpx", "solve": "offline", "update":
-    "belief", "value_iteration": "mdp", "write_cassandra": "cassandra", "write_pomdpx": "pomdpx_write",
+_MODULES = {  # module: the names it gives
+    "belief": ("ImpossibleObservation", "Recovery", "update"),
+    "cassandra": ("CassandraError", "read_cassandra", "write_cassandra"),
+    "despot": ("DESPOT", "DESPOTConfig"),
+    "files": ("read_model",),
+    "mdp": ("MDPSolution", "value_iteration"),
+    "model": ("ModelError", "POMDP"),
+    "offline": ("AlphaVectorPolicy", "OfflineSolution", "solve"),
+    "planners": ("PLANNERS", "make_planner"),
+    "planning": ("ParticleBelief", "PlanResult", "SearchStats"),
+    "pomcp": ("POMCP", "POMCPConfig"),
+    "pomdpx": ("POMDPXError", "read_pomdpx"),
+    "pomdpx_write": ("write_pomdpx",),
+    "sparse": ("SparsePOMDP",),
 }
-
-
-__all__ = [
-    "AlphaVectorPolicy", "CassandraError", "DESPOT", "DESPOTConfig", "ImpossibleObservation", "MDPSolution", "ModelError",
-    "OfflineSolution", "PLANNERS", "POMCP", "POMCPConfig", "POMDP", "POMDPXError", "ParticleBelief", "PlanResult",
-    "Recovery", "SearchStats", "SparsePOMDP", "evaluate", "make_planner", "read_cassandra", "read_model",
-    "read_pomdpx", "solve", "update", "value_iteration",
-    "write_cassandra", "write_pomdpx",
-]
+_WHERE = {name: module for module, names in _MODULES.items() for name in names}
+__all__ = sorted([*_WHERE, "evaluate"])
 
 
 def __getattr__(name: str):

@@ -290,10 +290,9 @@ def calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int = 1, pr
     ``cluster`` (:func:`cobot_drake.executor.make_executor`). The runs stay in ``out/runs``, so a
     rerun resumes; the folder is claimed for these settings and inputs
     (:func:`cobot_drake.provenance.claim_runs`: a change is refused unless ``redo_changed``)."""
-    from ..provenance import claim_runs, provenance
+    from ..provenance import claim_runs, provenance, study_settings
     record = provenance(base)
-    settings = {**{k: v for k, v in base.as_dict().items() if k not in ("robot", "seed", "tasks")},
-                "first_seed": base.seed}
+    settings = study_settings(base, ignored=("tasks",))  # every calibration run has 40 tasks
     with output_folder(out):
         claim_runs(out, "calibration_runs.json", settings, record, redo_changed)
         report = _calibrate(base, scenarios, out, jobs, progress, cluster)

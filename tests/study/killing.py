@@ -7,16 +7,15 @@ import time
 from pathlib import Path
 
 
-def kill_after_the_first_run(command: list[str], out: Path, env=None, timeout_s: float = 300) -> int:
+def kill_after_the_first_run(command: list[str], out: Path, env=None) -> int:
     """Start ``command`` in its own process group, SIGKILL the group once a run folder of ``out``
-    is complete, and return how many were."""
+    is complete, and return how many were. It waits on the study, not on a clock: the study ends
+    by itself, which fails the test if no run was complete by then."""
     proc = subprocess.Popen(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)  # its own process group: the kill reaches the workers too
-    deadline = time.monotonic() + timeout_s
     try:
         while not list(out.glob("runs/*/scenario_*/summary.json")):
             assert proc.poll() is None, "the study ended before it could be killed"
-            assert time.monotonic() < deadline, f"no run completed in {timeout_s:g} s"
             time.sleep(0.05)
     finally:
         os.killpg(proc.pid, signal.SIGKILL)

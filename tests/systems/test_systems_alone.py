@@ -56,12 +56,15 @@ def test_the_belt_carries_the_product_into_the_red_container_at_the_drop_time():
     from cobot_drake.collab.layout import load_layout
     from cobot_drake.collab.timing import load_timing
     from cobot_drake.collab.config import ConfigError
-    lay, drop = load_layout(), load_timing().drop_after
-    v = lay.belt_speed(drop)
+    from dataclasses import replace
+    lay, timing = load_layout(), load_timing()
+    drop = timing.drop_after
+    v = lay.belt_speed(timing)
     assert lay.product_spot[0] + v * (drop - lay.fall_s()) == pytest.approx(lay.belt_end_x)
     assert 0.5 * 9.81 * lay.fall_s() ** 2 == pytest.approx(lay.product_spot[2] - lay.red[2])
-    with pytest.raises(ConfigError, match="drop_after"):
-        lay.belt_speed(0.2)
+    with pytest.raises(ConfigError, match="drop_after") as err:
+        lay.belt_speed(replace(timing, drop_after=0.2))
+    assert "timing.yaml" in str(err.value)
 
 
 def test_human_simulator_steps_and_poses(tmp_path):
