@@ -49,6 +49,9 @@ class ScriptedTakeover:
     def executed(self, action: str) -> None:
         pass
 
+    def fork(self, memo=None) -> "ScriptedTakeover":
+        return ScriptedTakeover(self.at)
+
     def task_ended(self, robot_placed: bool) -> None:
         pass
 

@@ -25,7 +25,7 @@ from .collab.config import model_file
 from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
     load_reactive_model, reactive_help_timeout
-from .collab.robots import ProactiveRobot, ReactiveRobot, Robot
+from .collab.robots import NullRobot, ProactiveRobot, ReactiveRobot, Robot
 from .collab.timing import Timing, load_timing
 from .collab.task import TaskRules
 from .scenario import ScenarioConfig
@@ -39,9 +39,9 @@ class Cell:
     human: Human
     person: Person
     types: dict[str, HumanType]
-    recognizer: GestureClassifier | None  # None: no robot, nothing observes her
+    recognizer: GestureClassifier | None  # None: the null robot, nothing observes her
     rng_har: np.random.Generator
-    robot: Robot | None  # ProactiveRobot or ReactiveRobot
+    robot: Robot  # ProactiveRobot, ReactiveRobot or NullRobot (the human alone)
 
     @property
     def timing(self) -> Timing:
@@ -76,7 +76,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
         from .collab.operator import OperatorChoices
         human.chooser = OperatorChoices(cfg.operator_fallback)
     person = Person.sample(rng_person)
-    recognizer, robot = None, None
+    recognizer, robot = None, NullRobot()
     if cfg.robot != "none":
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
         recognizer = GestureClassifier(har, oracle=cfg.har == "oracle")
@@ -96,7 +96,7 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
     where ``cfg.learning`` says so (our models only)."""
     from .collab.prior import Prior
     from .collab.timed_model import AnswerLearner, load_timed_proactive_model
-    from .pomdp.planners import make_planner
+    from .pomdp.planners import PlannerFactory
     models = cfg.models_dir
     rewards = model_file("robot_rewards.yaml", models)
     if cfg.robot == "reactive":
@@ -115,8 +115,7 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
     if cfg.robot_model is None and cfg.learning != "off":
         learner = AnswerLearner(model, Prior(cfg.prior_weight), count_unseen=cfg.learning == "unseen-accepted")
 
-    def planner_for(m):
-        return make_planner(cfg.planner.kind, m, rng, **dict(cfg.planner.settings))
+    planner_for = PlannerFactory(cfg.planner.kind, rng, dict(cfg.planner.settings))
     timed = cfg.robot_model is None and cfg.proactive_model == "timed"
     # the timed robot also decides at its last chance, four ticks early: the decision, the arm's
     # start, its status and the product's place each take a tick before the lift counts

@@ -6,12 +6,14 @@
     Scene (product + mannequin) → product_status → TaskScheduler, RobotPlanner
     HumanSimulator → ground_truth, resolved_steps → ScenarioLogger, [MeshcatDisplay] (never the robot)
 
-Systems are added with AddNamedSystem and connected by port name only. Each system runs a process
-of :mod:`cobot_drake.collab.processes` on the objects of :func:`cobot_drake.cell.make_cell`, exactly
-as the plant-free runner (:mod:`cobot_drake.collab.episode`) does.
+:func:`add_station` adds the cell to a builder (the human alone runs the null robot, with the same
+ports), :func:`add_meshcat` composes the viewer's add-ons onto it, and :func:`build_station` does
+both and exports the ports of :data:`EXPORTED`. Each system runs a process of
+:mod:`cobot_drake.collab.processes` on the objects of :func:`cobot_drake.cell.make_cell`, exactly
+as the plant-free runner (:mod:`cobot_drake.collab.episode`) does, and keeps its state in the Context.
 
     station = build_station(ScenarioConfig(robot="reactive", tasks=5, seed=1))
-    logs = station.run()          # one TaskLog per task
+    logs, simulator = simulate(station)   # one TaskLog per task; again from a fresh Context: the same logs
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from pydrake.common.value import AbstractValue
 from .cell import make_cell
 from .collab.arm_motion import ArmPoses
 from .collab.human_types import HUMAN_ACTIONS, HUMAN_STATES
-from .collab.messages import Decision, Recognized
+from .collab.messages import Recognized
 from .collab.processes import ExecutorProcess, HumanProcess, RecognizerProcess
 from .collab.task import Product
 from .collab.config import shipped_models_dir
@@ -46,6 +48,10 @@ from .systems.task_scheduler import TaskScheduler
 
 @dataclass
 class Station:
+    """The built cell: its Diagram (with the ports of :data:`EXPORTED` exported), the plant, and
+    the named systems. Its runs' state lives in their Contexts: simulate it with :func:`simulate`,
+    as often as you like, each time from a fresh Context."""
+
     diagram: object
     plant: object
     scene_graph: object
@@ -59,26 +65,36 @@ class Station:
     simulator: object = None  # the Simulator of the last run
 
     def run(self, realtime_rate: float = 0.0):
-        """Simulate until the scheduler's monitor ends the scenario; returns the task logs.
-        ``realtime_rate``: simulated seconds per wall-clock second (0: as fast as possible).
+        """:func:`simulate` this station from a fresh Context; keeps the simulator and its end time."""
+        logs, self.simulator = simulate(self, realtime_rate)
+        self.simulated_s = self.simulator.get_context().get_time()
+        return logs
 
-        Every task ends by t_max + drop time, so a run that stops any other way (the horizon, a
-        system's failure) is an error, reported with the simulator's own message."""
-        sim = Simulator(self.diagram)
-        sim.set_monitor(self.scheduler.monitor)
-        if realtime_rate > 0:
-            sim.set_target_realtime_rate(realtime_rate)
-        sim.Initialize()
-        horizon = self.config.tasks * (self.scheduler.rules.timing.t_max + 10.0) + 10.0
-        status = sim.AdvanceTo(horizon)
-        self.simulator = sim  # kept: its context holds every system's final state (and a logger's log)
-        self.simulated_s = sim.get_context().get_time()
-        if status.reason() != SimulatorStatus.ReturnReason.kReachedTerminationCondition:
-            raise RuntimeError(f"simulation stopped at {self.simulated_s:.1f} s before the scenario ended, with "
-                               f"{len(self.logger.tasks)} of {self.config.tasks} tasks logged: {status.FormatMessage()}")
-        if len(self.logger.tasks) != self.config.tasks:
-            raise RuntimeError(f"the scenario ended with {len(self.logger.tasks)} of {self.config.tasks} tasks logged")
-        return self.logger.tasks
+
+def simulate(station: Station, realtime_rate: float = 0.0, context=None):
+    """Simulate ``station`` from ``context`` (default: a fresh one) until every task is logged;
+    returns (task logs, the Simulator). ``realtime_rate``: simulated seconds per wall-clock second
+    (0: as fast as possible).
+
+    Every task ends by t_max + drop time, so a run that stops any other way (the horizon, a
+    system's failure) is an error, reported with the simulator's own message."""
+    from pydrake.systems.framework import EventStatus
+    logger, n = station.logger, station.config.tasks
+    sim = Simulator(station.diagram, context if context is not None else station.diagram.CreateDefaultContext())
+
+    def monitor(root):  # the scheduler ended the last task, and the logger has logged every task
+        return station.scheduler.monitor(root) if len(logger.tasks(root)) == n else EventStatus.DidNothing()
+    sim.set_monitor(monitor)
+    if realtime_rate > 0:
+        sim.set_target_realtime_rate(realtime_rate)
+    sim.Initialize()
+    horizon = n * (station.scheduler.rules.timing.t_max + 10.0) + 10.0
+    status = sim.AdvanceTo(horizon)
+    logs = list(logger.tasks(sim.get_context()))
+    if status.reason() != SimulatorStatus.ReturnReason.kReachedTerminationCondition:
+        raise RuntimeError(f"simulation stopped at {sim.get_context().get_time():.1f} s before the scenario ended, "
+                           f"with {len(logs)} of {n} tasks logged: {status.FormatMessage()}")
+    return logs, sim
 
 
 def add_cell_plant(builder, time_step_s: float, layout):
@@ -96,22 +112,42 @@ def add_cell_plant(builder, time_step_s: float, layout):
     return plant, scene_graph, arm
 
 
+# the station's exported output ports, by the name they are exported under: (system, its port;
+# None: its only output: "recognized_by" is the recognizer, or the null robot's nothing-recognised source)
+EXPORTED = {"task_info": ("task_scheduler", "task_info"), "ground_truth": ("human_simulator", "ground_truth"),
+            "decision": ("robot_planner", "decision"), "belief": ("robot_planner", "belief"),
+            "arm_status": ("robot_executor", "arm_status"), "product_status": ("scene", "product_status"),
+            "recognized": ("recognized_by", None)}
+
+
 def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, illustration=None) -> Station:
-    """The cell's Diagram for scenario ``cfg``: the plant, the scene and the named systems.
-
-    ``meshcat`` (a pydrake ``Meshcat``) adds the visualizer and the belief display; ``on_task``
-    is called with each TaskLog as its task ends. ``extend(builder, systems)``, if given, is
-    called before the diagram is built, to add systems of your own (a logger on a port, say;
+    """The cell's Diagram for scenario ``cfg``: :func:`add_station` on a new builder, the Meshcat
+    add-ons (:func:`add_meshcat`) when ``meshcat`` (a pydrake ``Meshcat``) is given, and
+    ``extend(builder, systems)``, if given, to add systems of your own (a logger on a port, say;
     ``systems`` maps names to the station's systems); what it returns is ``station.extras``.
-    ``illustration``: register the products' and the mannequin's geometry with the scene graph
-    (default: when ``meshcat`` is given; pass True for a visualizer of your own). Build a fresh
-    station for every run."""
-    if illustration is None:
-        illustration = meshcat is not None
-    cell = make_cell(cfg)
-    layout, timing = cell.layout, cell.timing
-
+    ``on_task`` is called with each TaskLog as its task ends. ``illustration``: register the
+    products' and the mannequin's geometry with the scene graph (default: when ``meshcat`` is
+    given; pass True for a visualizer of your own)."""
     builder = DiagramBuilder()
+    station = add_station(builder, cfg, on_task, meshcat is not None if illustration is None else illustration)
+    if meshcat is not None:
+        add_meshcat(builder, station, meshcat)
+    station.extras = None if extend is None else extend(builder, {**station.systems, "plant": station.plant,
+                                                                  "logger": station.logger})
+    for name, (system, port) in EXPORTED.items():
+        sys_ = station.systems[system]
+        builder.ExportOutput(sys_.get_output_port() if port is None else sys_.GetOutputPort(port), name)
+    station.diagram = builder.Build()
+    station.diagram.set_name("cobot_cell")
+    return station
+
+
+def add_station(builder, cfg: ScenarioConfig, on_task=None, illustration: bool = False) -> Station:
+    """Add the cell of scenario ``cfg`` to ``builder``: the plant, the scene and the named systems,
+    connected by port name. The human alone runs the null robot, which has every robot's ports and
+    is fed no recognizer. Returns the Station, its ``diagram`` still to build."""
+    cell = make_cell(cfg)
+    layout, timing, robot = cell.layout, cell.timing, cell.robot
     plant, scene_graph, arm = add_cell_plant(builder, cfg.time_step_s, layout)
 
     p = cfg.period_s
@@ -126,33 +162,30 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
                                       RobotExecutor(ExecutorProcess(timing, ArmPoses.from_layout(layout)), p))
     # the arm starts where the executor first wants it, not swinging there
     plant.SetDefaultPositions(arm, executor.initial_joint_positions())
-    systems = {"task_scheduler": scheduler, "human_simulator": human_sim, "scene": scene, "robot_executor": executor}
+    planner = builder.AddNamedSystem("robot_planner", RobotPlanner(robot, p))
+    if cell.recognizer is not None:
+        sees = builder.AddNamedSystem("activity_recognizer",
+                                      ActivityRecognizer(RecognizerProcess(cell.recognizer, timing.perception_delay),
+                                                         cell.rng_har))
+        builder.Connect(human_sim.GetOutputPort("joints"), sees.GetInputPort("joints"))
+        builder.Connect(human_sim.GetOutputPort("body"), sees.GetInputPort("body"))
+        if sees.oracle:
+            builder.Connect(human_sim.GetOutputPort("ground_truth"), sees.GetInputPort("ground_truth"))
+    else:  # the null robot: nothing recognises her
+        sees = builder.AddNamedSystem("nothing_recognized", ConstantValueSource(AbstractValue.Make(Recognized())))
+    sees_port = sees.get_output_port()
+    systems = {"task_scheduler": scheduler, "human_simulator": human_sim, "scene": scene, "robot_executor": executor,
+               "robot_planner": planner, "recognized_by": sees}
+    if cell.recognizer is not None:
+        systems["activity_recognizer"] = sees
     connect = lambda a, out, b, inp: builder.Connect(a.GetOutputPort(out), b.GetInputPort(inp))  # noqa: E731
 
-    reward_fn = None
-    if cell.robot is None:
-        no_decision = builder.AddNamedSystem("no_decision", ConstantValueSource(AbstractValue.Make(Decision())))
-        no_recognition = builder.AddNamedSystem("no_recognition", ConstantValueSource(AbstractValue.Make(Recognized())))
-        builder.Connect(no_decision.get_output_port(), executor.GetInputPort("decision"))
-        builder.Connect(no_recognition.get_output_port(), executor.GetInputPort("recognized"))
-    else:
-        har = builder.AddNamedSystem("activity_recognizer",
-                                     ActivityRecognizer(RecognizerProcess(cell.recognizer, timing.perception_delay),
-                                                        cell.rng_har))
-        reward_fn = cell.robot.reward
-        planner = builder.AddNamedSystem("robot_planner", RobotPlanner(cell.robot, p))
-        systems.update(activity_recognizer=har, robot_planner=planner)
-        connect(human_sim, "joints", har, "joints")
-        connect(human_sim, "body", har, "body")
-        if har.oracle:
-            connect(human_sim, "ground_truth", har, "ground_truth")
-        connect(har, "recognized", planner, "recognized")
-        connect(har, "recognized", executor, "recognized")
-        connect(scene, "product_status", planner, "product_status")
-        connect(scheduler, "task_info", planner, "task_info")
-        connect(executor, "arm_status", planner, "arm_status")
-        connect(planner, "decision", executor, "decision")
-
+    builder.Connect(sees_port, planner.GetInputPort("recognized"))
+    builder.Connect(sees_port, executor.GetInputPort("recognized"))
+    connect(scene, "product_status", planner, "product_status")
+    connect(scheduler, "task_info", planner, "task_info")
+    connect(executor, "arm_status", planner, "arm_status")
+    connect(planner, "decision", executor, "decision")
     connect(scheduler, "task_info", human_sim, "task_info")
     connect(executor, "arm_status", human_sim, "arm_status")
     connect(scheduler, "task_info", executor, "task_info")
@@ -166,41 +199,35 @@ def build_station(cfg: ScenarioConfig, meshcat=None, on_task=None, extend=None, 
     connect(scene, "product_status", scheduler, "product_status")
     builder.Connect(executor.GetOutputPort("arm_desired_state"), plant.get_desired_state_input_port(arm))
 
-    kind = None if cell.robot is None else cell.robot.kind
-    logger = builder.AddNamedSystem("logger", ScenarioLogger(p, kind, reward_fn, on_task))
+    logger = builder.AddNamedSystem("logger", ScenarioLogger(p, robot.kind, robot.reward, on_task))
     connect(scheduler, "task_info", logger, "task_info")
     connect(scene, "product_status", logger, "product_status")
     for name in ("resolved_steps", "finished_task"):
         connect(human_sim, name, logger, name)
     connect(executor, "executed_actions", logger, "executed_actions")
-    if cell.robot is None:
-        empty = builder.AddNamedSystem("no_decisions", ConstantValueSource(AbstractValue.Make(())))
-        builder.Connect(empty.get_output_port(), logger.GetInputPort("decisions"))
-    else:
-        connect(systems["robot_planner"], "decisions", logger, "decisions")
+    connect(planner, "decisions", logger, "decisions")
+    return Station(None, plant, scene_graph, scheduler, logger, cfg, systems, cell=cell)
 
-    if meshcat is not None:
-        from pydrake.geometry import MeshcatVisualizer
-        from .systems.meshcat_display import MeshcatDisplay
-        MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
-        from .systems.camera_buttons import CameraButtons
-        systems["camera_buttons"] = builder.AddNamedSystem("camera_buttons", CameraButtons(meshcat,
-                                                                                        cell.layout.worker_at))
-        if cell.human.chooser is not None:  # a person plays the worker at the Meshcat panel
-            from .systems.operator_panel import OperatorPanel
-            systems["operator_panel"] = builder.AddNamedSystem("operator_panel", OperatorPanel(meshcat,
-                                                                                            cell.human.chooser))
-        if cell.robot is not None:
-            planner = systems["robot_planner"]
-            colours = {name: t.colour for name, t in cell.types.items()}
-            display = builder.AddNamedSystem("meshcat_display", MeshcatDisplay(
-                meshcat, planner.states, colours, actions=cell.robot.model.actions, tasks=cfg.tasks,
-                worker_actions=HUMAN_ACTIONS, worker_states=HUMAN_STATES))
-            connect(planner, "belief", display, "belief")
-            connect(human_sim, "ground_truth", display, "ground_truth")
-            connect(scheduler, "task_info", display, "task_info")
-            connect(planner, "decision", display, "decision")
-    extras = None if extend is None else extend(builder, {**systems, "plant": plant, "logger": logger})
-    diagram = builder.Build()
-    diagram.set_name("cobot_cell")
-    return Station(diagram, plant, scene_graph, scheduler, logger, cfg, systems, cell=cell, extras=extras)
+
+def add_meshcat(builder, station: Station, meshcat) -> None:
+    """The Meshcat add-ons: the visualizer, the camera buttons, the operator panel (when a person
+    plays the worker) and the belief display (when the robot has a belief to show)."""
+    from pydrake.geometry import MeshcatVisualizer
+    from .systems.camera_buttons import CameraButtons
+    from .systems.meshcat_display import MeshcatDisplay
+    cell, systems = station.cell, station.systems
+    MeshcatVisualizer.AddToBuilder(builder, station.scene_graph, meshcat)
+    systems["camera_buttons"] = builder.AddNamedSystem("camera_buttons", CameraButtons(meshcat, cell.layout.worker_at))
+    if cell.human.chooser is not None:  # a person plays the worker at the Meshcat panel
+        from .systems.operator_panel import OperatorPanel
+        systems["operator_panel"] = builder.AddNamedSystem("operator_panel", OperatorPanel(meshcat, cell.human.chooser))
+    planner = systems["robot_planner"]
+    if planner.n_states:
+        colours = {name: t.colour for name, t in cell.types.items()}
+        display = builder.AddNamedSystem("meshcat_display", MeshcatDisplay(
+            meshcat, planner.states, colours, actions=cell.robot.model.actions, tasks=station.config.tasks,
+            worker_actions=HUMAN_ACTIONS, worker_states=HUMAN_STATES))
+        builder.Connect(planner.GetOutputPort("belief"), display.GetInputPort("belief"))
+        for system, port in (("human_simulator", "ground_truth"), ("task_scheduler", "task_info"),
+                             ("robot_planner", "decision")):
+            builder.Connect(systems[system].GetOutputPort(port), display.GetInputPort(port))

@@ -1,5 +1,6 @@
 """Helpers shared by the systems: abstract ports, and the periodic update that runs a process of
-:mod:`cobot_drake.collab.task` on the system's abstract state."""
+:mod:`cobot_drake.collab.processes` on the system's abstract state. Each system keeps the handles
+these return (ports, the state's index), so nothing is looked up by name while it runs."""
 
 from __future__ import annotations
 
@@ -10,10 +11,22 @@ def abstract_input(system, name: str, example):
     return system.DeclareAbstractInputPort(name, AbstractValue.Make(example))
 
 
-def abstract_output(system, name: str, example, getter):
-    """Output port copying ``getter(state_object)`` from abstract state 0."""
+def abstract_state(system, value) -> int:
+    """Declare ``value`` (a process state) as abstract state; its index. The state a run starts
+    from is set at initialization to a fork of ``value`` (:meth:`.task.CheapCopy.fork`), so every
+    Context starts from the same value and none shares a random generator with another."""
+    index = system.DeclareAbstractState(AbstractValue.Make(value))
+
+    def start(context, state):
+        state.get_mutable_abstract_state(index).set_value(value.fork())
+    system.DeclareInitializationUnrestrictedUpdateEvent(start)
+    return index
+
+
+def abstract_output(system, name: str, example, getter, index: int):
+    """Output port copying ``getter(state_object)`` from abstract state ``index``."""
     def calc(context, output):
-        output.set_value(getter(context.get_abstract_state(0).get_value()))
+        output.set_value(getter(context.get_abstract_state(index).get_value()))
     return system.DeclareAbstractOutputPort(name, lambda: AbstractValue.Make(example), calc,
                                             prerequisites_of_calc={system.all_state_ticket()})
 
@@ -24,14 +37,10 @@ def state_vector_output(system, name: str, size: int, calc):
                                           prerequisites_of_calc={system.time_ticket(), system.all_state_ticket()})
 
 
-def process_update(system, period: float, step) -> None:
-    """Every ``period`` seconds: let ``step(context, s)`` change ``s``, the copy of abstract state 0
-    that Drake hands an unrestricted update to write (a deep copy of the context's, so the context
-    is unchanged until Drake stores it; the processes change their state in place)."""
+def process_update(system, period: float, index: int, step) -> None:
+    """Every ``period`` seconds: let ``step(context, s)`` change ``s``, the copy of abstract state
+    ``index`` that Drake hands an unrestricted update to write (a copy of the context's, so the
+    context is unchanged until Drake stores it; the processes change their state in place)."""
     def update(context, state):
-        step(context, state.get_mutable_abstract_state(0).get_mutable_value())
+        step(context, state.get_mutable_abstract_state(index).get_mutable_value())
     system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)
-
-
-def read(system, context, name: str):
-    return system.GetInputPort(name).Eval(context)

@@ -7,7 +7,6 @@ Outputs what a camera sees (``body``: a step began, she is there, she placed the
 
 from __future__ import annotations
 
-from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.har import JOINTS
@@ -15,23 +14,23 @@ from cobot_drake.collab.human import Human
 from cobot_drake.collab.messages import ArmStatus, BodyView, HumanStep, TaskInfo
 from cobot_drake.collab.processes import HumanProcess, HumanState
 
-from ._ports import abstract_input, abstract_output, process_update, read, state_vector_output
+from ._ports import abstract_input, abstract_output, abstract_state, process_update, state_vector_output
 
 
 class HumanSimulator(LeafSystem):
     def __init__(self, process: HumanProcess, human: Human, period: float):
         super().__init__()
         self.process = process
-        abstract_input(self, "task_info", TaskInfo())
-        abstract_input(self, "arm_status", ArmStatus())
-        self.DeclareAbstractState(AbstractValue.Make(HumanState(human)))
-        process_update(self, period, lambda ctx, s: process.update(s, read(self, ctx, "task_info"),
-                                                                   read(self, ctx, "arm_status"), ctx.get_time()))
-        abstract_output(self, "body", BodyView(), process.body)
-        abstract_output(self, "ground_truth", HumanStep(), lambda s: s.step)
-        abstract_output(self, "resolved_steps", (), lambda s: s.resolved)
-        abstract_output(self, "finished_task", 0, lambda s: s.finished)
+        task_info, arm_status = abstract_input(self, "task_info", TaskInfo()), abstract_input(self, "arm_status", ArmStatus())
+        self.state_index = k = abstract_state(self, HumanState(human))
+        process_update(self, period, k, lambda ctx, s: process.update(s, task_info.Eval(ctx), arm_status.Eval(ctx),
+                                                                      ctx.get_time()))
+        abstract_output(self, "body", BodyView(), process.body, k)
+        abstract_output(self, "ground_truth", HumanStep(), lambda s: s.step, k)
+        abstract_output(self, "resolved_steps", (), lambda s: s.resolved, k)
+        abstract_output(self, "finished_task", 0, lambda s: s.finished, k)
         state_vector_output(self, "joints", 3 * len(JOINTS), self._joints)
 
     def _joints(self, context, output):
-        output.SetFromVector(self.process.joints(context.get_abstract_state(0).get_value(), context.get_time()))
+        output.SetFromVector(self.process.joints(context.get_abstract_state(self.state_index).get_value(),
+                                                 context.get_time()))

@@ -20,7 +20,7 @@ from pydrake.systems.framework import LeafSystem
 from cobot_drake.collab.messages import Decision, HumanStep, TaskInfo
 from cobot_drake.view import BAR_DEPTH, BAR_WIDTH, BEHIND, FACING_YAW, Board, along
 
-from ._ports import abstract_input, read
+from ._ports import abstract_input
 
 BAR_RGBA = Rgba(0.15, 0.45, 0.85, 1.0)
 FACING = RotationMatrix.MakeZRotation(FACING_YAW)
@@ -33,10 +33,10 @@ class MeshcatDisplay(LeafSystem):
         self.meshcat, self.states = meshcat, tuple(states)
         self.board = Board(self.states, tuple(actions), dict(type_colours), tasks, tuple(worker_actions),
                            tuple(worker_states))
-        self.DeclareVectorInputPort("belief", len(self.states))
-        abstract_input(self, "ground_truth", HumanStep())
-        abstract_input(self, "task_info", TaskInfo())
-        abstract_input(self, "decision", Decision())
+        self._belief = self.DeclareVectorInputPort("belief", len(self.states))
+        self._truth = abstract_input(self, "ground_truth", HumanStep())
+        self._task_info = abstract_input(self, "task_info", TaskInfo())
+        self._decision = abstract_input(self, "decision", Decision())
         self.DeclarePeriodicPublishEvent(period, 0.0, self._publish)
         self._sent: dict = {}  # what the viewer shows now, by path: only changes are sent
         self._recorded: set = set()  # paths whose visibility has been sent with a time
@@ -73,7 +73,7 @@ class MeshcatDisplay(LeafSystem):
 
     def _publish(self, context):
         t = context.get_time()
-        b = self.GetInputPort("belief").Eval(context)
+        b = self._belief.Eval(context)
         for i, s in enumerate(self.states):
             centre, h = self.board.bar(i, b[i])
             path = f"/cobot/belief/{s}"
@@ -81,7 +81,7 @@ class MeshcatDisplay(LeafSystem):
                 self._sent[path] = h
                 self.meshcat.SetProperty(f"{path}/bar", "scale", [1.0, 1.0, h], time_in_recording=t)
                 self.meshcat.SetTransform(path, RigidTransform(FACING, centre), time_in_recording=t)
-        step = read(self, context, "ground_truth")
+        step = self._truth.Eval(context)
         truth = step.truth if step.truth in self.states else step.reactive_truth
         if truth in self.states and self._sent.get("/cobot/true_state") != truth:
             self._sent["/cobot/true_state"] = truth
@@ -94,10 +94,10 @@ class MeshcatDisplay(LeafSystem):
         for name in self.board.types:
             self._visible(f"/cobot/human_type/{name}", name == step.type_name, t)
             self._visible(f"/cobot/board/type_name/{name}", name == step.type_name, t)
-        for path, on in self.board.digits("task", read(self, context, "task_info").index).items():
+        for path, on in self.board.digits("task", self._task_info.Eval(context).index).items():
             self._visible(path, on, t)
         for path, on in self.board.digits("time", int(np.floor(t))).items():
             self._visible(path, on, t)
-        action = read(self, context, "decision").action
+        action = self._decision.Eval(context).action
         for a in self.board.actions:
             self._visible(f"/cobot/board/action/{a}", a == action, t)

@@ -4,27 +4,25 @@ and reports what was executed, whether the gripper holds the product and when it
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from cobot_drake.collab.messages import ArmStatus, Decision, Recognized, TaskInfo
 from cobot_drake.collab.processes import ExecutorProcess
 
-from ._ports import abstract_input, abstract_output, process_update, read, state_vector_output
+from ._ports import abstract_input, abstract_output, abstract_state, process_update, state_vector_output
 
 
 class RobotExecutor(LeafSystem):
     def __init__(self, process: ExecutorProcess, period: float):
         super().__init__()
         self.process = process
-        abstract_input(self, "decision", Decision())
-        abstract_input(self, "recognized", Recognized())
-        abstract_input(self, "task_info", TaskInfo())
-        self.DeclareAbstractState(AbstractValue.Make(process.new_state()))
-        process_update(self, period, lambda ctx, s: process.update(
-            s, *(read(self, ctx, n) for n in ("task_info", "decision", "recognized")), ctx.get_time()))
-        abstract_output(self, "arm_status", ArmStatus(), lambda s: s.status)
-        abstract_output(self, "executed_actions", (), lambda s: s.executed)
+        decision, recognized = abstract_input(self, "decision", Decision()), abstract_input(self, "recognized", Recognized())
+        task_info = abstract_input(self, "task_info", TaskInfo())
+        self.state_index = k = abstract_state(self, process.new_state())
+        process_update(self, period, k, lambda ctx, s: process.update(
+            s, task_info.Eval(ctx), decision.Eval(ctx), recognized.Eval(ctx), ctx.get_time()))
+        abstract_output(self, "arm_status", ArmStatus(), lambda s: s.status, k)
+        abstract_output(self, "executed_actions", (), lambda s: s.executed, k)
         state_vector_output(self, "arm_desired_state", 16, self._desired)
 
     def joint_positions(self, state, t: float) -> np.ndarray:
@@ -37,5 +35,5 @@ class RobotExecutor(LeafSystem):
         return self.joint_positions(self.process.new_state(), 0.0)
 
     def _desired(self, context, output):
-        q = self.joint_positions(context.get_abstract_state(0).get_value(), context.get_time())
+        q = self.joint_positions(context.get_abstract_state(self.state_index).get_value(), context.get_time())
         output.SetFromVector(np.concatenate([q, np.zeros(8)]))

@@ -24,7 +24,7 @@ from cobot_drake.collab.layout import GRAVITY, Layout
 from cobot_drake.collab.messages import ArmStatus, BodyView, ProductStatus, TaskInfo
 from cobot_drake.collab.task import CheapCopy, Product
 
-from ._ports import abstract_input, abstract_output, process_update, read
+from ._ports import abstract_input, abstract_output, abstract_state, process_update
 
 BONES = [("head", "neck"), ("neck", "torso"), ("neck", "l_shoulder"), ("l_shoulder", "l_elbow"), ("l_elbow", "l_hand"),
          ("neck", "r_shoulder"), ("r_shoulder", "r_elbow"), ("r_elbow", "r_hand"), ("torso", "l_hip"),
@@ -79,14 +79,14 @@ class Scene(LeafSystem):
         self.product, self.layout, self.gripper_body_index = product, layout, gripper_body_index
         self.t_max = product.rules.timing.t_max
         self.belt_speed = product.rules.belt_speed  # derived by the cell: the belt meets the drop time
-        abstract_input(self, "task_info", TaskInfo())
-        abstract_input(self, "body", BodyView())
-        abstract_input(self, "arm_status", ArmStatus())
-        self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
+        self._task_info = abstract_input(self, "task_info", TaskInfo())
+        self._body = abstract_input(self, "body", BodyView())
+        self._arm_status = abstract_input(self, "arm_status", ArmStatus())
+        self._joints = self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
         self.body_poses_port = self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
-        self.DeclareAbstractState(AbstractValue.Make(_State()))
-        process_update(self, period, self._update)
-        abstract_output(self, "product_status", ProductStatus(), lambda s: s.product)
+        self.state_index = k = abstract_state(self, _State())
+        process_update(self, period, k, self._update)
+        abstract_output(self, "product_status", ProductStatus(), lambda s: s.product, k)
 
         self.source_id = None  # no geometry: nothing to pose
         self.product_frames, self.joint_frames, self.bone_frames = [], [], []
@@ -124,8 +124,8 @@ class Scene(LeafSystem):
 
     # -- where the product is: the task rules ----------------------------------------------------
     def _update(self, context, s):
-        info = read(self, context, "task_info")
-        s.product = self.product.update(s.product, info, read(self, context, "body"), read(self, context, "arm_status"),
+        info = self._task_info.Eval(context)
+        s.product = self.product.update(s.product, info, self._body.Eval(context), self._arm_status.Eval(context),
                                         context.get_time())
         if self.source_id is not None:
             s.poses = self._poses(context, s.product, info)
@@ -156,7 +156,7 @@ class Scene(LeafSystem):
         out = []
         for i, f in enumerate(self.product_frames):
             out.append((f, self._product_pose(context, p, info) if i == current and p.where != "none" else hidden))
-        joints = to_world(self.GetInputPort("joints").Eval(context).reshape(len(JOINTS), 3), self.layout.worker_at)
+        joints = to_world(self._joints.Eval(context).reshape(len(JOINTS), 3), self.layout.worker_at)
         for j, f in enumerate(self.joint_frames):
             out.append((f, RigidTransform(joints[j])))
         for a, b, f in self.bone_frames:
@@ -164,7 +164,7 @@ class Scene(LeafSystem):
         return tuple(out)
 
     def _output(self, context, output):
-        s = context.get_abstract_state(0).get_value()
+        s = context.get_abstract_state(self.state_index).get_value()
         poses = FramePoseVector()
         for f, X in s.poses or self._initial_poses():
             poses.set_value(f, X)

@@ -3,28 +3,26 @@ clock: task index, start time and outcome; its monitor ends the scenario."""
 
 from __future__ import annotations
 
-from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import EventStatus, LeafSystem
 
 from cobot_drake.collab.messages import ProductStatus, TaskInfo
 from cobot_drake.collab.task import Scheduler, SchedulerState, TaskRules
 
-from ._ports import abstract_input, abstract_output, process_update, read
+from ._ports import abstract_input, abstract_output, abstract_state, process_update
 
 
 class TaskScheduler(LeafSystem):
     def __init__(self, rules: TaskRules, period: float):
         super().__init__()
         self.rules, self.process = rules, Scheduler(rules)
-        abstract_input(self, "product_status", ProductStatus())
-        self.DeclareAbstractState(AbstractValue.Make(SchedulerState()))
-        process_update(self, period, lambda ctx, s: self.process.update(s, read(self, ctx, "product_status"),
-                                                                        ctx.get_time()))
-        abstract_output(self, "task_info", TaskInfo(), lambda s: s.info)
+        product_status = abstract_input(self, "product_status", ProductStatus())
+        self.state_index = k = abstract_state(self, SchedulerState())
+        process_update(self, period, k, lambda ctx, s: self.process.update(s, product_status.Eval(ctx), ctx.get_time()))
+        abstract_output(self, "task_info", TaskInfo(), lambda s: s.info, k)
 
     def monitor(self, context):
         """For Simulator.set_monitor: end the run cleanly once every task has ended."""
         own = self.GetMyContextFromRoot(context)
-        if self.process.finished(own.get_abstract_state(0).get_value(), own.get_time()):
+        if self.process.finished(own.get_abstract_state(self.state_index).get_value(), own.get_time()):
             return EventStatus.ReachedTermination(self, f"all {self.rules.n_tasks} tasks ended")
         return EventStatus.DidNothing()

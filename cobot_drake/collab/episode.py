@@ -23,7 +23,7 @@ scenarios fast:
 from __future__ import annotations
 
 from .arm_motion import ArmPoses
-from .messages import Decision, ProductStatus, Recognized
+from .messages import ProductStatus, Recognized
 from .metrics import TaskLog
 from .processes import (ExecutorProcess, HumanProcess, HumanState, PlannerProcess, PlannerState, RecognizerProcess,
                         RecognizerState)
@@ -44,10 +44,11 @@ class ScenarioRunner:
         executor = ExecutorProcess(cell.timing, ArmPoses.from_layout(cell.layout))
         sched_s, human_s, exec_s = SchedulerState(), HumanState(cell.human), executor.new_state()
         prod = ProductStatus()
-        har = RecognizerProcess(cell.recognizer, cell.timing.perception_delay) if robot is not None else None
-        har_s = RecognizerState(cell.rng_har) if robot is not None else None
-        plan_s = PlannerState(robot) if robot is not None else None
-        no_decision, no_recognition = Decision(), Recognized()
+        # what the robot sees: the recognizer, or nothing for the null robot (it never decides)
+        har = RecognizerProcess(cell.recognizer, cell.timing.perception_delay) if cell.recognizer else None
+        har_s = RecognizerState(cell.rng_har) if har else None
+        plan_s = PlannerState(robot)
+        no_recognition = Recognized()
         period, har_period = cfg.period_s, (har.period_s if har else None)
         horizon = cfg.tasks * (cell.timing.t_max + 10.0) + 10.0
         logs: list[TaskLog] = []
@@ -61,12 +62,11 @@ class ScenarioRunner:
             logic, sensing = t_logic == t, t_har == t
             # what every process shows now (before this tick's updates)
             info, step, arm = sched_s.info, human_s.step, exec_s.status
-            decision = plan_s.decision if robot is not None else no_decision
-            recognized = har_s.recognized if robot is not None else no_recognition
+            decision = plan_s.decision
+            recognized = har_s.recognized if har else no_recognition
             if logic and not logged_through(logs, human_s.finished):  # the logger's publish
-                log = task_log(human_s.finished, info, prod, human_s.resolved,
-                               plan_s.decisions if robot is not None else (), exec_s.executed, t,
-                               robot.kind if robot is not None else None, robot.reward if robot is not None else None)
+                log = task_log(human_s.finished, info, prod, human_s.resolved, plan_s.decisions, exec_s.executed, t,
+                               robot.kind, robot.reward)
                 logs.append(log)
                 if on_task:
                     on_task(log)
@@ -80,8 +80,7 @@ class ScenarioRunner:
             if logic:
                 scheduler.update(sched_s, prod, t)
                 human.update(human_s, info, arm, t)
-                if robot is not None:
-                    PlannerProcess.update(plan_s, info, recognized, prod, arm, t)
+                PlannerProcess.update(plan_s, info, recognized, prod, arm, t)
                 executor.update(exec_s, info, decision, recognized, t)
                 prod = product.update(prod, info, body, arm, t)
             k += logic

@@ -103,6 +103,17 @@ class Human:
         twin.counters = copy.copy(self.counters)
         return twin
 
+    def fork(self, memo=None) -> "Human":
+        """A copy with generators of its own (a fresh Context's human); the types, reactions and
+        schedule stay shared (immutable)."""
+        import copy
+        memo = {} if memo is None else memo
+        for shared in (self.types, self.reactions, self.schedule, self.chooser):
+            memo.setdefault(id(shared), shared)
+        twin = object.__new__(type(self))
+        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
+        return twin
+
     @property
     def type(self) -> HumanType:
         return self.types[self.type_name]

@@ -42,7 +42,10 @@ class HumanState(CheapCopy):
     held: tuple | None = None  # (placed, executed, reaction): a resolved step she prolongs until her stop gesture
 
     def _copy_mutable(self) -> None:
-        self.human = copy.deepcopy(self.human)  # shares types; copies state, counters, rng
+        self.human = copy.deepcopy(self.human)  # shares types and generators; copies state, counters
+
+    def _fork(self, memo) -> None:
+        self.human = self.human.fork(memo)
 
 
 class HumanProcess:
@@ -198,6 +201,9 @@ class PlannerState(CheapCopy):
 
     def _copy_mutable(self) -> None:
         self.robot = copy.deepcopy(self.robot)  # copies belief / rule state; shares model and planner
+
+    def _fork(self, memo) -> None:
+        self.robot = self.robot.fork(memo)
 
 
 class PlannerProcess:

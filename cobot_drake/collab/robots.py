@@ -8,6 +8,7 @@ the action durations and the rules of execution, shared by the pure runner and t
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 from typing import Callable, Protocol, runtime_checkable
 
@@ -53,6 +54,10 @@ class Robot(Protocol):
 
     def reward(self, action: str, next_truth: str) -> float:
         """Its model's reward for ``action`` when her situation turned out ``next_truth``."""
+
+    def fork(self, memo: dict | None = None) -> "Robot":
+        """A copy that shares nothing a run changes (its random generator, what it learns): a fresh
+        Context's robot (:class:`.task.CheapCopy`)."""
 
     @property
     def situation_belief(self) -> np.ndarray:
@@ -105,6 +110,17 @@ class ProactiveRobot:
         twin = object.__new__(ProactiveRobot)
         twin.__dict__.update(self.__dict__)
         twin.belief = self.belief.copy()
+        return twin
+
+    def fork(self, memo: dict | None = None) -> "ProactiveRobot":
+        """A copy sharing only the models' read-only tables: its own belief, planner (with its random
+        generator), planner factory and learner."""
+        memo = {} if memo is None else memo
+        for m in (self.model, getattr(self.learner, "base", None)):
+            if m is not None:
+                memo.setdefault(id(m), m)
+        twin = object.__new__(ProactiveRobot)
+        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
         return twin
 
     def task_ended(self, robot_placed: bool) -> None:
@@ -264,6 +280,10 @@ class ReactiveRobot:
         twin.__dict__.update(self.__dict__)
         return twin
 
+    def fork(self, memo: dict | None = None) -> "ReactiveRobot":
+        """Its rule state is immutable values and its model and policy are read-only: a copy is a fork."""
+        return copy.deepcopy(self, memo)
+
     def reset(self) -> None:
         self.state = "TaskHuman"
         self.attempt_seen = False
@@ -343,6 +363,42 @@ class ReactiveRobot:
 
     def reward(self, action: str, next_truth: str) -> float:
         return float(self.model.R[self.model.action_index(action), 0, self.model.state_index(next_truth)])
+
+
+class NullRobot:
+    """No robot: it has the robots' ports and sees nothing (no recognizer feeds it), so it never
+    decides, and the arm stays home. The human-alone condition runs it."""
+
+    kind = "none"
+    last_chance_s = None
+    situations: tuple[str, ...] = ()
+    planned: tuple[str, ...] = ()
+    learned = ()
+    situation_belief = np.zeros(0)
+
+    def reset(self) -> None:
+        pass
+
+    def observe(self, obs: Observation, task_time_s: float) -> str:
+        raise RuntimeError("the null robot is fed no observation: the cell gives it no recognizer")
+
+    def observe_again(self, task_time_s: float) -> str:
+        raise RuntimeError("the null robot never decides, so it has no last chance")
+
+    def decide(self) -> str:
+        return "idle"
+
+    def executed(self, action: str) -> None:
+        pass
+
+    def task_ended(self, robot_placed: bool) -> None:
+        pass
+
+    def reward(self, action: str, next_truth: str) -> float:
+        return 0.0
+
+    def fork(self, memo: dict | None = None) -> "NullRobot":
+        return self
 
 
 @dataclass

@@ -23,8 +23,11 @@ WHO = {"green_human": "human", "green_robot": "robot"}  # which green container,
 
 
 class CheapCopy:
-    """Mixin for process states: Drake copies abstract state around every unrestricted update;
-    messages are frozen, so a copy only needs to duplicate what :meth:`_copy_mutable` says."""
+    """Mixin for process states. Drake copies abstract state around every unrestricted update;
+    messages are frozen, so such a copy only duplicates what :meth:`_copy_mutable` says. A run
+    starts from a :meth:`fork` of the state a system declares, which shares nothing a run changes
+    (random generators, what a robot learns), so one diagram simulated twice from fresh Contexts
+    gives the same results."""
 
     def __deepcopy__(self, memo):
         twin = object.__new__(type(self))
@@ -34,6 +37,17 @@ class CheapCopy:
 
     def _copy_mutable(self) -> None:
         pass
+
+    def fork(self):
+        """An independent copy to start a run from (default: every field deep-copied; a field
+        whose copy would be cheap says how to fork it in :meth:`_fork`)."""
+        twin = object.__new__(type(self))
+        twin.__dict__.update(self.__dict__)
+        twin._fork({})
+        return twin
+
+    def _fork(self, memo) -> None:
+        self.__dict__.update(copy.deepcopy(dict(self.__dict__), memo))
 
 
 @dataclass(frozen=True)

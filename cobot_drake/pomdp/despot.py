@@ -18,6 +18,7 @@ arrays; the node objects below are the plain Python search, which other bounds u
 
 from __future__ import annotations
 
+import copy
 import gc
 import time
 from dataclasses import dataclass
@@ -121,6 +122,15 @@ class DESPOT:
     With the default bounds the search runs compiled (numba, :mod:`._despot_kernel`) with the same
     numbers as the Python search (``compiled=False``, which any other bounds use). Usually built by name: ``make_planner("despot", model, rng, scenarios=200, trials=30)``.
     """
+
+    def __deepcopy__(self, memo):
+        """Its own random generator and tree; the model and the compiled kernels are shared."""
+        for shared in (self.model, self._kernel):
+            memo.setdefault(id(shared), shared)
+        twin = object.__new__(type(self))
+        memo[id(self)] = twin
+        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
+        return twin
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
                  lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None,

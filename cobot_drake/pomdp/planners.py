@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Callable, Mapping
 
 if TYPE_CHECKING:  # the registry itself is light: each planner's module is loaded when one is made
@@ -123,6 +123,20 @@ def planner_kind(name: str) -> PlannerKind:
     if not isinstance(name, str) or name not in PLANNERS:
         raise SettingError("kind", name, f"unknown planner; known: {', '.join(PLANNERS)}")
     return PLANNERS[name]
+
+
+@dataclass
+class PlannerFactory:
+    """Makes planners of one kind and settings, all drawing from ``rng``: a robot's first planner
+    and those for the models its learner rebuilds. Copying it copies the generator, so a copied
+    robot (with its planner, copied in the same ``deepcopy``) keeps one stream of its own."""
+
+    kind: str
+    rng: np.random.Generator
+    settings: dict = field(default_factory=dict)
+
+    def __call__(self, model: POMDP) -> Planner:
+        return make_planner(self.kind, model, self.rng, **self.settings)
 
 
 def make_planner(kind: str, model: POMDP, rng: np.random.Generator, clock=time.perf_counter, **settings) -> Planner:

@@ -1,3 +1,5 @@
+import copy
+
 import numpy as np
 import pytest
 
@@ -199,3 +201,36 @@ def test_both_robots_are_robots(kind):
     assert isinstance(robot, Robot) and robot.kind == kind
     robot.reset()
     assert robot.observe_again(1.0) in robot.situations
+
+
+def test_the_human_alone_runs_the_null_robot_which_never_decides():
+    """The third robot of the seam: the cell gives the human-alone condition the null robot and no
+    recognizer, so nothing observes her, nothing is decided, and the arm stays home."""
+    from cobot_drake.collab.robots import NullRobot, Robot
+    cell = make_cell(ScenarioConfig(robot="none", tasks=3, seed=4))
+    assert isinstance(cell.robot, NullRobot) and isinstance(cell.robot, Robot) and cell.recognizer is None
+    assert cell.robot.fork() is cell.robot and cell.robot.situation_belief.shape == (0,)
+    with pytest.raises(RuntimeError, match="no recognizer"):
+        cell.robot.observe(None, 1.0)
+    logs = ScenarioRunner(cell).run()
+    assert len(logs) == 3 and all(not t.decisions and not t.takeovers for t in logs)
+
+
+@pytest.mark.parametrize("kind", ["proactive", "reactive"])
+def test_a_robots_fork_shares_nothing_a_run_changes(kind):
+    """A fresh Context's robot is a fork: running it leaves the robot it came from as it was (its
+    belief, its planner's random generator, what it learned), and a second fork runs the same."""
+    cell = make_cell(ScenarioConfig(robot=kind, tasks=4, seed=6))
+    robot = cell.robot
+    before = copy.deepcopy(getattr(robot, "learner", None).refused) if kind == "proactive" else None
+    runs = []
+    for _ in range(2):
+        twin = copy.copy(cell)
+        twin.robot = robot.fork()
+        twin.human = cell.human.fork()
+        twin.rng_har = copy.deepcopy(cell.rng_har)
+        runs.append(ScenarioRunner(twin).run())
+    assert runs[0] == runs[1]
+    if kind == "proactive":
+        assert robot.learner.refused == before and robot.learner.version == 0
+        assert runs[0] == ScenarioRunner(cell).run()  # the original, run last, gives the same too

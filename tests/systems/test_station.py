@@ -11,7 +11,7 @@ import pytest
 from cobot_drake.collab.arm_motion import inverse_kinematics
 from cobot_drake.collab.layout import load_layout
 from cobot_drake.scenario import ScenarioConfig
-from cobot_drake.station import build_station
+from cobot_drake.station import build_station, simulate
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -132,7 +132,7 @@ def test_recording_is_self_contained(tmp_path):
 def test_a_recording_takes_at_most_50_kb_per_simulated_second():
     from pydrake.geometry import Meshcat, MeshcatParams
     from cobot_drake.scenario import ScenarioConfig
-    from cobot_drake.station import build_station
+    from cobot_drake.station import build_station, simulate
     from cobot_drake.view import RECORDING_FPS
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     # two tasks (37 s): a single short task (11 s for seed 1) leaves each task's own frames (the
@@ -153,7 +153,7 @@ def test_the_board_records_every_visibility_from_its_first_frame():
     from pydrake.geometry import Meshcat, MeshcatParams
     from pydrake.systems.analysis import Simulator
     from cobot_drake.scenario import ScenarioConfig
-    from cobot_drake.station import build_station
+    from cobot_drake.station import build_station, simulate
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     station = build_station(ScenarioConfig(robot="proactive", tasks=1, seed=3), meshcat=meshcat)
     display = station.diagram.GetSubsystemByName("meshcat_display")
@@ -313,3 +313,43 @@ def test_a_record_path_that_cannot_be_written_is_refused_before_simulating(tmp_p
     assert proc.returncode == 2 and "/proc/no-such-folder" in proc.stderr, proc.stderr
     out = tmp_path / "o"
     assert not (out / "tasks.csv.partial").exists() and not (out / "tasks.csv").exists()  # before the first task
+
+
+def test_one_diagram_simulated_twice_from_fresh_contexts_gives_the_same_logs():
+    """Every run's state (the human's, the recognizer's and the planner's generators, what the robot
+    learns, the logger's records) lives in the Context, so a second run of the same diagram from a
+    fresh Context repeats the first, and both are the plant-free runner's."""
+    from cobot_drake.cell import scenario_runner
+    cfg = ScenarioConfig(robot="proactive", tasks=3, seed=5)
+    st = build_station(cfg)
+    first, _ = simulate(st)
+    second, _ = simulate(st, context=st.diagram.CreateDefaultContext())
+    assert first == second == scenario_runner(cfg).run()
+    assert st.cell.robot.learner.version == 0  # the declared robot is never the one that runs
+
+
+def test_the_human_alone_station_has_every_robots_ports_and_exports_them():
+    """The null robot has the planner's ports, so the human alone is wired like any robot; the
+    diagram exports the station's ports (EXPORTED) whichever robot it has."""
+    from cobot_drake.station import EXPORTED
+    alone, reactive = (build_station(ScenarioConfig(robot=r, tasks=1)) for r in ("none", "reactive"))
+    ports = [{d.get_output_port(i).get_name() for i in range(d.num_output_ports())}
+             for d in (alone.diagram, reactive.diagram)]
+    assert ports[0] == ports[1] == set(EXPORTED)
+    planner = alone.systems["robot_planner"]
+    assert planner.robot_kind == "none" and planner.n_states == 0
+    assert "activity_recognizer" not in alone.systems and "activity_recognizer" in reactive.systems
+    ctx = alone.diagram.CreateDefaultContext()
+    assert alone.diagram.GetOutputPort("recognized").Eval(ctx).step == 0  # nothing recognises her
+
+
+def test_no_system_looks_a_port_up_by_name_while_it_runs(monkeypatch):
+    """The systems keep their port handles: once built, a run asks no system for a port by name."""
+    from pydrake.systems.framework import LeafSystem
+    st = build_station(ScenarioConfig(robot="reactive", tasks=1, seed=2))
+    calls = []
+    for name in ("GetInputPort", "GetOutputPort"):
+        real = getattr(LeafSystem, name)
+        monkeypatch.setattr(LeafSystem, name, lambda self, n, _real=real: calls.append(n) or _real(self, n))
+    logs, _ = simulate(st)
+    assert len(logs) == 1 and calls == []
