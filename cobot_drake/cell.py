@@ -28,7 +28,7 @@ from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_p
 from .collab.robots import NullRobot, ProactiveRobot, ReactiveRobot, Robot
 from .collab.timing import Timing, load_timing
 from .collab.task import TaskRules
-from .scenario import ScenarioConfig
+from .scenario import ScenarioConfig, check_files
 
 
 @dataclass
@@ -49,7 +49,9 @@ class Cell:
 
 
 def make_cell(cfg: ScenarioConfig) -> Cell:
-    """The human, the recognizer, the robot and the task rules of scenario ``cfg``."""
+    """The human, the recognizer, the robot and the task rules of scenario ``cfg`` (the files it
+    names are checked first: :func:`.scenario.check_files`)."""
+    check_files(cfg)
     models = cfg.models_dir
     timing = load_timing(model_file("timing.yaml", models))
     if cfg.t_max_s is not None:
@@ -57,8 +59,9 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     timing = replace(timing.scaled(cfg.pace), drawn=timing.drawn and cfg.step_lengths == "drawn")
     layout = load_layout(model_file("layout.yaml", models))
     rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed(timing))
-    rng_human, rng_har, rng_planner, rng_person = (np.random.default_rng(s)
-                                                   for s in np.random.SeedSequence(cfg.seed).spawn(4))
+    # one stream per concern (a child of the seed keeps its stream whatever streams follow it)
+    rng_human, rng_har, rng_planner, rng_person, rng_belief = (np.random.default_rng(s)
+                                                               for s in np.random.SeedSequence(cfg.seed).spawn(5))
     schedule = load_schedule(model_file("schedule.yaml", models))
     types = load_human_types(models, schedule)
     for name, file, terminal in cfg.human_models:
@@ -80,7 +83,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     if cfg.robot != "none":
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
         recognizer = GestureClassifier(har, oracle=cfg.har == "oracle")
-        robot = make_robot(cfg, rng_planner, timing)
+        robot = make_robot(cfg, rng_planner, timing, rng_belief)
     return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
 
 
@@ -90,10 +93,11 @@ def scenario_runner(cfg: ScenarioConfig):
     return ScenarioRunner(make_cell(cfg))
 
 
-def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
+def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
     """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner
     (our timed model derived from ``timing``, our v2 model, or a POMDPX file), learning her answers
-    where ``cfg.learning`` says so (our models only)."""
+    where ``cfg.learning`` says so (our models only), its belief updated by the filter ``cfg.belief``
+    names (the particle filter draws from ``rng_belief``)."""
     from .collab.prior import Prior
     from .collab.timed_model import AnswerLearner, load_timed_proactive_model
     from .pomdp.planners import PlannerFactory
@@ -120,9 +124,14 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing):
     # the timed robot also decides at its last chance, four ticks early: the decision, the arm's
     # start, its status and the product's place each take a tick before the lift counts
     last_chance = derived.last_chance_s - 4 * cfg.period_s if timed and cfg.last_chance == "on" else None
+    updater = None  # the exact filter
+    if cfg.belief == "particles":
+        from .pomdp.belief import Recovery
+        from .pomdp.planning import ParticleUpdater
+        updater = ParticleUpdater(cfg.particles, rng_belief, Recovery.LIKELIHOOD)
     return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
                           planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
-                          last_chance_s=last_chance)
+                          last_chance_s=last_chance, updater=updater)
 
 
 class HumanModelWarning(UserWarning):

@@ -35,13 +35,8 @@ PROG = "run_scenario.py" if Path(sys.argv[0]).name == "run_scenario.py" else "co
 COMMANDS = ("run", "experiment", "calibrate", "ablation", "pomdp")
 
 
-RUN_FIELDS = ("robot", "tasks", "seed", "har", "planner", "robot_model", "reactive_rules", "reactions", "har_noise_m",
-              "trust_probability", "t_max_s", "step_lengths", "proactive_model", "learning", "prior_weight", "hazards",
-              "last_chance", "pace", "models_dir", "human_models", "strict", "human", "operator_fallback")
-
-
-# all but robot, tasks and seed, which the experiment sets, and the operator's fields
-EXPERIMENT_FIELDS = tuple(f for f in RUN_FIELDS if f not in ("robot", "tasks", "seed", "human", "operator_fallback"))
+RUN_FIELDS = schema.field_names()  # a single run takes every field with a flag
+EXPERIMENT_FIELDS = schema.field_names("shared")  # a study sets robot, tasks and seed per run; no operator
 
 
 ABLATION_FIELDS = ("reactions", "models_dir")  # the shared settings an ablation takes from the command line
@@ -52,9 +47,16 @@ def scenario_config(args, prog: str, names, base=None):
     cfg = schema.load_scenario(args.scenario, base or schema.ScenarioConfig()) if args.scenario else \
         (base or schema.ScenarioConfig())
     try:
-        return schema.apply_arguments(cfg, args, names)
+        cfg = schema.apply_arguments(cfg, args, names)
     except ConfigError as exc:
         raise UsageError(f"{prog}: argument {exc.field}: {exc.reason} (value: {exc.value!r})") from None
+    try:  # the files it names, before anything runs (a scenario file's own were checked as it was read)
+        return schema.check_files(cfg, "command line")
+    except ConfigError as exc:
+        spec = schema.FIELDS.get(exc.field.split(".")[0])
+        flag = exc.field if spec is None or not spec.cli else spec.cli if exc.field == spec.name else \
+            f"{spec.cli} ({exc.field})"
+        raise UsageError(f"{prog}: argument {flag}: {exc.reason} (value: {exc.value!r})") from None
 
 
 def add_size_arguments(p, scenarios: int, tasks: int | None, out: str,

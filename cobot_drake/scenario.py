@@ -13,9 +13,11 @@
 
 :class:`ScenarioConfig` validates every field on construction (also on ``dataclasses.replace``)
 and raises :class:`~cobot_drake.collab.config.ConfigError` naming the field and the value;
-:func:`load_scenario` names the file too. The command-line flags of ``run_scenario.py`` are
-derived from :data:`FIELDS` (:func:`add_arguments`, :func:`apply_arguments`), so the YAML keys,
-the flags and their checks are one list. Pure Python: checking a scenario never imports pydrake.
+:func:`load_scenario` names the file too. Each field declares its check, flag, help and scope on
+the dataclass itself (:func:`setting`); :data:`FIELDS` gathers them, and the command-line flags
+are derived from it (:func:`add_arguments`, :func:`apply_arguments`, :func:`field_names`), so the
+YAML keys, the flags and their checks are one list. Constructing a config reads no file
+(:func:`check_files` does, when the cell is made). Pure Python: it never imports pydrake.
 """
 
 from __future__ import annotations
@@ -90,13 +92,20 @@ class PlannerConfig:
         return PlannerConfig(self.kind, tuple({**dict(self.settings), **settings}.items()))
 
 
+SCOPES = ("run", "single", "shared")  # see Field.scope
+
+
 @dataclass(frozen=True)
 class Field:
-    """One scenario field: how it is checked, and its command-line flag (``flag=None``: not on
-    the command line; ``yaml=False``: set from code only)."""
+    """One scenario field: how it is checked, its command-line flag (``flag=None``: not on the
+    command line; ``yaml=False``: set from code only), and its scope: ``run``, a setting a study
+    gives each of its runs (robot, tasks, seed); ``single``, of a single run only (a person at the
+    panel); ``shared``, a setting every run of a study shares. ``robot``: the robot it configures
+    (None: the world, or every robot). Declared on the :class:`ScenarioConfig` field itself
+    (:func:`setting`); the name is the field's."""
 
     name: str
-    kind: str  # choice | count | seed | number | planner | path | human_models | period
+    kind: str  # choice | count | seed | number | planner | path | file | name | flag | human_models | period
     help: str
     choices: tuple[str, ...] = ()
     low: float = 0.0
@@ -104,6 +113,8 @@ class Field:
     optional: bool = False
     flag: str | None = ""  # "" → --name-with-dashes
     yaml: bool = True
+    scope: str = "shared"
+    robot: str | None = None
 
     @property
     def cli(self) -> str | None:
@@ -128,13 +139,9 @@ class Field:
             return float(value)
         if self.kind == "planner":
             return PlannerConfig.parse(value)
-        if self.kind == "path":
-            if not isinstance(value, (str, Path)) or not Path(value).is_dir():
-                raise bad("expected an existing folder")
-            return str(value)
-        if self.kind == "file":
-            if not isinstance(value, (str, Path)) or not Path(value).is_file():
-                raise bad("no such file")
+        if self.kind in ("path", "file"):  # whether it exists is checked when the cell is made (check_files)
+            if not isinstance(value, (str, Path)) or not str(value):
+                raise bad("expected a folder" if self.kind == "path" else "expected a file name")
             return str(value)
         if self.kind == "name":
             if not isinstance(value, str) or not value.isidentifier():
@@ -167,108 +174,84 @@ class Field:
         raise AssertionError(self.kind)
 
 
-FIELDS: dict[str, Field] = {f.name: f for f in (
-    Field("robot", "choice", "which robot works beside the human", ROBOTS),
-    Field("tasks", "count", "tasks in the scenario"),
-    Field("seed", "seed", "the scenario's seed: every random stream derives from it"),
-    Field("har", "choice", "model: the recognizer on noisy joints; oracle: the true gestures", HAR_KINDS),
-    Field("planner", "planner", "the proactive robot's planner: KIND or KIND:key=value,... "
-          f"(kinds: {', '.join(PLANNERS)})"),
-    Field("robot_model", "file", "the proactive robot's POMDP from a POMDPX file (the authors' 12-observation "
-          "model, or one with our 180 observations); default: models/proactive_robot.yaml", optional=True),
-    Field("reactive_rules", "choice", "how the reactive robot reads its state: the authors' rules (REFERENCE §2) "
-          "or our earlier variant", ("authors", "ours")),
-    Field("reactions", "name", "how the simulated human answers the robot: a reaction model, the file "
-          "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the authors' logs)"),
-    Field("proactive_model", "choice", "our proactive robot's model: timed (its clock and paces derived from "
-          "models/timing.yaml, models/proactive_timed.yaml) or v2 (models/proactive_robot.yaml, its clock typed)",
-          ("timed", "v2")),
-    Field("learning", "choice", "whether our proactive robot learns her answers to its take-overs and reminders "
-          "across the tasks of a scenario (unseen-accepted: also counting a take-over the task's end cut short as "
-          "accepted)", ("on", "off", "unseen-accepted")),
-    Field("prior_weight", "number", "the weight, in observations, of the designed answers the robot starts from",
-          low=1e-6, high=1e6),
-    Field("hazards", "choice", "the timed model's hazard of losing the product: each phase's own (the chance that "
-          "the next decision comes after the last chance), or the late phase's only", ("phases", "late")),
-    Field("last_chance", "choice", "whether the timed robot also decides at its last chance to take over when her "
-          "step is still going on", ("on", "off")),
-    Field("pace", "number", "scales every step length of the human (the robot's model is derived from the same "
-          "scaled timing)", low=0.1, high=10.0),
-    Field("step_lengths", "choice", "her step lengths: drawn from the log-normals fitted to the logged lengths "
-          "(models/timing.yaml), or fixed at their medians", ("drawn", "fixed")),
-    Field("human", "choice", "who plays the worker: the simulated types, or a person at the Meshcat panel "
-          "(needs --meshcat)", ("simulated", "operator")),
-    Field("operator_fallback", "choice", "what an operator human does in a step nobody picked for: idle, or her "
-          "type's policy", ("idle", "policy")),
-    Field("har_noise_m", "number", "HAR sensor noise σ in metres (default: the calibrated 0.022)", low=0.0, high=1.0,
-          optional=True),
-    Field("trust_probability", "number", "P(the human trusts the robot), per scenario", low=0.0, high=1.0,
-          optional=True),
-    Field("t_max_s", "number", "the task's time limit in seconds", low=1.0, high=3600.0, optional=True),
-    Field("models_dir", "path", "a folder of model files (human types, schedule, ...): each replaces the shipped "
-          "file of its name, the others stay",
-          optional=True),
-    Field("human_models", "human_models", "a human type from a POMDPX MDP, solved as the file defines it: "
-          "TYPE=FILE[:terminal=GS,GF] (terminal: force these states terminal)", flag="--human-model"),
-    Field("strict", "flag", "refuse a human type loaded from POMDPX that cannot finish a task alone "
-          "(default: warn on stderr)"),
-    Field("period_s", "period", "tick of the scheduler, human, planner and executor", low=1e-3, high=1.0, flag=None,
-          yaml=False),
-    Field("time_step_s", "period", "the plant's time step", low=1e-4, high=0.1, flag=None, yaml=False),
-)}
+def setting(default, kind: str, help: str, **spec):
+    """A :class:`ScenarioConfig` field with its :class:`Field` (kind, help, flag, scope, ...)."""
+    return dataclasses.field(default=default, metadata={"setting": dict(kind=kind, help=help, **spec)})
 
 
 @dataclass(frozen=True)
 class ScenarioConfig:
-    """One run of the cell. Every field is checked on construction (see :data:`FIELDS`)."""
+    """One run of the cell. Each field carries its check, flag, help and scope (:class:`Field`,
+    gathered in :data:`FIELDS`) and is checked on construction; whether its files exist is checked
+    when the cell is made (:func:`check_files`)."""
 
-    robot: str = "proactive"
-    tasks: int = 40
-    seed: int = 0
-    har: str = "model"
-    planner: PlannerConfig = PlannerConfig()
-    robot_model: str | None = None  # None: models/proactive_robot.yaml
-    reactive_rules: str = "authors"
-    reactions: str = "paper"  # models/reactions_<name>.yaml
-    proactive_model: str = "timed"  # timed | v2
-    learning: str = "on"  # on | off | unseen-accepted: our proactive robot learns her answers
-    prior_weight: float = Prior.weight  # its reason: cobot_drake.collab.prior.Prior
-    hazards: str = "phases"  # phases | late (the timed model)
-    last_chance: str = "on"  # on | off: the timed robot decides at its last chance too
-    pace: float = 1.0  # her step lengths, scaled
-    step_lengths: str = "drawn"  # drawn | fixed (the medians of models/timing.yaml)
-    human: str = "simulated"  # simulated | operator (a person picks her gestures)
-    operator_fallback: str = "idle"
-    har_noise_m: float | None = None  # None: the calibrated default
-    trust_probability: float | None = None
-    t_max_s: float | None = None
-    models_dir: str | None = None  # None: the shipped models
-    human_models: tuple[tuple[str, str, tuple[str, ...] | None], ...] = ()  # (type, POMDPX file, terminal|None)
-    strict: bool = False
-    period_s: float = 0.05
+    robot: str = setting("proactive", "choice", "which robot works beside the human", choices=ROBOTS, scope="run")
+    tasks: int = setting(40, "count", "tasks in the scenario", scope="run")
+    seed: int = setting(0, "seed", "the scenario's seed: every random stream derives from it", scope="run")
+    har: str = setting("model", "choice", "model: the recognizer on noisy joints; oracle: the true gestures",
+                       choices=HAR_KINDS)
+    planner: PlannerConfig = setting(PlannerConfig(), "planner", "the proactive robot's planner: KIND or "
+                                     f"KIND:key=value,... (kinds: {', '.join(PLANNERS)})", robot="proactive")
+    robot_model: str | None = setting(None, "file", "the proactive robot's POMDP from a POMDPX file (the authors' "
+                                      "12-observation model, or one with our 180 observations); default: "
+                                      "models/proactive_robot.yaml", optional=True, robot="proactive")
+    reactive_rules: str = setting("authors", "choice", "how the reactive robot reads its state: the authors' rules "
+                                  "(REFERENCE §2) or our earlier variant", choices=("authors", "ours"), robot="reactive")
+    reactions: str = setting("paper", "name", "how the simulated human answers the robot: a reaction model, the file "
+                             "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the "
+                             "authors' logs)")
+    proactive_model: str = setting("timed", "choice", "our proactive robot's model: timed (its clock and paces derived "
+                                   "from models/timing.yaml, models/proactive_timed.yaml) or v2 "
+                                   "(models/proactive_robot.yaml, its clock typed)", choices=("timed", "v2"),
+                                   robot="proactive")
+    learning: str = setting("on", "choice", "whether our proactive robot learns her answers to its take-overs and "
+                            "reminders across the tasks of a scenario (unseen-accepted: also counting a take-over the "
+                            "task's end cut short as accepted)", choices=("on", "off", "unseen-accepted"),
+                            robot="proactive")
+    prior_weight: float = setting(Prior.weight, "number", "the weight, in observations, of the designed answers the "
+                                  "robot starts from (its reason: cobot_drake.collab.prior.Prior)", low=1e-6, high=1e6,
+                                  robot="proactive")
+    hazards: str = setting("phases", "choice", "the timed model's hazard of losing the product: each phase's own (the "
+                           "chance that the next decision comes after the last chance), or the late phase's only",
+                           choices=("phases", "late"), robot="proactive")
+    last_chance: str = setting("on", "choice", "whether the timed robot also decides at its last chance to take over "
+                               "when her step is still going on", choices=("on", "off"), robot="proactive")
+    belief: str = setting("exact", "choice", "how our proactive robot folds each observation into its belief: the "
+                          "exact Bayes filter, or a particle filter of --particles states",
+                          choices=("exact", "particles"), robot="proactive")
+    # 2000 particles: a state's share is then off by at most √(¼/2000) ≈ 1.1 points (one σ)
+    particles: int = setting(2000, "count", "the particle filter's particles", robot="proactive")
+    pace: float = setting(1.0, "number", "scales every step length of the human (the robot's model is derived from the "
+                          "same scaled timing)", low=0.1, high=10.0)
+    step_lengths: str = setting("drawn", "choice", "her step lengths: drawn from the log-normals fitted to the logged "
+                                "lengths (models/timing.yaml), or fixed at their medians", choices=("drawn", "fixed"))
+    human: str = setting("simulated", "choice", "who plays the worker: the simulated types, or a person at the "
+                         "Meshcat panel (needs --meshcat)", choices=("simulated", "operator"), scope="single")
+    operator_fallback: str = setting("idle", "choice", "what an operator human does in a step nobody picked for: "
+                                     "idle, or her type's policy", choices=("idle", "policy"), scope="single")
+    har_noise_m: float | None = setting(None, "number", "HAR sensor noise σ in metres (default: the calibrated 0.022)",
+                                        low=0.0, high=1.0, optional=True)
+    trust_probability: float | None = setting(None, "number", "P(the human trusts the robot), per scenario", low=0.0,
+                                              high=1.0, optional=True)
+    t_max_s: float | None = setting(None, "number", "the task's time limit in seconds", low=1.0, high=3600.0,
+                                    optional=True)
+    models_dir: str | None = setting(None, "path", "a folder of model files (human types, schedule, ...): each "
+                                     "replaces the shipped file of its name, the others stay", optional=True)
+    human_models: tuple[tuple[str, str, tuple[str, ...] | None], ...] = setting(
+        (), "human_models", "a human type from a POMDPX MDP, solved as the file defines it: "
+        "TYPE=FILE[:terminal=GS,GF] (terminal: force these states terminal)", flag="--human-model")
+    strict: bool = setting(False, "flag", "refuse a human type loaded from POMDPX that cannot finish a task alone "
+                           "(default: warn on stderr)")
+    period_s: float = setting(0.05, "period", "tick of the scheduler, human, planner and executor", low=1e-3, high=1.0,
+                              flag=None, yaml=False)
     # one plant step per tick: the arm follows its executor's path about as closely as at 10 ms
     # (palm 7 mm off on average either way, 59 mm against 42 mm at worst over a 40-task run:
     # benchmarks/bench_diagram.py), and no task rule reads the plant (the same task logs)
-    time_step_s: float = 0.05
+    time_step_s: float = setting(0.05, "period", "the plant's time step", low=1e-4, high=0.1, flag=None, yaml=False)
 
     def __post_init__(self):
         for name, spec in FIELDS.items():
             object.__setattr__(self, name, spec.check(getattr(self, name)))
-        from .collab.reactions import reaction_models
-        known_reactions = reaction_models(self.models_dir)
-        if self.reactions not in known_reactions:
-            raise ConfigError(SOURCE, "reactions", self.reactions, "no such reaction model; available: "
-                              f"{', '.join(known_reactions)} (files reactions_NAME.yaml)")
-        if self.human_models:
-            from .collab.schedule import load_schedule
-            from .collab.config import model_file
-            known = load_schedule(model_file("schedule.yaml", self.models_dir)).type_names
-            for type_name, file, _ in self.human_models:
-                if type_name not in known:
-                    raise ConfigError(SOURCE, f"human_models.{type_name}", type_name,
-                                      f"not a registered human type; registered: {', '.join(known)}")
-                if not Path(file).is_file():
-                    raise ConfigError(SOURCE, f"human_models.{type_name}", file, "no such file")
 
     def as_dict(self) -> dict:
         """Plain values (the planner as a mapping), e.g. for JSON."""
@@ -277,6 +260,44 @@ class ScenarioConfig:
         d["human_models"] = {t: {"file": f, "terminal": None if term is None else list(term)}
                              for t, f, term in self.human_models}
         return d
+
+
+# every field's Field, from the dataclass: the YAML keys, the flags and their checks are this one list
+FIELDS: dict[str, Field] = {f.name: Field(f.name, **f.metadata["setting"]) for f in dataclasses.fields(ScenarioConfig)}
+
+
+def field_names(*scopes: str) -> tuple[str, ...]:
+    """The fields with a command-line flag whose scope is one of ``scopes`` (default: every scope)."""
+    unknown = set(scopes) - set(SCOPES)
+    if unknown:
+        raise ValueError(f"unknown scope(s) {sorted(unknown)}; scopes: {', '.join(SCOPES)}")
+    return tuple(n for n, f in FIELDS.items() if f.cli is not None and (not scopes or f.scope in scopes))
+
+
+def check_files(cfg: ScenarioConfig, source=SOURCE) -> ScenarioConfig:
+    """``cfg`` if every file and folder it names exists (the models folder, the robot's model, the
+    reaction model, the human models and their types); else :class:`ConfigError` naming ``source``,
+    the field and the value. The cell calls it when it is made; the command line before it runs."""
+    if cfg.models_dir is not None and not Path(cfg.models_dir).is_dir():
+        raise ConfigError(source, "models_dir", cfg.models_dir, "expected an existing folder")
+    if cfg.robot_model is not None and not Path(cfg.robot_model).is_file():
+        raise ConfigError(source, "robot_model", cfg.robot_model, "no such file")
+    from .collab.reactions import reaction_models
+    known_reactions = reaction_models(cfg.models_dir)
+    if cfg.reactions not in known_reactions:
+        raise ConfigError(source, "reactions", cfg.reactions, "no such reaction model; available: "
+                          f"{', '.join(known_reactions)} (files reactions_NAME.yaml)")
+    if cfg.human_models:
+        from .collab.schedule import load_schedule
+        from .collab.config import model_file
+        known = load_schedule(model_file("schedule.yaml", cfg.models_dir)).type_names
+        for type_name, file, _ in cfg.human_models:
+            if type_name not in known:
+                raise ConfigError(source, f"human_models.{type_name}", type_name,
+                                  f"not a registered human type; registered: {', '.join(known)}")
+            if not Path(file).is_file():
+                raise ConfigError(source, f"human_models.{type_name}", file, "no such file")
+    return cfg
 
 
 def _with_source(source, exc: ConfigError) -> ConfigError:
@@ -291,8 +312,8 @@ def _relative_to(folder: Path, spec):
 
 
 def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConfig:
-    """A scenario YAML file over ``base``; relative paths are read from the file's folder.
-    Errors name the file, the key and the value."""
+    """A scenario YAML file over ``base``; relative paths are read from the file's folder, and the
+    files it names must exist (:func:`check_files`). Errors name the file, the key and the value."""
     path, data = load_yaml(path, allow_empty=True)
     values = {}
     for key, value in data.items():
@@ -306,7 +327,7 @@ def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConf
             value = {t: _relative_to(path.parent, spec) for t, spec in value.items()}
         values[key] = value
     try:
-        return dataclasses.replace(base, **values)
+        return check_files(dataclasses.replace(base, **values), path)
     except ConfigError as exc:
         raise _with_source(path, exc) from None
 

@@ -18,3 +18,11 @@ def test_every_subpackage_is_listed_for_the_wheel():
     assert found <= listed, f"not listed in pyproject.toml [tool.setuptools] packages: {sorted(found - listed)}"
     for name, folder in mapped.items():
         assert (REPO / folder).is_dir(), name
+
+
+def test_every_data_file_in_a_code_package_is_listed_for_the_wheel():
+    """A YAML file inside a code package (the reference numbers) ships only if package-data names it."""
+    data = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
+    for path in (REPO / "cobot_drake").rglob("*.yaml"):
+        package = ".".join(("cobot_drake", *path.parent.relative_to(REPO / "cobot_drake").parts))
+        assert any(Path(path.name).match(pattern) for pattern in data.get(package, ())), (package, path.name)

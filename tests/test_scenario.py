@@ -31,13 +31,56 @@ def test_defaults_and_the_nested_planner():
     ({"planner": {"kind": "despot", "trails": 5}}, "planner.trails", "unknown setting"),
     ({"planner": {"kind": "sarsop"}}, "planner.kind", "unknown planner"),
     ({"planner": "despot:trials=0"}, "planner.trials", "expected a value in"),
-    ({"human_models": {"grumpy": "x.pomdpx"}}, "human_models.grumpy", "not a registered human type"),
-    ({"models_dir": "/no/such/folder"}, "models_dir", "existing folder"),
+    ({"models_dir": 3}, "models_dir", "expected a folder"),
+    ({"robot_model": ""}, "robot_model", "expected a file name"),
 ])
 def test_every_field_is_checked_on_construction(change, field, reason):
     with pytest.raises(ConfigError, match=reason) as exc:
         dataclasses.replace(ScenarioConfig(), **change)
     assert exc.value.field == field
+
+
+@pytest.mark.parametrize("change, field, reason", [
+    ({"human_models": {"grumpy": "x.pomdpx"}}, "human_models.grumpy", "not a registered human type"),
+    ({"human_models": {"tired": "/no/such.pomdpx"}}, "human_models.tired", "no such file"),
+    ({"models_dir": "/no/such/folder"}, "models_dir", "existing folder"),
+    ({"robot_model": "/no/such.pomdpx"}, "robot_model", "no such file"),
+    ({"reactions": "grumpy"}, "reactions", "no such reaction model"),
+])
+def test_the_files_a_config_names_are_checked_when_the_cell_is_made(change, field, reason, monkeypatch):
+    """Constructing a config reads no file; making its cell checks every file it names first."""
+    import builtins
+    import io
+    import os
+    from cobot_drake.cell import make_cell
+    from cobot_drake.scenario import check_files
+    touched = []
+    for module, name in ((builtins, "open"), (io, "open"), (os, "stat"), (os, "scandir"), (os, "listdir")):
+        real = getattr(module, name)
+        monkeypatch.setattr(module, name, lambda *a, _real=real, _name=name, **k: touched.append(_name) or _real(*a, **k))
+    cfg = dataclasses.replace(ScenarioConfig(robot="none", tasks=1), **change)
+    monkeypatch.undo()
+    assert touched == []
+    check_files(ScenarioConfig(robot="none", tasks=1, models_dir=str(REPO / "models")))  # a good one passes
+    for check in (check_files, make_cell):
+        with pytest.raises(ConfigError, match=reason) as exc:
+            check(cfg)
+        assert exc.value.field == field
+
+
+def test_each_field_declares_its_check_flag_help_and_scope_on_the_dataclass():
+    """FIELDS is gathered from the dataclass, and a study's shared fields are those of scope shared:
+    a field appended anywhere lands in the right lists with no list to edit."""
+    from cobot_drake.cli_args import EXPERIMENT_FIELDS, RUN_FIELDS
+    from cobot_drake.scenario import SCOPES, field_names
+    assert list(FIELDS) == [f.name for f in dataclasses.fields(ScenarioConfig)]
+    assert all(f.scope in SCOPES and f.help for f in FIELDS.values())
+    assert RUN_FIELDS == field_names() and set(RUN_FIELDS) == {n for n, f in FIELDS.items() if f.cli}
+    assert EXPERIMENT_FIELDS == tuple(n for n in RUN_FIELDS if FIELDS[n].scope == "shared")
+    assert {"robot", "tasks", "seed", "human", "operator_fallback"}.isdisjoint(EXPERIMENT_FIELDS)
+    assert FIELDS["learning"].robot == "proactive" and FIELDS["reactive_rules"].robot == "reactive"
+    with pytest.raises(ValueError, match="unknown scope"):
+        field_names("per-run")
 
 
 def test_yaml_names_the_file_the_key_and_the_value(tmp_path):

@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 from .robot_models import STAGE1, STAGE2
+from .reference_numbers import reference_numbers
 
 
 @dataclass(frozen=True)
@@ -158,44 +159,49 @@ def help_accepted(tasks: Sequence[TaskLog]) -> float | None:
     return sum(flags) / len(flags) if flags else None
 
 
-def _ref(paper=None, logs=None, first=None) -> dict:
-    return {k: v for k, v in zip(REFERENCES, (paper, logs, first)) if v}
+def _ref(key: str) -> dict:
+    """Metric ``key``'s reference values by column of :data:`REFERENCES` and condition
+    (``reference_numbers.yaml``: table1)."""
+    given = reference_numbers()["table1"].get(key, {})
+    unknown = set(given) - set(REFERENCES)
+    if unknown:
+        raise ValueError(f"reference_numbers.yaml: table1.{key}: unknown column(s) {sorted(unknown)}; "
+                         f"columns: {', '.join(REFERENCES)}")
+    return {column: dict(given[column]) for column in REFERENCES if column in given}
 
 
 METRICS: dict[str, Metric] = {m.key: m for m in (
     Metric("success_rate", "Success rate", "%", "share of the scenario's tasks whose product reached a green "
            "container", lambda ts: sum(t.outcome == "success" for t in ts) / len(ts),
            per_task=lambda t: float(t.outcome == "success"), task_column="success", task_format="{:.0f}",
-           references=_ref({"proactive": 0.87, "reactive": 0.73}, {"proactive": 0.865, "reactive": 0.730,
-                                                                   "human_alone": 0.575},
-                           {"proactive": 0.843, "reactive": 0.766}), plot=True),
+           references=_ref("success_rate"), plot=True),
     Metric("warnings_per_scenario", "Warnings per scenario", "count", "the human's stop gestures over the scenario "
            "(the logs' published column marks robot steps in WarningReceived; their stop gestures number 1.6 and "
            "10.2)", lambda ts: sum(t.warnings for t in ts), per_task=lambda t: t.warnings, task_column="warnings",
-           task_format="{:d}", references=_ref({"proactive": 1.6, "reactive": 13.8}, {"proactive": 1.6, "reactive": 13.8}),
+           task_format="{:d}", references=_ref("warnings_per_scenario"),
            plot=True),
     Metric("mean_reward", "Reward per task", "reward", "mean over tasks of the sum of the robot's rewards "
            "R(a_k, truth_k+1)", lambda ts: sum(t.reward for t in ts) / len(ts), per_task=lambda t: t.reward,
            task_column="reward", robot_only=True,
-           references=_ref({"proactive": 4.37, "reactive": 2.10}, {"proactive": 4.38, "reactive": 2.10}), plot=True),
+           references=_ref("mean_reward"), plot=True),
     Metric("mean_task_duration_s", "Task duration (s)", "s", "mean time from task start to the tray event",
            lambda ts: sum(t.duration_s for t in ts) / len(ts), per_task=lambda t: t.duration_s,
            task_column="duration_s",
-           references=_ref({"proactive": 21.40, "reactive": 24.77}, {"proactive": 21.41, "reactive": 24.75})),
+           references=_ref("mean_task_duration_s")),
     Metric("estimation_accuracy", "Estimation accuracy (the paper's stage-1 row)", "%",
            "per task, the share of the robot's decisions whose estimate (belief argmax, or the reactive robot's "
            "observed state) equals the ground truth in the robot's own terms, over all states; mean over the "
            "tasks with a decision", _mean_over_tasks(estimation_accuracy), per_task=estimation_accuracy,
-           task_column="estimation_accuracy", task_format="{:.4f}", robot_only=True, references=_ref({"proactive": 0.7926}, {"proactive": 0.790, "reactive": 0.784})),
+           task_column="estimation_accuracy", task_format="{:.4f}", robot_only=True, references=_ref("estimation_accuracy")),
     Metric("help_accepted", "Take-overs accepted (the paper's stage-2 row)", "%",
            "the share of the robot's take-overs (grasps begun) not answered by a stop gesture",
            help_accepted, per_task=lambda t: help_accepted([t]), robot_only=True,
-           references=_ref({"proactive": 0.7137, "reactive": 0.4469}, {"proactive": 0.718, "reactive": 0.447})),
+           references=_ref("help_accepted")),
     Metric("stage1_group_accuracy", "Stage-1 situations estimated exactly (ours)", "%",
            "over the proactive robot's decisions whose truth is a stage-1 situation {MayNotBeCapable, MayBeTired, "
            "NoFocus}, the share estimated exactly (pooled over the scenario); not the paper's stage-1 row",
            _pooled(1, ("proactive",)), per_task=lambda t: t.accuracy(1), task_column="stage1_group_accuracy",
-           task_format="{:.4f}", references=_ref(logs={"proactive": 0.389})),
+           task_format="{:.4f}", references=_ref("stage1_group_accuracy")),
     Metric("stage2_help_judgement", "Stage-2 help judged right (ours)", "%",
            "over decisions whose truth is a stage-2 situation {NeedsToBeReminded, NeedsHelp, NoNeedHelp}, the share "
            "whose does-she-need-help judgement is right (pooled over the scenario); not the paper's stage-2 row",

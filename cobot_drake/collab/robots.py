@@ -14,7 +14,7 @@ from typing import Callable, Protocol, runtime_checkable
 
 import numpy as np
 
-from ..pomdp.belief import Recovery, predict, update
+from ..pomdp.belief import BeliefUpdater, ExactUpdater, Recovery, predict
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
@@ -74,7 +74,8 @@ class ProactiveRobot:
     def __init__(self, model: POMDP, planner: Planner, recovery: Recovery | str = Recovery.LIKELIHOOD,
                  observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None,
                  learner=None, planner_for: Callable[[POMDP], Planner] | None = None, plan_while_waiting: bool = False,
-                 phase_from_clock: bool = False, last_chance_s: float | None = None):
+                 phase_from_clock: bool = False, last_chance_s: float | None = None,
+                 updater: BeliefUpdater | None = None):
         """By default an observation is coded with the robot's own context (its last attempt
         failed, the task phase of ``clock``) into :data:`.observation.CONTEXT_OBSERVATIONS`;
         ``observation_code`` replaces that, e.g. :func:`.observation.reference_code` runs the
@@ -86,11 +87,13 @@ class ProactiveRobot:
         take-over that model assumes the real one. With ``phase_from_clock`` the belief takes the task
         phase from the clock at each observation (a long step of hers can skip a phase the model's
         flow would pass through). With ``last_chance_s`` it also decides then, if her step is still
-        going on (:class:`.processes.PlannerProcess`)."""
+        going on (:class:`.processes.PlannerProcess`). ``updater`` folds each observation into the
+        belief (default: the exact filter with ``recovery``)."""
         self.plan_while_waiting, self.phase_from_clock = plan_while_waiting, phase_from_clock
         self.last_chance_s = last_chance_s
         self._last_obs: Observation | None = None
         self.model, self.planner, self.recovery = model, planner, Recovery(recovery)
+        self.updater = updater if updater is not None else ExactUpdater(self.recovery)
         self.learner, self.planner_for = learner, planner_for
         self._asked = None  # (action, belief when decided) of an action she has yet to answer
         self._decided = None
@@ -165,11 +168,11 @@ class ProactiveRobot:
         if self.phase_from_clock and not first:
             prior = self._at_phase(predict(self.model, self.belief, self.last_action),
                                    self.clock.phase(task_time_s, obs.gesture))
-            self.belief = update(self.model, prior, self.last_action, self.code(obs, task_time_s), self.recovery,
-                                 transition=False)
+            self.belief = self.updater.update(self.model, prior, self.last_action, self.code(obs, task_time_s),
+                                              transition=False)
         else:
-            self.belief = update(self.model, self.belief, self.last_action, self.code(obs, task_time_s),
-                                 self.recovery, transition=not first)
+            self.belief = self.updater.update(self.model, self.belief, self.last_action, self.code(obs, task_time_s),
+                                              transition=not first)
         self.previous_gesture = obs.gesture
         self._last_obs = obs
         return self.estimate

@@ -7,7 +7,7 @@ from .evaluate import evaluate  # (a name of a module of its own too: bound now,
 # every other name is loaded from its module on first use, so importing one light module of the
 # engine (the planner registry, the model) does not load the numba-compiled planners
 _MODULES = {  # module: the names it gives
-    "belief": ("ImpossibleObservation", "Recovery", "update"),
+    "belief": ("BeliefUpdater", "ExactUpdater", "ImpossibleObservation", "Recovery", "update"),
     "cassandra": ("CassandraError", "read_cassandra", "write_cassandra"),
     "despot": ("DESPOT", "DESPOTConfig"),
     "files": ("read_model",),
@@ -15,7 +15,7 @@ _MODULES = {  # module: the names it gives
     "model": ("ModelError", "POMDP"),
     "offline": ("AlphaVectorPolicy", "OfflineSolution", "solve"),
     "planners": ("PLANNERS", "make_planner"),
-    "planning": ("ParticleBelief", "PlanResult", "SearchStats"),
+    "planning": ("ParticleBelief", "ParticleUpdater", "PlanResult", "SearchStats"),
     "pomcp": ("POMCP", "POMCPConfig"),
     "pomdpx": ("POMDPXError", "read_pomdpx"),
     "pomdpx_write": ("write_pomdpx",),

@@ -1,8 +1,12 @@
-"""Exact Bayes filter over a discrete POMDP: b'(s') ∝ O(o|s',a) Σ_s T(s'|s,a) b(s)."""
+"""Belief updates over a discrete POMDP: the exact Bayes filter b'(s') ∝ O(o|s',a) Σ_s T(s'|s,a) b(s)
+(:func:`update`), and the :class:`BeliefUpdater` seam a robot is given one through: the exact
+filter (:class:`ExactUpdater`) or a particle filter (:class:`.planning.ParticleUpdater`)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import Enum
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -58,3 +62,26 @@ def update(model: POMDP, belief: np.ndarray, action: int, observation: int,
         if likelihood.sum() > 0.0:
             return likelihood / likelihood.sum()
     raise ImpossibleObservation(model, action, observation)
+
+
+@runtime_checkable
+class BeliefUpdater(Protocol):
+    """How a robot folds one observation into its belief over the model's states (pomdp_py's belief
+    update, POMDPs.jl's ``Updater``). The belief is a distribution over ``model.states`` either way."""
+
+    def update(self, model: POMDP, belief: np.ndarray, action: int, observation: int,
+               transition: bool = True) -> np.ndarray:
+        """The belief after ``action`` and ``observation`` (``transition=False``: ``belief`` is
+        already of the state observed, so only the observation is weighed in)."""
+
+
+@dataclass(frozen=True)
+class ExactUpdater:
+    """The exact Bayes filter (:func:`update`)."""
+
+    recovery: Recovery = Recovery.RAISE
+
+    def update(self, model: POMDP, belief: np.ndarray, action: int, observation: int,
+               transition: bool = True) -> np.ndarray:
+        return update(model, belief, action, observation, self.recovery, transition)
+

@@ -53,10 +53,15 @@ class ParticleBelief:
     def sample(self, rng: np.random.Generator, size: int) -> np.ndarray:
         return self.states[rng.choice(self.n, size=size, p=self.weights)]
 
-    def update(self, action: int, observation: int) -> None:
+    def update(self, action: int, observation: int, transition: bool = True) -> None:
+        """Move each particle by T( · | s, a) (``transition=False``: they are already of the state
+        observed) and weigh it by O(o | s', a)."""
         m = self.model
-        cum = np.cumsum(m.T[action][self.states], axis=1)
-        nxt = np.minimum((cum < self.rng.random(self.n)[:, None]).sum(axis=1), m.n_states - 1)
+        if transition:
+            cum = np.cumsum(m.T[action][self.states], axis=1)
+            nxt = np.minimum((cum < self.rng.random(self.n)[:, None]).sum(axis=1), m.n_states - 1)
+        else:
+            nxt = self.states
         w = self.weights * m.O[action][nxt, observation]
         if w.sum() <= 0.0:
             likelihood = m.O[action][:, observation]
@@ -71,6 +76,27 @@ class ParticleBelief:
             self.states = self.states[self.rng.choice(self.n, size=self.n, p=w)]
             w = np.full(self.n, 1.0 / self.n)
         self.weights = w
+
+
+
+@dataclass
+class ParticleUpdater:
+    """The particle filter as a :class:`.belief.BeliefUpdater`: ``n`` particles drawn from the
+    belief, filtered by :class:`ParticleBelief`, their weighted histogram the new belief."""
+
+    n: int
+    rng: np.random.Generator
+    recovery: Recovery = Recovery.RAISE
+
+    def __post_init__(self):
+        if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 1:
+            raise ValueError(f"a particle filter needs at least one particle, got {self.n!r}")
+
+    def update(self, model: POMDP, belief: np.ndarray, action: int, observation: int,
+               transition: bool = True) -> np.ndarray:
+        particles = ParticleBelief(model, self.n, self.rng, belief, self.recovery)
+        particles.update(action, observation, transition)
+        return particles.probabilities()
 
 
 def as_distribution(model: POMDP, belief) -> np.ndarray:

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..collab.human_types import WALKS_AWAY_FROM
+from ..collab.reference_numbers import reference_numbers, shares
 from ..scenario import ScenarioConfig
 from ..stats import wilson_interval
 from .folders import output_folder, write_atomic
@@ -41,47 +42,55 @@ BINS = ((1, 10), (11, 20), (21, 30), (31, 40))
 # worker; their thinker stalls and retries, read as our stubborn; AUTHORS-LOGS §3)
 TYPE_OF_AUTHORS = {"normal": "default", "stubborn": "thinker", "tired": "tired", "distracted": "distracted"}
 
+# the logs' numbers (collab/reference_numbers.yaml, each with where it is from)
+_ALONE, _ANSWERS, _RUNS = (reference_numbers()[k] for k in ("human_alone", "answers", "reactive_runs"))
+
+
+def _span(key: str) -> tuple[int, int]:
+    """"10-15" → (10, 15)."""
+    a, b = key.split("-")
+    return int(a), int(b)
+
+
+def _step(key: str) -> tuple[str, str]:
+    """"Evaluating/idle" → ("Evaluating", "idle")."""
+    state, action = key.split("/")
+    return state, action
+
+
 # AUTHORS-LOGS §3: the human alone (2 runs × 40 tasks; n = 20 per bin)
-ALONE_SUCCESS_BY_BIN = ((17, 20), (14, 20), (10, 20), (5, 20))
-ALONE_SUCCESS_BY_TYPE = {"normal": (29, 35), "stubborn": (7, 20), "tired": (8, 18), "distracted": (2, 7)}
-SUCCESS_PER_ATTEMPT_BY_BIN = ((17, 27), (14, 28), (10, 26), (5, 17))
-SECONDS_IN_STATE_BY_BIN = {"Evaluating": (12.8, 11.9, 15.5, 13.0), "FailedToGrasp": (1.0, 2.9, 3.0, 2.6),
-                           "NoAttention": (0.0, 0.0, 0.7, 0.9), "Tired": (0.0, 0.0, 0.0, 4.7)}
-ATTEMPTS_PER_TASK = 1.23
+ALONE_SUCCESS_BY_BIN = shares(_ALONE["success_by_block"])
+ALONE_SUCCESS_BY_TYPE = {ty: tuple(kn) for ty, kn in _ALONE["success_by_type"].items()}
+SUCCESS_PER_ATTEMPT_BY_BIN = shares(_ALONE["success_per_attempt_by_block"])
+SECONDS_IN_STATE_BY_BIN = {state: tuple(v) for state, v in _ALONE["seconds_in_state_by_block"].items()}
+ATTEMPTS_PER_TASK = _ALONE["attempts_per_task"]
 # median [IQR] from one human step to the next (all conditions); None: no range given
-STEP_DURATIONS = {("TaskHuman", "idle"): (4.1, 3.1, 5.6), ("Evaluating", "idle"): (6.4, 4.5, 8.5),
-                  ("*", "failed attempt"): (7.6, 6.4, 8.4), ("FailedToGrasp", "idle"): (7.1, 5.6, 10.1),
-                  ("Evaluating", "lookAround"): (7.1, None, None), ("NoAttention", "lookAround"): (6.8, 4.7, 9.1),
-                  ("WarningTheRobot", "warnRobot"): (9.2, 6.9, 10.8), ("Tired", "walkAway"): (11.9, 7.5, 15.9)}
+STEP_DURATIONS = {_step(k): tuple(v) for k, v in _ALONE["step_durations"].items()}
 # AUTHORS-LOGS §4: take-overs refused (stop gesture / grasps), by when the take-over began and by her state
-REFUSED_BY_TIME = {"reactive": {(10, 15): (11, 12), (15, 20): (20, 35), (20, 25): (18, 51), (25, 30): (4, 30),
-                                (30, 99): (3, 11)},
-                   "proactive": {(10, 15): (1, 2), (15, 20): (2, 11), (20, 25): (2, 23), (25, 30): (1, 17),
-                                 (30, 99): (0, 3)}}
-REFUSED_BY_STATE = {"reactive": {("FailedToGrasp",): (24, 40), ("Evaluating",): (21, 59), ("Tired",): (0, 10),
-                                 ("NoAttention", "RobotIsWarned", "Recovery"): (2, 13)},
-                    "proactive": {("Evaluating",): (6, 32), ("FailedToGrasp",): (0, 14),
-                                  ("Tired", "NoAttention", "Recovery"): (0, 10)}}
+REFUSED_BY_TIME = {robot: {_span(k): tuple(v) for k, v in bins.items()}
+                   for robot, bins in _ANSWERS["refused_by_time"].items()}
+REFUSED_BY_STATE = {robot: {tuple(k.split("/")): tuple(v) for k, v in states.items()}
+                    for robot, states in _ANSWERS["refused_by_state"].items()}
 
 
 # AUTHORS-LOGS §6, from the 5 reactive runs (200 tasks, 50 per block of ten)
-FIRST_ATTEMPT_MEDIAN_BY_BIN = (6.7, 8.8, 9.2, 10.3)
-FIRST_ATTEMPT_IQR = (4.9, 12.0)  # tasks 1-10, the only block whose spread is logged
-ATTEMPT_BEFORE_15S_BY_BIN = ((44, 50), (38, 50), (27, 50), (22, 50))
+FIRST_ATTEMPT_MEDIAN_BY_BIN = tuple(_RUNS["first_attempt_median_by_block"])
+FIRST_ATTEMPT_IQR = tuple(_RUNS["first_attempt_iqr"])  # tasks 1-10, the only block whose spread is logged
+ATTEMPT_BEFORE_15S_BY_BIN = shares(_RUNS["attempt_before_15s_by_block"])
 # her attempts that succeeded, the reactive runs and the human-alone runs pooled (one human for every condition)
-ATTEMPT_SUCCESS_POOLED_BY_BIN = ((47 + 17, 49 + 27), (29 + 14, 53 + 28), (13 + 10, 37 + 26), (6 + 5, 38 + 17))
-IN_FLIGHT_TAKEOVER_HER_SUCCESS = (3, 27)  # first take-overs decided during her grasp that ended in her success
-STEP_GAP_BY_BIN = ((5.2, 4.3, 6.4), (5.9, 4.3, 7.8), (6.3, 4.8, 8.2), (6.0, 4.6, 8.1))  # median, q1, q3
-STEP_GAPS_PER_BIN = 150  # about 50 tasks of 4 steps, each step but the last followed by another
-WALKED_AWAY_TASKS = (9, 200)
-WALKED_AWAY_NOT_TIRED = (0, 9)  # walks away begun in a state other than Tired or Recovery
-WALKED_AWAY_BEFORE_15S = (1, 9)
-TRIED_AGAIN_AFTER_REFUSAL = (2, 47)
-GESTURE_DELAY_RANGE = (5.1, 5.8)  # the stop gesture's start after the take-over, when it is her first row
-GESTURE_DELAY_TAIL = 9.5  # the longest
-LEAD_IN_BEFORE_GESTURE = (10, 47)  # refusals whose first row after the grasp was idle or lookAround
-MOOD_MIX = {(1, 10): {"normal": (45, 50), "stubborn": (5, 50)},
-            (31, 40): {"stubborn": (23, 50), "tired": (19, 50), "distracted": (8, 50)}}
+ATTEMPT_SUCCESS_POOLED_BY_BIN = tuple((k + k2, n + n2) for (k, n), (k2, n2) in
+                                      zip(shares(_RUNS["attempt_success_by_block"]), SUCCESS_PER_ATTEMPT_BY_BIN))
+IN_FLIGHT_TAKEOVER_HER_SUCCESS = tuple(_RUNS["in_flight_takeover_her_success"])
+STEP_GAP_BY_BIN = tuple(tuple(v) for v in _RUNS["step_gap_by_block"])  # median, q1, q3
+STEP_GAPS_PER_BIN = _RUNS["step_gaps_per_block"]
+WALKED_AWAY_TASKS = tuple(_RUNS["walked_away_tasks"])
+WALKED_AWAY_NOT_TIRED = tuple(_RUNS["walked_away_not_tired"])  # walks away begun in a state other than Tired or Recovery
+WALKED_AWAY_BEFORE_15S = tuple(_RUNS["walked_away_before_15s"])
+TRIED_AGAIN_AFTER_REFUSAL = tuple(_RUNS["tried_again_after_refusal"])
+GESTURE_DELAY_RANGE = tuple(_RUNS["gesture_delay_range"])  # the stop gesture's start after the take-over, first row
+GESTURE_DELAY_TAIL = _RUNS["gesture_delay_tail"]  # the longest
+LEAD_IN_BEFORE_GESTURE = tuple(_RUNS["lead_in_before_gesture"])  # refusals whose first row was idle or lookAround
+MOOD_MIX = {_span(block): {ty: tuple(kn) for ty, kn in mix.items()} for block, mix in _RUNS["mood_mix"].items()}
 # the calibration's pass counts before the world's second pass (event order, perception delay, drawn steps),
 # and of the §6 rows before her timing and walks were recalibrated (both under reactions logged, 30 scenarios)
 BASELINE = {"commit": "ffa3fdc", "reactions": "logged", "passed": 46, "total": 54,

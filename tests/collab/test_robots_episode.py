@@ -234,3 +234,29 @@ def test_a_robots_fork_shares_nothing_a_run_changes(kind):
     if kind == "proactive":
         assert robot.learner.refused == before and robot.learner.version == 0
         assert runs[0] == ScenarioRunner(cell).run()  # the original, run last, gives the same too
+
+
+def test_the_proactive_robot_takes_its_belief_updater_from_the_scenario():
+    """The updater is injected: a scenario's ``belief: particles`` gives the robot the particle
+    filter (drawing from its own stream), whose run ends every task like the exact filter's, and
+    any BeliefUpdater can be given to the robot directly."""
+    from cobot_drake.pomdp import ExactUpdater, ParticleUpdater
+    exact = make_cell(ScenarioConfig(robot="proactive", tasks=3, seed=8))
+    particles = make_cell(ScenarioConfig(robot="proactive", tasks=3, seed=8, belief="particles", particles=500))
+    assert isinstance(exact.robot.updater, ExactUpdater) and isinstance(particles.robot.updater, ParticleUpdater)
+    assert particles.robot.updater.n == 500
+    logs = ScenarioRunner(particles).run()
+    assert len(logs) == 3 and all(t.decisions for t in logs)
+
+    class Counting(ExactUpdater):
+        calls = 0
+
+        def update(self, *args, **kw):
+            Counting.calls += 1
+            return super().update(*args, **kw)
+    m = exact.robot.model
+    robot = ProactiveRobot(m, DESPOT(m, np.random.default_rng(0), DESPOTConfig(scenarios=20, budget_s=None,
+                                                                               max_trials=3)), updater=Counting())
+    robot.observe(Observation("idle", True, "none"), 2.0)
+    robot.observe(Observation("graspAttempt", True, "none"), 6.0)
+    assert Counting.calls == 2

@@ -111,3 +111,33 @@ def test_reference_design_policy(proactive_reference):
     wr = m.state_index("WarningReceived")
     q = dict(zip(m.actions, sol.q[wr]))
     assert q["graspPlanning"] > q["cancel"] > q["idle"]
+
+
+@pytest.mark.parametrize("transition", [True, False])
+def test_both_belief_updaters_fill_the_seam_and_the_particles_approach_the_exact_filter(transition):
+    """The exact filter and the particle filter are BeliefUpdaters; with many particles the
+    particle filter's belief is the exact one within sampling error, after a move and without."""
+    from cobot_drake.pomdp import BeliefUpdater, ExactUpdater, ParticleUpdater
+    from cobot_drake.pomdp.random_models import random_pomdp
+    m = random_pomdp(np.random.default_rng(3), S=6, A=2, Z=3, zero=0.3)
+    exact, particles = ExactUpdater(), ParticleUpdater(40_000, np.random.default_rng(1))
+    assert isinstance(exact, BeliefUpdater) and isinstance(particles, BeliefUpdater)
+    b = m.initial_belief
+    for step in range(4):
+        o = int(np.argmax(observation_probabilities(m, b, step % 2)))
+        want = exact.update(m, b, step % 2, o, transition)
+        got = particles.update(m, b, step % 2, o, transition)
+        assert got.sum() == pytest.approx(1.0) and np.abs(got - want).max() < 0.02, (step, got, want)
+        b = want
+
+
+def test_the_particle_filter_recovers_like_the_exact_one_and_needs_a_particle():
+    from cobot_drake.pomdp import ParticleUpdater
+    m = _two_state()
+    with pytest.raises(ImpossibleObservation):
+        ParticleUpdater(50, np.random.default_rng(0)).update(m, np.array([1.0, 0.0]), 0, 1)
+    recovered = ParticleUpdater(50, np.random.default_rng(0), Recovery.LIKELIHOOD).update(m, np.array([1.0, 0.0]), 0, 1)
+    assert recovered == pytest.approx([0.0, 1.0])
+    for bad in (0, -3, 2.5, True):
+        with pytest.raises(ValueError, match="at least one particle"):
+            ParticleUpdater(bad, np.random.default_rng(0))
