@@ -79,11 +79,11 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
         from .collab.operator import OperatorChoices
         human.chooser = OperatorChoices(cfg.operator_fallback)
     person = Person.sample(rng_person)
-    recognizer, robot = None, NullRobot()
-    if cfg.robot != "none":
+    robot = ROBOT_BUILDERS[cfg.robot](cfg, rng_planner, timing, rng_belief)
+    recognizer = None  # the null robot sees nothing
+    if not isinstance(robot, NullRobot):
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
         recognizer = GestureClassifier(har, oracle=cfg.har == "oracle")
-        robot = make_robot(cfg, rng_planner, timing, rng_belief)
     return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
 
 
@@ -94,18 +94,26 @@ def scenario_runner(cfg: ScenarioConfig):
 
 
 def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
-    """The scenario's robot: the reactive rules and MDP, or the proactive POMDP with its planner
-    (our timed model derived from ``timing``, our v2 model, or a POMDPX file), learning her answers
-    where ``cfg.learning`` says so (our models only), its belief updated by the filter ``cfg.belief``
-    names (the particle filter draws from ``rng_belief``)."""
+    """The scenario's robot, by its entry of :data:`ROBOT_BUILDERS`."""
+    return ROBOT_BUILDERS[cfg.robot](cfg, rng, timing, rng_belief)
+
+
+def _reactive_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
+    """The reactive rules and MDP (its fields: those the schema marks ``robot="reactive"``)."""
+    path = model_file("reactive_robot.yaml", cfg.models_dir)
+    return ReactiveRobot(load_reactive_model(path, model_file("robot_rewards.yaml", cfg.models_dir)),
+                         reactive_help_timeout(path), cfg.reactive_rules)
+
+
+def _proactive_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
+    """The proactive POMDP with its planner (our timed model derived from ``timing``, our v2 model,
+    or a POMDPX file), learning her answers where ``cfg.learning`` says so (our models only), its
+    belief updated by the filter ``cfg.belief`` names (the particle filter draws from ``rng_belief``)."""
     from .collab.prior import Prior
     from .collab.timed_model import AnswerLearner, load_timed_proactive_model
     from .pomdp.planners import PlannerFactory
     models = cfg.models_dir
     rewards = model_file("robot_rewards.yaml", models)
-    if cfg.robot == "reactive":
-        path = model_file("reactive_robot.yaml", models)
-        return ReactiveRobot(load_reactive_model(path, rewards), reactive_help_timeout(path), cfg.reactive_rules)
     code, learner = None, None
     if cfg.robot_model is not None:
         model, code = load_pomdpx_robot(cfg.robot_model)
@@ -132,6 +140,12 @@ def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rn
     return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
                           planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
                           last_chance_s=last_chance, updater=updater)
+
+
+# each robot of the schema (scenario.ROBOTS) and how the cell makes it; the fields each reads are
+# those the schema marks with its name (Field.robot)
+ROBOT_BUILDERS = {"proactive": _proactive_robot, "reactive": _reactive_robot,
+                  "none": lambda cfg, rng, timing, rng_belief: NullRobot()}
 
 
 class HumanModelWarning(UserWarning):

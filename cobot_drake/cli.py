@@ -13,6 +13,7 @@ from cobot_drake.collab.config import ConfigError  # noqa: E402
 from cobot_drake.executor import ExecutorError  # noqa: E402
 from cobot_drake.pomdp.model import ModelError  # noqa: E402
 from cobot_drake.pomdp.usage import UsageError  # noqa: E402
+from cobot_drake import scenario as schema  # noqa: E402
 
 from . import cli_run  # noqa: E402
 from .cli_args import COMMANDS, PROG, RUN_FIELDS, scenario_config, show_warning, stacks_on_request  # noqa: E402
@@ -48,6 +49,10 @@ def main(argv=None) -> int:
         if args.robot is None and not args.scenario:
             raise UsageError(f"{PROG}: give --robot (or --scenario), or use 'experiment'")
         cfg = scenario_config(args, f"{PROG}", RUN_FIELDS)
+        ignored = schema.settings_of_other_robots(cfg)
+        if ignored:  # each robot's settings are its own: one given for another robot is a mistake
+            raise UsageError(f"{PROG}: " + "; ".join(f"{schema.FIELDS[n].cli} configures the {schema.FIELDS[n].robot} "
+                                                     f"robot, and this run's robot is {cfg.robot}" for n in ignored))
         for name in ("wait_s", "realtime_rate"):
             value = getattr(args, name)
             if value is not None and not value >= 0:

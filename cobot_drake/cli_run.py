@@ -7,9 +7,8 @@ import argparse
 import csv
 import json
 import sys
-import time
 from pathlib import Path
-from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_summary
+from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_run_record
 from cobot_drake import scenario as schema
 
 from cobot_drake.pomdp.usage import Parser, UsageError
@@ -56,7 +55,7 @@ def meshcat_host_warning(host: str) -> str | None:
             f"the cell and, with --human operator, press the worker's buttons (no password, no encryption)")
 
 
-RUN_FILES = ("tasks.csv", "tasks.csv.partial", "steps.csv", "summary.json", "choices.csv")  # what a single run writes
+RUN_FILES = ("tasks.csv", "tasks.csv.partial", "steps.csv", "tasks.json", "summary.json", "choices.csv")  # what a single run writes
 
 
 def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, realtime_rate: float | None = None,
@@ -138,7 +137,7 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
     if station.cell.human.chooser is not None:
         write_choices(out / "choices.csv", station.cell.human.chooser)
         header["choices"] = len(station.cell.human.chooser.log)
-    summary = write_summary(out / "summary.json", header, logs, cfg.robot != "none")
+    summary = write_run_record(out, header, logs, cfg.robot != "none")  # tasks.json and summary.json, as a study's runs
     partial.replace(out / "tasks.csv")
     print(json.dumps(summary), flush=True)
     if meshcat_live and wait:

@@ -274,6 +274,14 @@ def field_names(*scopes: str) -> tuple[str, ...]:
     return tuple(n for n, f in FIELDS.items() if f.cli is not None and (not scopes or f.scope in scopes))
 
 
+def settings_of_other_robots(cfg: ScenarioConfig) -> tuple[str, ...]:
+    """The fields set away from their defaults that configure a robot other than ``cfg.robot``
+    (each field's ``robot``): settings a single run of this robot would ignore."""
+    defaults = ScenarioConfig.__dataclass_fields__
+    return tuple(n for n, f in FIELDS.items() if f.robot is not None and f.robot != cfg.robot
+                 and getattr(cfg, n) != defaults[n].default)
+
+
 def check_files(cfg: ScenarioConfig, source=SOURCE) -> ScenarioConfig:
     """``cfg`` if every file and folder it names exists (the models folder, the robot's model, the
     reaction model, the human models and their types); else :class:`ConfigError` naming ``source``,

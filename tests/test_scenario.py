@@ -134,3 +134,19 @@ def test_the_flags_come_from_the_schema():
     for spec in FIELDS.values():
         if spec.cli:
             assert spec.cli in proc.stdout, spec.cli
+
+
+def test_each_robot_has_its_builder_and_its_own_settings():
+    """The robots of the schema are the cell's registry; a single run refuses a setting that only
+    another robot reads (exit 2, naming the flag), and a study's shared settings are not refused."""
+    from cobot_drake.cell import ROBOT_BUILDERS
+    from cobot_drake.scenario import ROBOTS, settings_of_other_robots
+    assert tuple(ROBOT_BUILDERS) == ROBOTS and {f.robot for f in FIELDS.values()} <= set(ROBOTS) | {None}
+    assert settings_of_other_robots(ScenarioConfig(robot="reactive")) == ()
+    assert settings_of_other_robots(ScenarioConfig(robot="reactive", learning="off", hazards="late")) == \
+        ("learning", "hazards")
+    assert settings_of_other_robots(ScenarioConfig(robot="proactive", reactive_rules="ours")) == ("reactive_rules",)
+    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "reactive", "--learning", "off",
+                           "--tasks", "1"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "--learning configures the proactive robot" in proc.stderr
+    assert "Traceback" not in proc.stderr

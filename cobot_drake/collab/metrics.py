@@ -244,3 +244,11 @@ def write_summary(path: Path, header: Mapping, tasks: Sequence[TaskLog], with_ro
     summary = {**header, "tasks": len(tasks), **scenario_metrics(tasks, with_robot)}
     Path(path).write_text(json.dumps(summary, indent=2) + "\n")
     return summary
+
+
+def write_run_record(folder: Path, header: Mapping, tasks: Sequence[TaskLog], with_robot: bool) -> dict:
+    """The one record of a run, for a single run and every study's runs alike: ``tasks.json`` (every
+    task log) and ``summary.json`` (:func:`write_summary`); returns the summary."""
+    folder = Path(folder)
+    (folder / "tasks.json").write_text(json.dumps([t.to_dict() for t in tasks]))
+    return write_summary(folder / "summary.json", header, tasks, with_robot)

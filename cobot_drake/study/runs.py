@@ -25,7 +25,7 @@ import shutil
 from itertools import product
 from pathlib import Path
 
-from ..collab.metrics import METRICS, REFERENCES, TaskLog, scenario_metrics, write_summary
+from ..collab.metrics import METRICS, REFERENCES, TaskLog, scenario_metrics, write_run_record
 from ..scenario import ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, conditions_from, DEFAULT_CONDITIONS
@@ -61,11 +61,10 @@ def run_folder(condition: str, k: int, cfg: ScenarioConfig, out: Path, engine: s
         logs = station.run()
         simulated = station.simulated_s
     try:
-        (tmp / "tasks.json").write_text(json.dumps([t.to_dict() for t in logs]))
         from ..provenance import provenance
-        write_summary(tmp / "summary.json", {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
-                                             "engine": engine, "simulated_s": simulated, "provenance": provenance(cfg)},
-                      logs, cfg.robot != "none")
+        write_run_record(tmp, {"condition": condition, "robot": cfg.robot, "scenario": k, "seed": cfg.seed,
+                               "engine": engine, "simulated_s": simulated, "provenance": provenance(cfg)},
+                         logs, cfg.robot != "none")
     except OSError as exc:  # a full disk: say where, and leave only the .partial folder (never taken as done)
         raise OutputError(exc.errno, f"cannot write the run {condition}/scenario {k} to {tmp}: {exc.strerror}") from None
     shutil.rmtree(final, ignore_errors=True)

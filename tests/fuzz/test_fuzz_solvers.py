@@ -8,7 +8,6 @@ import pytest
 from hypothesis import given, strategies as st
 
 from cobot_drake.pomdp.belief import Recovery
-from cobot_drake.pomdp.model import POMDP
 from cobot_drake.pomdp.planners import make_planner
 from cobot_drake.pomdp.random_models import random_pomdp, random_walk, sparse_rows
 

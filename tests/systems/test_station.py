@@ -132,7 +132,7 @@ def test_recording_is_self_contained(tmp_path):
 def test_a_recording_takes_at_most_50_kb_per_simulated_second():
     from pydrake.geometry import Meshcat, MeshcatParams
     from cobot_drake.scenario import ScenarioConfig
-    from cobot_drake.station import build_station, simulate
+    from cobot_drake.station import build_station
     from cobot_drake.view import RECORDING_FPS
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     # two tasks (37 s): a single short task (11 s for seed 1) leaves each task's own frames (the
@@ -153,7 +153,7 @@ def test_the_board_records_every_visibility_from_its_first_frame():
     from pydrake.geometry import Meshcat, MeshcatParams
     from pydrake.systems.analysis import Simulator
     from cobot_drake.scenario import ScenarioConfig
-    from cobot_drake.station import build_station, simulate
+    from cobot_drake.station import build_station
     meshcat = Meshcat(MeshcatParams(host="localhost"))
     station = build_station(ScenarioConfig(robot="proactive", tasks=1, seed=3), meshcat=meshcat)
     display = station.diagram.GetSubsystemByName("meshcat_display")
@@ -353,3 +353,16 @@ def test_no_system_looks_a_port_up_by_name_while_it_runs(monkeypatch):
         monkeypatch.setattr(LeafSystem, name, lambda self, n, _real=real: calls.append(n) or _real(self, n))
     logs, _ = simulate(st)
     assert len(logs) == 1 and calls == []
+
+
+def test_a_single_run_writes_the_record_every_study_run_writes(tmp_path):
+    """One record of a run: a single run's tasks.json is the study's, byte for byte (the diagram and
+    the runner give the same logs), beside its tasks.csv and steps.csv."""
+    from cobot_drake.cli_run import run_single
+    from cobot_drake.study.runs import run_dir, run_folder
+    cfg = ScenarioConfig(robot="reactive", tasks=2, seed=4)
+    run_single(cfg, tmp_path / "single", wait=False)
+    run_folder("reactive", 0, cfg, tmp_path / "study", engine="runner")
+    single, study = tmp_path / "single", run_dir(tmp_path / "study", "reactive", 0)
+    assert (single / "tasks.json").read_bytes() == (study / "tasks.json").read_bytes()
+    assert all((single / name).is_file() for name in ("tasks.csv", "steps.csv", "summary.json"))
