@@ -9,7 +9,7 @@ plant-free runner (:mod:`.episode`) ticks the same processes in the diagram's or
   resolved by :meth:`.human.Human.step` against what the arm executed during it, and the
   ground truth of every step.
 * :class:`RecognizerProcess`, :class:`PlannerProcess`, :class:`ExecutorProcess`: HAR, the robot's
-  decision once per recognised step, and the arm's execution rules (:class:`.robots.ArmSchedule`)."""
+  decision once per recognised step, and the arm's execution rules (:class:`.arm_schedule.ArmSchedule`)."""
 
 from __future__ import annotations
 
@@ -24,7 +24,8 @@ from .har import JOINTS, GestureClassifier, Person, Repetition, pose
 from .human import Human
 from .messages import ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized, TaskInfo
 from .observation import Observation
-from .robots import ArmSchedule, Robot
+from .arm_schedule import ArmSchedule
+from .robots import Robot
 from .task import CheapCopy
 from .timing import Timing
 
@@ -262,7 +263,7 @@ class ExecutorState(CheapCopy):
 
 
 class ExecutorProcess:
-    """Executes each decision once (:class:`.robots.ArmSchedule`: a stop gesture recognised during
+    """Executes each decision once (:class:`.arm_schedule.ArmSchedule`: a stop gesture recognised during
     a grasp cancels it) and reports whether the gripper holds the product and when it released it."""
 
     def __init__(self, timing: Timing, poses: arm_motion.ArmPoses | None = None):

@@ -1,15 +1,11 @@
-"""The two robots at run time (belief, decision) and the rules that execute their actions.
-
-:class:`ProactiveRobot` filters its POMDP belief with each observation and asks its planner
-(DESPOT by default) for an action. :class:`ReactiveRobot` maps each observation to its MDP state
-by the paper's fixed rules and acts by its value-iteration policy. :class:`ArmSchedule` holds
-the action durations and the rules of execution, shared by the pure runner and the Drake systems.
-"""
+"""The robots at run time: their seam (:class:`Robot`); :class:`ProactiveRobot` filters its POMDP
+belief and asks its planner (DESPOT by default) for an action; :class:`ReactiveRobot` maps each
+observation to its MDP state by the paper's fixed rules and acts by its MDP policy; :class:`NullRobot`
+is the human alone's. The rules that execute their actions are :mod:`.arm_schedule`'s."""
 
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
 from typing import Callable, Protocol, runtime_checkable
 
 import numpy as np
@@ -20,7 +16,6 @@ from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
 from .observation import CONTEXT_OBSERVATIONS, Observation, TaskClock, context_code, observable_code
 from .robot_models import SITUATION_SEPARATOR, situation
-from .timing import Timing
 
 
 @runtime_checkable
@@ -380,7 +375,13 @@ class NullRobot:
     situation_belief = np.zeros(0)
 
     def reset(self) -> None:
-        pass
+        """Nothing to forget."""
+
+    def executed(self, action: str) -> None:
+        """No arm moves for it."""
+
+    def task_ended(self, robot_placed: bool) -> None:
+        """Nothing to learn."""
 
     def observe(self, obs: Observation, task_time_s: float) -> str:
         raise RuntimeError("the null robot is fed no observation: the cell gives it no recognizer")
@@ -391,68 +392,8 @@ class NullRobot:
     def decide(self) -> str:
         return "idle"
 
-    def executed(self, action: str) -> None:
-        pass
-
-    def task_ended(self, robot_placed: bool) -> None:
-        pass
-
     def reward(self, action: str, next_truth: str) -> float:
         return 0.0
 
     def fork(self, memo: dict | None = None) -> "NullRobot":
         return self
-
-
-@dataclass
-class ArmSchedule:
-    """Execution rules for the robot's arm. Planning is skipped when already planned; a grasp
-    keeps going once started (later decisions other than cancel continue it); a recognised stop
-    gesture during a grasp forces a cancel (paper §3.2 assumption v); cancel resets the plan."""
-
-    timing: Timing
-    planned: bool = False
-    grasp_start: float | None = None  # when the grasp's planning/motion began
-    grasp_motion_start: float | None = None
-    busy_until: float = 0.0
-
-    def reset(self) -> None:
-        self.planned, self.grasp_start, self.grasp_motion_start, self.busy_until = False, None, None, 0.0
-
-    @property
-    def grasping(self) -> bool:
-        return self.grasp_start is not None
-
-    def start(self, action: str, now: float, warned: bool = False) -> str:
-        """Apply a decision at ``now``; returns the action actually executed."""
-        tm = self.timing
-        if self.grasping and (warned or action == "cancel"):
-            self.grasp_start = self.grasp_motion_start = None
-            self.planned = False
-            self.busy_until = now + tm.cancel
-            return "cancel"
-        if self.grasping:
-            return "grasp"
-        if action == "grasp":
-            self.grasp_start = now
-            self.grasp_motion_start = now + (0.0 if self.planned else tm.planning)
-            self.planned = True
-            self.busy_until = self.grasp_motion_start + tm.grasp_motion
-        elif action == "graspPlanning":
-            if not self.planned:
-                self.busy_until = now + tm.planning
-            self.planned = True
-        elif action == "point":
-            self.busy_until = now + tm.point + (0.0 if self.planned else tm.planning)
-            self.planned = True
-        elif action == "cancel":
-            self.planned = False
-            self.busy_until = now + tm.cancel
-        return action
-
-    @property
-    def release_time(self) -> float | None:
-        return None if self.grasp_motion_start is None else self.grasp_motion_start + self.timing.release_after
-
-    def holds_product(self, now: float) -> bool:
-        return self.grasp_motion_start is not None and now >= self.grasp_motion_start + self.timing.lift_after

@@ -46,16 +46,8 @@ TYPE_OF_AUTHORS = {"normal": "default", "stubborn": "thinker", "tired": "tired",
 _ALONE, _ANSWERS, _RUNS = (reference_numbers()[k] for k in ("human_alone", "answers", "reactive_runs"))
 
 
-def _span(key: str) -> tuple[int, int]:
-    """"10-15" → (10, 15)."""
-    a, b = key.split("-")
-    return int(a), int(b)
-
-
-def _step(key: str) -> tuple[str, str]:
-    """"Evaluating/idle" → ("Evaluating", "idle")."""
-    state, action = key.split("/")
-    return state, action
+def _span(key: str) -> tuple[int, ...]:
+    return tuple(int(x) for x in key.split("-"))  # "10-15" → (10, 15)
 
 
 # AUTHORS-LOGS §3: the human alone (2 runs × 40 tasks; n = 20 per bin)
@@ -65,7 +57,7 @@ SUCCESS_PER_ATTEMPT_BY_BIN = shares(_ALONE["success_per_attempt_by_block"])
 SECONDS_IN_STATE_BY_BIN = {state: tuple(v) for state, v in _ALONE["seconds_in_state_by_block"].items()}
 ATTEMPTS_PER_TASK = _ALONE["attempts_per_task"]
 # median [IQR] from one human step to the next (all conditions); None: no range given
-STEP_DURATIONS = {_step(k): tuple(v) for k, v in _ALONE["step_durations"].items()}
+STEP_DURATIONS = {tuple(k.split("/")): tuple(v) for k, v in _ALONE["step_durations"].items()}
 # AUTHORS-LOGS §4: take-overs refused (stop gesture / grasps), by when the take-over began and by her state
 REFUSED_BY_TIME = {robot: {_span(k): tuple(v) for k, v in bins.items()}
                    for robot, bins in _ANSWERS["refused_by_time"].items()}

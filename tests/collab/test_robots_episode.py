@@ -11,7 +11,8 @@ from cobot_drake.collab.observation import (CONTEXT_OBSERVATIONS, OBSERVATIONS, 
                                             context_code, decode, encode, reference_code)
 from cobot_drake.collab.robot_models import (PROACTIVE_STATES, load_proactive_clock, load_proactive_model,
                                              load_reactive_model, reactive_help_timeout, situation)
-from cobot_drake.collab.robots import ArmSchedule, ProactiveRobot, ReactiveRobot
+from cobot_drake.collab.arm_schedule import ArmSchedule
+from cobot_drake.collab.robots import ProactiveRobot, ReactiveRobot
 from cobot_drake.collab.timing import Timing, load_timing
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, read_pomdpx, solve, value_iteration
 from cobot_drake.pomdp.problems import tiger
