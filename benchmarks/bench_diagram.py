@@ -2,7 +2,7 @@
 in the loop), at the plant's default time step and at 10 ms (today's baseline), measured in the
 same run; and where the time goes: the same plant alone for the same simulated time.
 
-Target (issue 11): the proactive 40-task run at >= 100x real time with the full plant in the loop
+Target: the proactive 40-task run at >= 100x real time with the full plant in the loop
 and the same planner settings, under 2 GiB.
 
     python benchmarks/bench_diagram.py [--tasks 40] [--robot proactive] [--seed 0] [--time-steps 0.05 0.01]

@@ -3,7 +3,7 @@ workers, on the Drake diagram (the plant in the loop), on the plant-free runner 
 logs: tests/test_parity.py) and, as today's baseline in the same run, on the diagram at the
 former 10 ms plant step; each Table 1 must be the first one's.
 
-Targets (issue 11): 5 x 40 x 3 in <= 60 s wall and 30 x 40 x 3 in <= 5 min on 2 cores.
+Targets: 5 x 40 x 3 in <= 60 s wall and 30 x 40 x 3 in <= 5 min on 2 cores.
 
     python benchmarks/bench_experiment.py [--scenarios 5] [--tasks 40] [--jobs 2] [--no-baseline]
         [--out out/bench_experiment]

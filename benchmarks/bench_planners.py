@@ -2,7 +2,7 @@
 
 Prints, per problem: the offline bounds (HSVI-style solver), then DESPOT (K = 500) at budgets of
 10/50/200 ms per decision: mean discounted return ± 95 % CI, and the median, p95 and maximum
-time per decision. Targets (issue 2): at 50 ms DESPOT's mean on the proactive model (terminal
+time per decision. Targets: at 50 ms DESPOT's mean on the proactive model (terminal
 GlobalSuccess, GlobalFail; 30 steps) within 5 % of the offline lower bound, and no 50 ms
 decision over 60 ms.
 

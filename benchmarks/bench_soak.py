@@ -1,6 +1,6 @@
 """Soak: 1,000 tasks in one Drake diagram, resident memory and wall time per 100 tasks.
 
-Targets (issue 13): after the first 100 tasks, resident memory grows by less than 10 % and the
+Targets: after the first 100 tasks, resident memory grows by less than 10 % and the
 time per task stays flat: the least-squares trend of the CPU time per simulated task second over
 blocks 2..N changes it by less than 10 % from the first of them to the last (per simulated second,
 so that a block of shorter tasks is not mistaken for a faster engine; CPU time, so that another

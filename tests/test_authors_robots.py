@@ -1,5 +1,5 @@
 """The authors' robots in our world: the reactive rules as the default, and their proactive POMDP
-as the robot of the diagram and as a Table 1 condition (issue 17). Tests that read the authors'
+as the robot of the diagram and as a Table 1 condition. Tests that read the authors'
 model skip when ../shared is absent."""
 
 import json

@@ -1,4 +1,4 @@
-"""A person as the human: the operator's picks replace the simulated choices (issue 14).
+"""A person as the human: the operator's picks replace the simulated choices.
 
     picks = OperatorChoices(fallback="idle")
     human.chooser = picks                # the same Human, the same HumanSimulator: only her choices change

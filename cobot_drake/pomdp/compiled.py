@@ -4,7 +4,7 @@
 kernels in its ``__pycache__`` and its first solve or run waits no compilation: numba keys its
 cache on the source's content and the machine (``numba.core.caching``), so the cache written at
 build time serves the installed files on the same machine. Elsewhere, or with another numba, the
-first use compiles them as before.
+first use compiles them.
 
     python -m cobot_drake.pomdp.compiled     # compile now, e.g. after installing from a wheel built elsewhere
 """

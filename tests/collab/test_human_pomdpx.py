@@ -1,4 +1,4 @@
-"""A human MDP loaded from POMDPX keeps the behaviour its file defines (issue 15)."""
+"""A human MDP loaded from POMDPX keeps the behaviour its file defines."""
 
 import subprocess
 import sys
