@@ -28,7 +28,7 @@ from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_p
 from .collab.robots import NullRobot, ProactiveRobot, ReactiveRobot, Robot
 from .collab.timing import Timing, load_timing
 from .collab.task import TaskRules
-from .scenario import ScenarioConfig, check_files
+from .scenario import ProactiveSettings, ReactiveSettings, ScenarioConfig, check_files
 
 
 @dataclass
@@ -79,7 +79,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
         from .collab.operator import OperatorChoices
         human.chooser = OperatorChoices(cfg.operator_fallback)
     person = Person.sample(rng_person)
-    robot = ROBOT_BUILDERS[cfg.robot](cfg, rng_planner, timing, rng_belief)
+    robot = make_robot(cfg, rng_planner, timing, rng_belief)
     recognizer = None  # the null robot sees nothing
     if not isinstance(robot, NullRobot):
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
@@ -94,58 +94,59 @@ def scenario_runner(cfg: ScenarioConfig):
 
 
 def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
-    """The scenario's robot, by its entry of :data:`ROBOT_BUILDERS`."""
-    return ROBOT_BUILDERS[cfg.robot](cfg, rng, timing, rng_belief)
+    """The scenario's robot, made by its entry of :data:`ROBOT_BUILDERS` from its typed settings
+    (:attr:`.scenario.ScenarioConfig.robot_settings`)."""
+    return ROBOT_BUILDERS[cfg.robot](cfg.robot_settings, cfg, rng, timing, rng_belief)
 
 
-def _reactive_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
-    """The reactive rules and MDP (its fields: those the schema marks ``robot="reactive"``)."""
+def _reactive_robot(s: ReactiveSettings, cfg: ScenarioConfig, rng, timing: Timing, rng_belief) -> ReactiveRobot:
+    """The reactive rules and MDP."""
     path = model_file("reactive_robot.yaml", cfg.models_dir)
     return ReactiveRobot(load_reactive_model(path, model_file("robot_rewards.yaml", cfg.models_dir)),
-                         reactive_help_timeout(path), cfg.reactive_rules)
+                         reactive_help_timeout(path), s.reactive_rules)
 
 
-def _proactive_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
+def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing,
+                     rng_belief: np.random.Generator) -> ProactiveRobot:
     """The proactive POMDP with its planner (our timed model derived from ``timing``, our v2 model,
-    or a POMDPX file), learning her answers where ``cfg.learning`` says so (our models only), its
-    belief updated by the filter ``cfg.belief`` names (the particle filter draws from ``rng_belief``)."""
+    or a POMDPX file), learning her answers where ``s.learning`` says so (our models only), its
+    belief updated by the filter ``s.belief`` names (the particle filter draws from ``rng_belief``)."""
     from .collab.prior import Prior
     from .collab.timed_model import AnswerLearner, load_timed_proactive_model
     from .pomdp.planners import PlannerFactory
     models = cfg.models_dir
     rewards = model_file("robot_rewards.yaml", models)
     code, learner = None, None
-    if cfg.robot_model is not None:
-        model, code = load_pomdpx_robot(cfg.robot_model)
+    if s.robot_model is not None:
+        model, code = load_pomdpx_robot(s.robot_model)
         clock = load_proactive_clock(timing.t_max, model_file("proactive_robot.yaml", models))
-    elif cfg.proactive_model == "v2":
+    elif s.proactive_model == "v2":
         path = model_file("proactive_robot.yaml", models)
         model, clock = load_proactive_model(path, rewards), load_proactive_clock(timing.t_max, path)
     else:
         model, clock, derived = load_timed_proactive_model(timing, model_file("proactive_timed.yaml", models), rewards,
-                                                           hazards=cfg.hazards)
-    if cfg.robot_model is None and cfg.learning != "off":
-        learner = AnswerLearner(model, Prior(cfg.prior_weight), count_unseen=cfg.learning == "unseen-accepted")
+                                                           hazards=s.hazards)
+    if s.robot_model is None and s.learning != "off":
+        learner = AnswerLearner(model, Prior(s.prior_weight), count_unseen=s.learning == "unseen-accepted")
 
-    planner_for = PlannerFactory(cfg.planner.kind, rng, dict(cfg.planner.settings))
-    timed = cfg.robot_model is None and cfg.proactive_model == "timed"
+    planner_for = PlannerFactory(s.planner.kind, rng, dict(s.planner.settings))
+    timed = s.robot_model is None and s.proactive_model == "timed"
     # the timed robot also decides at its last chance, four ticks early: the decision, the arm's
     # start, its status and the product's place each take a tick before the lift counts
-    last_chance = derived.last_chance_s - 4 * cfg.period_s if timed and cfg.last_chance == "on" else None
+    last_chance = derived.last_chance_s - 4 * cfg.period_s if timed and s.last_chance == "on" else None
     updater = None  # the exact filter
-    if cfg.belief == "particles":
+    if s.belief == "particles":
         from .pomdp.belief import Recovery
         from .pomdp.planning import ParticleUpdater
-        updater = ParticleUpdater(cfg.particles, rng_belief, Recovery.LIKELIHOOD)
+        updater = ParticleUpdater(s.particles, rng_belief, Recovery.LIKELIHOOD)
     return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
                           planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
                           last_chance_s=last_chance, updater=updater)
 
 
-# each robot of the schema (scenario.ROBOTS) and how the cell makes it; the fields each reads are
-# those the schema marks with its name (Field.robot)
+# each robot of the schema and how the cell makes it from its typed settings (scenario.ROBOT_SETTINGS)
 ROBOT_BUILDERS = {"proactive": _proactive_robot, "reactive": _reactive_robot,
-                  "none": lambda cfg, rng, timing, rng_belief: NullRobot()}
+                  "none": lambda s, cfg, rng, timing, rng_belief: NullRobot()}
 
 
 class HumanModelWarning(UserWarning):

@@ -3,6 +3,8 @@ and the arguments several subcommands share."""
 
 from __future__ import annotations
 
+import argparse
+import dataclasses
 import io
 import os
 import sys
@@ -47,7 +49,7 @@ def scenario_config(args, prog: str, names, base=None):
     cfg = schema.load_scenario(args.scenario, base or schema.ScenarioConfig()) if args.scenario else \
         (base or schema.ScenarioConfig())
     try:
-        cfg = schema.apply_arguments(cfg, args, names)
+        cfg = apply_arguments(cfg, args, names)
     except ConfigError as exc:
         raise UsageError(f"{prog}: argument {exc.field}: {exc.reason} (value: {exc.value!r})") from None
     try:  # the files it names, before anything runs (a scenario file's own were checked as it was read)
@@ -126,3 +128,62 @@ def stacks_on_request() -> None:
             faulthandler.register(signal.SIGUSR1, all_threads=True)
         except (ValueError, RuntimeError, io.UnsupportedOperation, AttributeError):  # no usable stderr
             pass
+
+
+# --- the scenario's flags, derived from its fields ----------------------------------------------
+def _default_text(name: str, spec: schema.Field) -> str:
+    """' (default: X)' for a field whose help does not say its default already."""
+    default = schema.ScenarioConfig.__dataclass_fields__[name].default
+    if "default" in spec.help or spec.kind == "flag":
+        return ""
+    if default is None:
+        return " (default: the model files')"
+    if default == ():
+        return " (default: none)"
+    if name == "planner":
+        return f" (default: {default.kind})"
+    return f" (default: {default})"
+
+
+def add_arguments(parser: argparse.ArgumentParser, names=None) -> None:
+    """Add a flag for each scenario field named (default: all that have one), derived from :data:`.scenario.FIELDS`."""
+    for name, spec in schema.FIELDS.items():
+        if spec.cli is None or (names is not None and name not in names):
+            continue
+        kw: dict = {"dest": name, "default": None, "help": spec.help + _default_text(name, spec)}
+        if spec.kind == "choice":
+            kw["choices"] = list(spec.choices)
+        elif spec.kind in ("count", "seed"):
+            kw["type"] = int
+        elif spec.kind == "number":
+            kw["type"] = float
+        elif spec.kind == "human_models":
+            kw.update(action="append", metavar="TYPE=FILE[:terminal=GS,GF]")
+        elif spec.kind == "flag":
+            kw.update(action="store_const", const=True)
+        parser.add_argument(spec.cli, **kw)
+
+
+def apply_arguments(cfg: schema.ScenarioConfig, args: argparse.Namespace, names=None) -> schema.ScenarioConfig:
+    """``cfg`` with every flag given on the command line; errors name the flag (field ``--flag``)."""
+    for name, spec in schema.FIELDS.items():
+        if spec.cli is None or (names is not None and name not in names):
+            continue
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        if spec.kind == "human_models":
+            items = []
+            for item in value:
+                type_name, sep, rest = item.partition("=")
+                file, opt, states = rest.rpartition(":terminal=") if ":terminal=" in rest else (rest, "", "")
+                if not sep or not type_name or not file:
+                    raise ConfigError("command line", spec.cli, item, "expected TYPE=FILE[:terminal=GS,GF]")
+                items.append((type_name, file, tuple(n for n in states.split(",") if n) if opt else None))
+            value = tuple(items)
+        try:
+            cfg = dataclasses.replace(cfg, **{name: value})
+        except ConfigError as exc:
+            flag = spec.cli if exc.field == name else f"{spec.cli} ({exc.field})"
+            raise ConfigError("command line", flag, exc.value, exc.reason) from None
+    return cfg

@@ -9,11 +9,10 @@ import json
 import sys
 from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_run_record
-from cobot_drake import scenario as schema
 
 from cobot_drake.pomdp.usage import Parser, UsageError
 
-from .cli_args import OVERVIEW, PROG, RUN_FIELDS
+from .cli_args import OVERVIEW, PROG, RUN_FIELDS, add_arguments
 
 
 STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation", "belief_argmax", "action", "reward"]
@@ -22,7 +21,7 @@ STEP_FIELDS = ["task", "time_s", "human_state", "robot_view_state", "observation
 def run_parser():
     p = Parser(prog=f"{PROG} run", description=OVERVIEW, formatter_class=argparse.RawDescriptionHelpFormatter,
                 usage=f"{PROG} [run] [options] | {PROG} {{experiment,calibrate,ablation,pomdp}} ... (see below)")
-    schema.add_arguments(p, RUN_FIELDS)
+    add_arguments(p, RUN_FIELDS)
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml",
                    help="scenario YAML (see cobot_drake.scenario; flags override it)")
     p.add_argument("--out", type=Path, default=Path("out/run"),

@@ -7,12 +7,12 @@ import json
 import sys
 import time
 from pathlib import Path
-from cobot_drake import scenario as schema
 
 from cobot_drake.pomdp.usage import Parser, UsageError
 
-from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_executor_arguments, add_redo_argument,
-                       add_seed_argument, add_size_arguments, check_counts, claim_out, parse_floats, scenario_config)
+from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, add_executor_arguments,
+                       add_redo_argument, add_seed_argument, add_size_arguments, check_counts, claim_out, parse_floats,
+                       scenario_config)
 
 
 def _experiment_parser():
@@ -31,7 +31,7 @@ def _experiment_parser():
                    help="add the proactive robot acting on its offline policy (the proactive_offline condition)")
     p.add_argument("--engine", choices=["diagram", "runner"], default="diagram",
                    help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
-    schema.add_arguments(p, EXPERIMENT_FIELDS)
+    add_arguments(p, EXPERIMENT_FIELDS)
     return p
 
 
@@ -44,7 +44,7 @@ def _ablation_parser():
     add_redo_argument(p)
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml", help="scenario YAML with the shared settings "
                    "(flags override it)")
-    schema.add_arguments(p, ABLATION_FIELDS)
+    add_arguments(p, ABLATION_FIELDS)
     from cobot_drake.study import DEFAULT_CONDITIONS
     p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS), metavar="C,C,...",
                    help=f"the conditions; each axis varies those whose robot it touches (default: "
@@ -164,7 +164,7 @@ def _calibrate_parser():
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml", help="scenario YAML with the shared settings "
                    "(flags override it)")
     add_redo_argument(p)
-    schema.add_arguments(p, EXPERIMENT_FIELDS)
+    add_arguments(p, EXPERIMENT_FIELDS)
     return p
 
 

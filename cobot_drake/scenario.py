@@ -15,14 +15,13 @@
 and raises :class:`~cobot_drake.collab.config.ConfigError` naming the field and the value;
 :func:`load_scenario` names the file too. Each field declares its check, flag, help and scope on
 the dataclass itself (:func:`setting`); :data:`FIELDS` gathers them, and the command-line flags
-are derived from it (:func:`add_arguments`, :func:`apply_arguments`, :func:`field_names`), so the
+are derived from it (:func:`field_names`; :mod:`cobot_drake.cli_args` makes the flags), so the
 YAML keys, the flags and their checks are one list. Constructing a config reads no file
 (:func:`check_files` does, when the cell is made). Pure Python: it never imports pydrake.
 """
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,7 +31,6 @@ from .collab.config import ConfigError, load_yaml
 from .collab.prior import Prior
 from .pomdp.planners import PLANNERS, SettingError, planner_kind
 
-ROBOTS = ("proactive", "reactive", "none")
 HAR_KINDS = ("model", "oracle")
 # The cell's planner defaults where they differ from the engine's: a trial cap instead of a
 # wall-clock budget, so a run is a pure function of its seed, and budgets that keep a 40-task
@@ -90,6 +88,38 @@ class PlannerConfig:
 
     def with_settings(self, **settings) -> "PlannerConfig":
         return PlannerConfig(self.kind, tuple({**dict(self.settings), **settings}.items()))
+
+
+@dataclass(frozen=True)
+class ProactiveSettings:
+    """What configures the proactive robot (the :class:`ScenarioConfig` fields of these names)."""
+
+    planner: PlannerConfig
+    robot_model: str | None
+    proactive_model: str
+    learning: str
+    prior_weight: float
+    hazards: str
+    last_chance: str
+    belief: str
+    particles: int
+
+
+@dataclass(frozen=True)
+class ReactiveSettings:
+    """What configures the reactive robot."""
+
+    reactive_rules: str
+
+
+@dataclass(frozen=True)
+class NoSettings:
+    """The null robot (the human alone) reads nothing."""
+
+
+# each robot and its typed settings (ScenarioConfig.robot_settings): a field of one is that robot's
+ROBOT_SETTINGS = {"proactive": ProactiveSettings, "reactive": ReactiveSettings, "none": NoSettings}
+ROBOTS = tuple(ROBOT_SETTINGS)
 
 
 SCOPES = ("run", "single", "shared")  # see Field.scope
@@ -191,36 +221,33 @@ class ScenarioConfig:
     har: str = setting("model", "choice", "model: the recognizer on noisy joints; oracle: the true gestures",
                        choices=HAR_KINDS)
     planner: PlannerConfig = setting(PlannerConfig(), "planner", "the proactive robot's planner: KIND or "
-                                     f"KIND:key=value,... (kinds: {', '.join(PLANNERS)})", robot="proactive")
+                                     f"KIND:key=value,... (kinds: {', '.join(PLANNERS)})")
     robot_model: str | None = setting(None, "file", "the proactive robot's POMDP from a POMDPX file (the authors' "
                                       "12-observation model, or one with our 180 observations); default: "
-                                      "models/proactive_robot.yaml", optional=True, robot="proactive")
+                                      "models/proactive_robot.yaml", optional=True)
     reactive_rules: str = setting("authors", "choice", "how the reactive robot reads its state: the authors' rules "
-                                  "(REFERENCE §2) or our earlier variant", choices=("authors", "ours"), robot="reactive")
+                                  "(REFERENCE §2) or our earlier variant", choices=("authors", "ours"))
     reactions: str = setting("paper", "name", "how the simulated human answers the robot: a reaction model, the file "
                              "models/reactions_NAME.yaml (paper: our reading of the paper; logged: the human of the "
                              "authors' logs)")
     proactive_model: str = setting("timed", "choice", "our proactive robot's model: timed (its clock and paces derived "
                                    "from models/timing.yaml, models/proactive_timed.yaml) or v2 "
-                                   "(models/proactive_robot.yaml, its clock typed)", choices=("timed", "v2"),
-                                   robot="proactive")
+                                   "(models/proactive_robot.yaml, its clock typed)", choices=("timed", "v2"))
     learning: str = setting("on", "choice", "whether our proactive robot learns her answers to its take-overs and "
                             "reminders across the tasks of a scenario (unseen-accepted: also counting a take-over the "
-                            "task's end cut short as accepted)", choices=("on", "off", "unseen-accepted"),
-                            robot="proactive")
+                            "task's end cut short as accepted)", choices=("on", "off", "unseen-accepted"))
     prior_weight: float = setting(Prior.weight, "number", "the weight, in observations, of the designed answers the "
-                                  "robot starts from (its reason: cobot_drake.collab.prior.Prior)", low=1e-6, high=1e6,
-                                  robot="proactive")
+                                  "robot starts from (its reason: cobot_drake.collab.prior.Prior)", low=1e-6, high=1e6)
     hazards: str = setting("phases", "choice", "the timed model's hazard of losing the product: each phase's own (the "
                            "chance that the next decision comes after the last chance), or the late phase's only",
-                           choices=("phases", "late"), robot="proactive")
+                           choices=("phases", "late"))
     last_chance: str = setting("on", "choice", "whether the timed robot also decides at its last chance to take over "
-                               "when her step is still going on", choices=("on", "off"), robot="proactive")
+                               "when her step is still going on", choices=("on", "off"))
     belief: str = setting("exact", "choice", "how our proactive robot folds each observation into its belief: the "
                           "exact Bayes filter, or a particle filter of --particles states",
-                          choices=("exact", "particles"), robot="proactive")
+                          choices=("exact", "particles"))
     # 2000 particles: a state's share is then off by at most √(¼/2000) ≈ 1.1 points (one σ)
-    particles: int = setting(2000, "count", "the particle filter's particles", robot="proactive")
+    particles: int = setting(2000, "count", "the particle filter's particles")
     pace: float = setting(1.0, "number", "scales every step length of the human (the robot's model is derived from the "
                           "same scaled timing)", low=0.1, high=10.0)
     step_lengths: str = setting("drawn", "choice", "her step lengths: drawn from the log-normals fitted to the logged "
@@ -253,6 +280,12 @@ class ScenarioConfig:
         for name, spec in FIELDS.items():
             object.__setattr__(self, name, spec.check(getattr(self, name)))
 
+    @property
+    def robot_settings(self):
+        """This run's robot's settings, typed by its entry of :data:`ROBOT_SETTINGS`."""
+        kind = ROBOT_SETTINGS[self.robot]
+        return kind(**{name: getattr(self, name) for name in kind.__dataclass_fields__})
+
     def as_dict(self) -> dict:
         """Plain values (the planner as a mapping), e.g. for JSON."""
         d = dataclasses.asdict(self)
@@ -262,8 +295,14 @@ class ScenarioConfig:
         return d
 
 
+def _robot_of(name: str) -> str | None:
+    """The robot whose typed settings hold field ``name`` (None: the world's, or every robot's)."""
+    return next((robot for robot, kind in ROBOT_SETTINGS.items() if name in kind.__dataclass_fields__), None)
+
+
 # every field's Field, from the dataclass: the YAML keys, the flags and their checks are this one list
-FIELDS: dict[str, Field] = {f.name: Field(f.name, **f.metadata["setting"]) for f in dataclasses.fields(ScenarioConfig)}
+FIELDS: dict[str, Field] = {f.name: Field(f.name, **f.metadata["setting"], robot=_robot_of(f.name))
+                            for f in dataclasses.fields(ScenarioConfig)}
 
 
 def field_names(*scopes: str) -> tuple[str, ...]:
@@ -338,62 +377,3 @@ def load_scenario(path, base: ScenarioConfig = ScenarioConfig()) -> ScenarioConf
         return check_files(dataclasses.replace(base, **values), path)
     except ConfigError as exc:
         raise _with_source(path, exc) from None
-
-
-# --- the command line ---------------------------------------------------------------------------
-def _default_text(name: str, spec: Field) -> str:
-    """' (default: X)' for a field whose help does not say its default already."""
-    default = ScenarioConfig.__dataclass_fields__[name].default
-    if "default" in spec.help or spec.kind == "flag":
-        return ""
-    if default is None:
-        return " (default: the model files')"
-    if default == ():
-        return " (default: none)"
-    if name == "planner":
-        return f" (default: {default.kind})"
-    return f" (default: {default})"
-
-
-def add_arguments(parser: argparse.ArgumentParser, names=None) -> None:
-    """Add a flag for each scenario field named (default: all that have one), derived from :data:`FIELDS`."""
-    for name, spec in FIELDS.items():
-        if spec.cli is None or (names is not None and name not in names):
-            continue
-        kw: dict = {"dest": name, "default": None, "help": spec.help + _default_text(name, spec)}
-        if spec.kind == "choice":
-            kw["choices"] = list(spec.choices)
-        elif spec.kind in ("count", "seed"):
-            kw["type"] = int
-        elif spec.kind == "number":
-            kw["type"] = float
-        elif spec.kind == "human_models":
-            kw.update(action="append", metavar="TYPE=FILE[:terminal=GS,GF]")
-        elif spec.kind == "flag":
-            kw.update(action="store_const", const=True)
-        parser.add_argument(spec.cli, **kw)
-
-
-def apply_arguments(cfg: ScenarioConfig, args: argparse.Namespace, names=None) -> ScenarioConfig:
-    """``cfg`` with every flag given on the command line; errors name the flag (field ``--flag``)."""
-    for name, spec in FIELDS.items():
-        if spec.cli is None or (names is not None and name not in names):
-            continue
-        value = getattr(args, name, None)
-        if value is None:
-            continue
-        if spec.kind == "human_models":
-            items = []
-            for item in value:
-                type_name, sep, rest = item.partition("=")
-                file, opt, states = rest.rpartition(":terminal=") if ":terminal=" in rest else (rest, "", "")
-                if not sep or not type_name or not file:
-                    raise ConfigError("command line", spec.cli, item, "expected TYPE=FILE[:terminal=GS,GF]")
-                items.append((type_name, file, tuple(n for n in states.split(",") if n) if opt else None))
-            value = tuple(items)
-        try:
-            cfg = dataclasses.replace(cfg, **{name: value})
-        except ConfigError as exc:
-            flag = spec.cli if exc.field == name else f"{spec.cli} ({exc.field})"
-            raise ConfigError("command line", flag, exc.value, exc.reason) from None
-    return cfg

@@ -140,8 +140,12 @@ def test_each_robot_has_its_builder_and_its_own_settings():
     """The robots of the schema are the cell's registry; a single run refuses a setting that only
     another robot reads (exit 2, naming the flag), and a study's shared settings are not refused."""
     from cobot_drake.cell import ROBOT_BUILDERS
-    from cobot_drake.scenario import ROBOTS, settings_of_other_robots
-    assert tuple(ROBOT_BUILDERS) == ROBOTS and {f.robot for f in FIELDS.values()} <= set(ROBOTS) | {None}
+    from cobot_drake.scenario import ROBOT_SETTINGS, ROBOTS, ProactiveSettings, settings_of_other_robots
+    assert tuple(ROBOT_BUILDERS) == ROBOTS == tuple(ROBOT_SETTINGS)
+    for robot, kind in ROBOT_SETTINGS.items():  # a typed variant per robot: exactly the fields marked as its own
+        assert set(kind.__dataclass_fields__) == {n for n, f in FIELDS.items() if f.robot == robot} <= set(FIELDS)
+    settings = ScenarioConfig(learning="off", particles=50).robot_settings
+    assert isinstance(settings, ProactiveSettings) and (settings.learning, settings.particles) == ("off", 50)
     assert settings_of_other_robots(ScenarioConfig(robot="reactive")) == ()
     assert settings_of_other_robots(ScenarioConfig(robot="reactive", learning="off", hazards="late")) == \
         ("learning", "hazards")
