@@ -55,6 +55,8 @@ class POMCP:
         if config.leaf not in ("blind", "random"):
             raise ValueError(f"POMCP leaf must be 'blind' or 'random', got {config.leaf!r}")
         self.model, self.rng, self.config = model, rng, config
+        self._A, self._S, self._Z, self._discount = model.n_actions, model.n_states, model.n_observations, model.discount
+        self._uniforms, self._next = [], 0  # uniform draws, taken from the generator a block at a time
         self._cum_T = np.cumsum(model.T, axis=2).tolist()
         self._cum_O = np.cumsum(model.O, axis=2).tolist()
         self._R = model.R.tolist()
@@ -65,28 +67,38 @@ class POMCP:
         low, high = model.reward_range
         self.c = max(high - low, 1e-6) if config.exploration is None else float(config.exploration)
 
+    def _uniform(self) -> float:
+        """The next uniform draw: the generator's stream, drawn 4096 at a time (one numpy call)."""
+        if self._next >= len(self._uniforms):
+            self._uniforms, self._next = self.rng.random(4096).tolist(), 0
+        self._next += 1
+        return self._uniforms[self._next - 1]
+
     def _step(self, s, a):
-        u = self.rng.random(2)
-        nxt = min(bisect_left(self._cum_T[a][s], u[0]), self.model.n_states - 1)
-        obs = min(bisect_left(self._cum_O[a][nxt], u[1]), self.model.n_observations - 1)
+        k = self._next  # two draws of the stream (_uniform, inlined: this is the search's inner loop)
+        if k + 2 > len(self._uniforms):
+            self._uniforms, k = self.rng.random(4096).tolist(), 0
+        self._next = k + 2
+        nxt = min(bisect_left(self._cum_T[a][s], self._uniforms[k]), self._S - 1)
+        obs = min(bisect_left(self._cum_O[a][nxt], self._uniforms[k + 1]), self._Z - 1)
         return nxt, obs, self._R[a][s][nxt]
 
     def _rollout(self, s, depth):
         if self.config.leaf == "blind":
             return self._leaf_value[s]
-        total, g, A = 0.0, 1.0, self.model.n_actions
+        total, g, A = 0.0, 1.0, self._A
         for _ in range(depth, self.config.depth):
             if self._terminal[s]:
                 break
-            s, _, r = self._step(s, int(self.rng.integers(A)))
+            s, _, r = self._step(s, min(int(self._uniform() * A), A - 1))
             total += g * r
-            g *= self.model.discount
+            g *= self._discount
         return total
 
     def _simulate(self, s, node, depth):
         if depth >= self.config.depth or self._terminal[s]:
             return 0.0
-        A = self.model.n_actions
+        A = self._A
         if node.n == 0:
             node.n = 1
             return self._rollout(s, depth)
@@ -105,7 +117,7 @@ class POMCP:
         if child is None:
             child = node.children[(a, obs)] = _Node(A)
             self._nodes += 1
-        value = r + self.model.discount * self._simulate(nxt, child, depth + 1)
+        value = r + self._discount * self._simulate(nxt, child, depth + 1)
         node.n += 1
         node.n_a[a] += 1
         node.q[a] += (value - node.q[a]) / node.n_a[a]
