@@ -60,10 +60,12 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
     Condition("proactive", "proactive", _robot("proactive"), paper="proactive", colour="tab:blue"),
     Condition("reactive", "reactive", _robot("reactive"), paper="reactive", colour="tab:orange"),
     Condition("human_alone", "human alone", _robot("none"), colour="tab:gray"),
-    # the proactive POMDP acting on its offline alpha-vector policy
+    # the proactive POMDP acting on its offline alpha-vector policy (the study's offline settings, if
+    # its planner is the offline one; else the cell's defaults)
     Condition("proactive_offline", "proactive, offline policy",
               lambda cfg: dataclasses.replace(_robot("proactive")(cfg), planner=dataclasses.replace(
-                  cfg.planner, kind="offline", settings=())), colour="tab:green", in_figures=False),
+                  cfg.planner, kind="offline", settings=cfg.planner.settings if cfg.planner.kind == "offline" else ())),
+              colour="tab:green", in_figures=False),
     # the authors' own proactive POMDP (or any --robot-model) in the same world, with our planner
     Condition("authors_proactive", "authors' proactive", _authors_proactive, paper="proactive",
               colour="tab:purple"),

@@ -134,7 +134,12 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
 
 
 def test_offline_robot_row(tmp_path):
-    table = run_experiment(ScenarioConfig(tasks=2), 1, tmp_path, jobs=2, offline_robot=True)
+    """The offline condition's row; it takes the study's offline settings (a 2 s solve here, not 30 s)."""
+    from cobot_drake.study.conditions import CONDITIONS
+    base = ScenarioConfig(tasks=2, planner="offline:solve_time_s=2")
+    assert CONDITIONS["proactive_offline"].config(base, 0).planner.get("solve_time_s") == 2.0
+    assert CONDITIONS["proactive_offline"].config(ScenarioConfig(), 0).planner.get("solve_time_s") == 30.0
+    table = run_experiment(base, 1, tmp_path, jobs=2, offline_robot=True, conditions=("reactive",))
     assert "proactive_offline" in table
     assert "offline policy" in (tmp_path / "table1.md").read_text()
 
