@@ -60,8 +60,8 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     layout = load_layout(model_file("layout.yaml", models))
     rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed(timing))
     # one stream per concern (a child of the seed keeps its stream whatever streams follow it)
-    rng_human, rng_har, rng_planner, rng_person, rng_belief = (np.random.default_rng(s)
-                                                               for s in np.random.SeedSequence(cfg.seed).spawn(5))
+    rng_human, rng_har, rng_planner, rng_person, rng_belief, rng_learning = (
+        np.random.default_rng(s) for s in np.random.SeedSequence(cfg.seed).spawn(6))
     schedule = load_schedule(model_file("schedule.yaml", models))
     types = load_human_types(models, schedule)
     for name, file, terminal in cfg.human_models:
@@ -79,7 +79,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
         from .collab.operator import OperatorChoices
         human.chooser = OperatorChoices(cfg.operator_fallback)
     person = Person.sample(rng_person)
-    robot = make_robot(cfg, rng_planner, timing, rng_belief)
+    robot = make_robot(cfg, timing, RobotStreams(rng_planner, rng_belief, rng_learning))
     recognizer = None  # the null robot sees nothing
     if not isinstance(robot, NullRobot):
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
@@ -93,24 +93,32 @@ def scenario_runner(cfg: ScenarioConfig):
     return ScenarioRunner(make_cell(cfg))
 
 
-def make_robot(cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing, rng_belief: np.random.Generator):
+@dataclass(frozen=True)
+class RobotStreams:
+    """The robot's random streams, one per concern, each derived from the scenario's seed."""
+
+    planner: np.random.Generator
+    belief: np.random.Generator  # the particle filter's
+    learning: np.random.Generator  # Thompson sampling's draws from what it learned
+
+
+def make_robot(cfg: ScenarioConfig, timing: Timing, streams: RobotStreams):
     """The scenario's robot, made by its entry of :data:`ROBOT_BUILDERS` from its typed settings
     (:attr:`.scenario.ScenarioConfig.robot_settings`)."""
-    return ROBOT_BUILDERS[cfg.robot](cfg.robot_settings, cfg, rng, timing, rng_belief)
+    return ROBOT_BUILDERS[cfg.robot](cfg.robot_settings, cfg, timing, streams)
 
 
-def _reactive_robot(s: ReactiveSettings, cfg: ScenarioConfig, rng, timing: Timing, rng_belief) -> ReactiveRobot:
+def _reactive_robot(s: ReactiveSettings, cfg: ScenarioConfig, timing: Timing, streams: RobotStreams) -> ReactiveRobot:
     """The reactive rules and MDP."""
     path = model_file("reactive_robot.yaml", cfg.models_dir)
     return ReactiveRobot(load_reactive_model(path, model_file("robot_rewards.yaml", cfg.models_dir)),
                          reactive_help_timeout(path), s.reactive_rules)
 
 
-def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, rng: np.random.Generator, timing: Timing,
-                     rng_belief: np.random.Generator) -> ProactiveRobot:
+def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, timing: Timing, streams: RobotStreams) -> ProactiveRobot:
     """The proactive POMDP with its planner (our timed model derived from ``timing``, our v2 model,
     or a POMDPX file), learning her answers where ``s.learning`` says so (our models only), its
-    belief updated by the filter ``s.belief`` names (the particle filter draws from ``rng_belief``)."""
+    belief updated by the filter ``s.belief`` names (the particle filter draws from its own stream)."""
     from .collab.prior import Prior
     from .collab.timed_model import AnswerLearner, load_timed_proactive_model
     from .pomdp.planners import PlannerFactory
@@ -127,9 +135,10 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, rng: np.random.G
         model, clock, derived = load_timed_proactive_model(timing, model_file("proactive_timed.yaml", models), rewards,
                                                            hazards=s.hazards)
     if s.robot_model is None and s.learning != "off":
-        learner = AnswerLearner(model, Prior(s.prior_weight), count_unseen=s.learning == "unseen-accepted")
+        learner = AnswerLearner(model, Prior(s.prior_weight), count_unseen=s.learning == "unseen-accepted",
+                                rng=streams.learning if s.learning == "thompson" else None)
 
-    planner_for = PlannerFactory(s.planner.kind, rng, dict(s.planner.settings))
+    planner_for = PlannerFactory(s.planner.kind, streams.planner, dict(s.planner.settings))
     timed = s.robot_model is None and s.proactive_model == "timed"
     # the timed robot also decides at its last chance, four ticks early: the decision, the arm's
     # start, its status and the product's place each take a tick before the lift counts
@@ -138,7 +147,7 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, rng: np.random.G
     if s.belief == "particles":
         from .pomdp.belief import Recovery
         from .pomdp.planning import ParticleUpdater
-        updater = ParticleUpdater(s.particles, rng_belief, Recovery.LIKELIHOOD)
+        updater = ParticleUpdater(s.particles, streams.belief, Recovery.LIKELIHOOD)
     return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
                           planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
                           last_chance_s=last_chance, updater=updater)
@@ -146,7 +155,7 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, rng: np.random.G
 
 # each robot of the schema and how the cell makes it from its typed settings (scenario.ROBOT_SETTINGS)
 ROBOT_BUILDERS = {"proactive": _proactive_robot, "reactive": _reactive_robot,
-                  "none": lambda s, cfg, rng, timing, rng_belief: NullRobot()}
+                  "none": lambda s, cfg, timing, streams: NullRobot()}
 
 
 class HumanModelWarning(UserWarning):

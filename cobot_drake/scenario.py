@@ -235,7 +235,8 @@ class ScenarioConfig:
                                    "(models/proactive_robot.yaml, its clock typed)", choices=("timed", "v2"))
     learning: str = setting("on", "choice", "whether our proactive robot learns her answers to its take-overs and "
                             "reminders across the tasks of a scenario (unseen-accepted: also counting a take-over the "
-                            "task's end cut short as accepted)", choices=("on", "off", "unseen-accepted"))
+                            "task's end cut short as accepted; thompson: acting each task on answer rows drawn from "
+                            "what it learned, not on their means)", choices=("on", "off", "unseen-accepted", "thompson"))
     prior_weight: float = setting(Prior.weight, "number", "the weight, in observations, of the designed answers the "
                                   "robot starts from (its reason: cobot_drake.collab.prior.Prior)", low=1e-6, high=1e6)
     hazards: str = setting("phases", "choice", "the timed model's hazard of losing the product: each phase's own (the "

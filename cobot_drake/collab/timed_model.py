@@ -190,10 +190,13 @@ class AnswerLearner:
     from the designed rows of ``base`` (the prior, of weight ``prior.weight``) and her answers,
     counted by the robot's belief over situations when it acted (soft counts)."""
 
-    def __init__(self, base: POMDP, prior: Prior = Prior(), count_unseen: bool = False):
+    def __init__(self, base: POMDP, prior: Prior = Prior(), count_unseen: bool = False,
+                 rng: np.random.Generator | None = None):
         """``count_unseen``: count a take-over the task's end cut short, before she could answer, as
-        accepted (the design not chosen); by default it counts for nothing."""
-        self.base, self.prior, self.count_unseen = base, prior, count_unseen
+        accepted (the design not chosen); by default it counts for nothing. With ``rng`` every
+        :meth:`model` draws each answer row from its Beta posterior (Thompson sampling, a design
+        not chosen) instead of taking the posterior mean."""
+        self.base, self.prior, self.count_unseen, self.rng = base, prior, count_unseen, rng
         self.keys = [(a, s) for a in LEARNED_ACTIONS for s in base.states if not base.terminal[base.state_index(s)]]
         self.prior_mean = {k: answer_probability(base, *k) for k in self.keys}
         self.refused = dict.fromkeys(self.keys, 0.0)
@@ -213,8 +216,18 @@ class AnswerLearner:
         w, m = self.prior.weight, self.prior_mean[key]
         return (w * m + self.refused[key]) / (w + self.refused[key] + self.accepted[key])
 
+    def draw(self, key) -> float:
+        """One draw from the Beta posterior of ``key`` (prior weight w at mean m: Beta(w·m + refused,
+        w·(1 − m) + accepted))."""
+        w, m = self.prior.weight, self.prior_mean[key]
+        a, b = w * m + self.refused[key], w * (1.0 - m) + self.accepted[key]
+        return 0.0 if a <= 0 else 1.0 if b <= 0 else float(self.rng.beta(a, b))
+
     def model(self) -> POMDP:
-        """The base model with the posterior means in its answer rows (rebuilt only after new answers)."""
+        """The base model with the posterior means in its answer rows (rebuilt only after new
+        answers); with Thompson sampling, a fresh draw of every row at each call (each task)."""
+        if self.rng is not None:
+            return with_answers(self.base, {k: self.draw(k) for k in self.keys})
         if self._built[0] != self.version:
             self._built = (self.version, self.base if self.version == 0 else
                            with_answers(self.base, {k: self.mean(k) for k in self.keys}))

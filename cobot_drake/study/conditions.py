@@ -74,6 +74,8 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
               colour="tab:cyan", in_figures=False),
     Condition("proactive_unseen_accepted", "proactive, unseen answers accepted", _proactive(learning="unseen-accepted"),
               colour="tab:red", in_figures=False),
+    Condition("proactive_thompson", "proactive, Thompson sampling of her answers", _proactive(learning="thompson"),
+              colour="tab:gray", in_figures=False),
     Condition("proactive_late_hazard", "proactive, late hazard only", _proactive(hazards="late"),
               colour="tab:olive", in_figures=False),
     Condition("proactive_no_last_chance", "proactive, no last-chance decision", _proactive(last_chance="off"),

@@ -158,3 +158,20 @@ def test_pace_scales_her_steps_and_the_robot_derived_from_them():
     assert slow.idle == pytest.approx(1.4 * TIMING.idle) and slow.t_max == TIMING.t_max
     assert slow.release_after == TIMING.release_after and slow.perception_delay == TIMING.perception_delay
     assert derive(slow).late_after_s == pytest.approx(28.4 - 1.4 * 6.4)
+
+
+def test_thompson_sampling_draws_each_tasks_answer_rows_from_the_posterior():
+    """With a generator the learner draws every answer row from its Beta posterior at each model()
+    (each task); the draws centre on the posterior mean and narrow as her answers come in."""
+    model, _, _ = load_timed_proactive_model(load_timing())
+    learner = AnswerLearner(model, Prior(2.0), rng=np.random.default_rng(4))
+    key = ("grasp", next(s for s in model.states if s.startswith("TaskHuman") and s.endswith("late")))
+    first, second = learner.model(), learner.model()
+    assert answer_probability(first, *key) != answer_probability(second, *key)  # a fresh draw each task
+    belief = np.zeros(model.n_states)
+    belief[model.state_index(key[1])] = 1.0
+    for k in range(200):
+        learner.answer("grasp", belief, refused=k % 4 == 0)  # she refuses one in four
+    draws = [learner.draw(key) for _ in range(400)]
+    assert abs(np.mean(draws) - learner.mean(key)) < 0.01 and np.std(draws) < 0.04
+    assert abs(learner.mean(key) - 0.25) < 0.01
