@@ -98,9 +98,10 @@ class Human:
         """Copy what changes (state, counters); share the immutable types, reactions and schedule,
         and the random generators, so Drake's per-update copies of abstract state stay cheap. (The
         diagram commits every update in order, so a shared generator draws the same sequence.)"""
-        import copy
-        twin = copy.copy(self)
-        twin.counters = copy.copy(self.counters)
+        twin = object.__new__(Human)  # copy.copy, without its reduce protocol (this runs every tick)
+        twin.__dict__.update(self.__dict__)
+        counters = twin.counters = object.__new__(type(self.counters))
+        counters.__dict__.update(self.counters.__dict__)
         return twin
 
     def fork(self, memo=None) -> "Human":

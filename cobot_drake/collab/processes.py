@@ -43,7 +43,7 @@ class HumanState(CheapCopy):
     held: tuple | None = None  # (placed, executed, reaction): a resolved step she prolongs until her stop gesture
 
     def _copy_mutable(self) -> None:
-        self.human = copy.deepcopy(self.human)  # shares types and generators; copies state, counters
+        self.human = self.human.__deepcopy__(None)  # shares types and generators; copies state, counters
 
     def _fork(self, memo) -> None:
         self.human = self.human.fork(memo)
@@ -200,8 +200,9 @@ class PlannerState(CheapCopy):
     decisions: tuple[Decision, ...] = ()
     ended: int = 0  # the last task whose end the robot has seen
 
-    def _copy_mutable(self) -> None:
-        self.robot = copy.deepcopy(self.robot)  # copies belief / rule state; shares model and planner
+    def _copy_mutable(self) -> None:  # copies belief / rule state; shares model and planner
+        own = getattr(type(self.robot), "__deepcopy__", None)  # called directly: this runs every tick
+        self.robot = own(self.robot, None) if own is not None else copy.deepcopy(self.robot)
 
     def _fork(self, memo) -> None:
         self.robot = self.robot.fork(memo)
@@ -259,7 +260,9 @@ class ExecutorState(CheapCopy):
     executed: tuple[tuple[int, str], ...] = ()  # (step, executed action) this task
 
     def _copy_mutable(self) -> None:
-        self.arm = copy.copy(self.arm)
+        old = self.arm
+        self.arm = object.__new__(type(old))  # copy.copy, without its reduce protocol (this runs every tick)
+        self.arm.__dict__.update(old.__dict__)
 
 
 class ExecutorProcess:
