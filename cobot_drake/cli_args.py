@@ -55,10 +55,7 @@ def scenario_config(args, prog: str, names, base=None):
     try:  # the files it names, before anything runs (a scenario file's own were checked as it was read)
         return schema.check_files(cfg, "command line")
     except ConfigError as exc:
-        spec = schema.FIELDS.get(exc.field.split(".")[0])
-        flag = exc.field if spec is None or not spec.cli else spec.cli if exc.field == spec.name else \
-            f"{spec.cli} ({exc.field})"
-        raise UsageError(f"{prog}: argument {flag}: {exc.reason} (value: {exc.value!r})") from None
+        raise UsageError(f"{prog}: argument {_flag_of(exc.field)}: {exc.reason} (value: {exc.value!r})") from None
 
 
 def add_size_arguments(p, scenarios: int, tasks: int | None, out: str,
@@ -131,6 +128,15 @@ def stacks_on_request() -> None:
 
 
 # --- the scenario's flags, derived from its fields ----------------------------------------------
+def _flag_of(field: str, spec: schema.Field | None = None) -> str:
+    """How an error in ``field`` names it on the command line: the flag of ``spec`` (default: the
+    field's own), with the part (``--human-model (human_models.tired)``) where the error is in one."""
+    spec = spec or schema.FIELDS.get(field.split(".")[0])
+    if spec is None or not spec.cli:
+        return field
+    return spec.cli if field == spec.name else f"{spec.cli} ({field})"
+
+
 def _default_text(name: str, spec: schema.Field) -> str:
     """' (default: X)' for a field whose help does not say its default already."""
     default = schema.ScenarioConfig.__dataclass_fields__[name].default
@@ -184,6 +190,5 @@ def apply_arguments(cfg: schema.ScenarioConfig, args: argparse.Namespace, names=
         try:
             cfg = dataclasses.replace(cfg, **{name: value})
         except ConfigError as exc:
-            flag = spec.cli if exc.field == name else f"{spec.cli} ({exc.field})"
-            raise ConfigError("command line", flag, exc.value, exc.reason) from None
+            raise ConfigError("command line", _flag_of(exc.field, spec), exc.value, exc.reason) from None
     return cfg

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..pomdp.copying import copy_sharing, shallow_copy
 from .config import lognormal_draw
 from .human_types import ACTION_INDEX, HUMAN_ACTIONS, HUMAN_STATES, OUTCOME_STATES, ROBOT_INTERVENTIONS, STATE_INDEX, \
     Counters, HumanType, default_human_types
@@ -98,22 +99,14 @@ class Human:
         """Copy what changes (state, counters); share the immutable types, reactions and schedule,
         and the random generators, so Drake's per-update copies of abstract state stay cheap. (The
         diagram commits every update in order, so a shared generator draws the same sequence.)"""
-        twin = object.__new__(Human)  # copy.copy, without its reduce protocol (this runs every tick)
-        twin.__dict__.update(self.__dict__)
-        counters = twin.counters = object.__new__(type(self.counters))
-        counters.__dict__.update(self.counters.__dict__)
+        twin = shallow_copy(self)
+        twin.counters = shallow_copy(self.counters)
         return twin
 
     def fork(self, memo=None) -> "Human":
         """A copy with generators of its own (a fresh Context's human); the types, reactions and
         schedule stay shared (immutable)."""
-        import copy
-        memo = {} if memo is None else memo
-        for shared in (self.types, self.reactions, self.schedule, self.chooser):
-            memo.setdefault(id(shared), shared)
-        twin = object.__new__(type(self))
-        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
-        return twin
+        return copy_sharing(self, (self.types, self.reactions, self.schedule, self.chooser), memo)
 
     @property
     def type(self) -> HumanType:

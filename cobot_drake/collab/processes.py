@@ -18,13 +18,14 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..pomdp.copying import shallow_copy
 from . import arm_motion
+from .arm_schedule import ArmSchedule
 from .ground_truth import proactive_truth, reactive_truth
 from .har import JOINTS, GestureClassifier, Person, Repetition, pose
 from .human import Human
 from .messages import ArmStatus, BodyView, Decision, HumanStep, ProductStatus, Recognized, TaskInfo
 from .observation import Observation
-from .arm_schedule import ArmSchedule
 from .robots import Robot
 from .task import CheapCopy
 from .timing import Timing
@@ -260,9 +261,7 @@ class ExecutorState(CheapCopy):
     executed: tuple[tuple[int, str], ...] = ()  # (step, executed action) this task
 
     def _copy_mutable(self) -> None:
-        old = self.arm
-        self.arm = object.__new__(type(old))  # copy.copy, without its reduce protocol (this runs every tick)
-        self.arm.__dict__.update(old.__dict__)
+        self.arm = shallow_copy(self.arm)
 
 
 class ExecutorProcess:

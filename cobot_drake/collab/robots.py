@@ -11,6 +11,7 @@ from typing import Callable, Protocol, runtime_checkable
 import numpy as np
 
 from ..pomdp.belief import BeliefUpdater, ExactUpdater, Recovery, predict
+from ..pomdp.copying import copy_sharing, shallow_copy
 from ..pomdp.mdp import value_iteration
 from ..pomdp.model import POMDP
 from ..pomdp.planning import Planner
@@ -105,21 +106,14 @@ class ProactiveRobot:
     def __deepcopy__(self, memo):
         """Copy the belief and last action; share the model and the planner (Drake copies
         abstract state on every update)."""
-        twin = object.__new__(ProactiveRobot)
-        twin.__dict__.update(self.__dict__)
+        twin = shallow_copy(self)
         twin.belief = self.belief.copy()
         return twin
 
     def fork(self, memo: dict | None = None) -> "ProactiveRobot":
         """A copy sharing only the models' read-only tables: its own belief, planner (with its random
         generator), planner factory and learner."""
-        memo = {} if memo is None else memo
-        for m in (self.model, getattr(self.learner, "base", None)):
-            if m is not None:
-                memo.setdefault(id(m), m)
-        twin = object.__new__(ProactiveRobot)
-        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
-        return twin
+        return copy_sharing(self, (self.model, getattr(self.learner, "base", None)), memo)
 
     def task_ended(self, robot_placed: bool) -> None:
         """The trays showed the task's end; ``robot_placed``: in the robot's green container. A
@@ -274,9 +268,7 @@ class ReactiveRobot:
         self.reset()
 
     def __deepcopy__(self, memo):
-        twin = object.__new__(ReactiveRobot)
-        twin.__dict__.update(self.__dict__)
-        return twin
+        return shallow_copy(self)
 
     def fork(self, memo: dict | None = None) -> "ReactiveRobot":
         """Its rule state is immutable values and its model and policy are read-only: a copy is a fork."""

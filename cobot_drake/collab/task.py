@@ -14,6 +14,7 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass
 
+from ..pomdp.copying import shallow_copy
 from .messages import ArmStatus, BodyView, ProductStatus, TaskInfo
 from .metrics import DecisionRecord, TaskLog
 from .timing import Timing
@@ -30,8 +31,7 @@ class CheapCopy:
     gives the same results."""
 
     def __deepcopy__(self, memo):
-        twin = object.__new__(type(self))
-        twin.__dict__.update(self.__dict__)
+        twin = shallow_copy(self)
         twin._copy_mutable()
         return twin
 
@@ -41,8 +41,7 @@ class CheapCopy:
     def fork(self):
         """An independent copy to start a run from (default: every field deep-copied; a field
         whose copy would be cheap says how to fork it in :meth:`_fork`)."""
-        twin = object.__new__(type(self))
-        twin.__dict__.update(self.__dict__)
+        twin = shallow_copy(self)
         twin._fork({})
         return twin
 

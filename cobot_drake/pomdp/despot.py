@@ -18,7 +18,6 @@ arrays; the node objects below are the plain Python search, which other bounds u
 
 from __future__ import annotations
 
-import copy
 import gc
 import time
 from dataclasses import dataclass
@@ -26,6 +25,7 @@ from typing import Protocol
 
 import numpy as np
 
+from .copying import copy_sharing
 from .mdp import blind_policy_values, value_iteration
 from .model import POMDP
 from .planning import PlanResult, SearchStats, sample_states
@@ -125,12 +125,7 @@ class DESPOT:
 
     def __deepcopy__(self, memo):
         """Its own random generator and tree; the model and the compiled kernels are shared."""
-        for shared in (self.model, self._kernel):
-            memo.setdefault(id(shared), shared)
-        twin = object.__new__(type(self))
-        memo[id(self)] = twin
-        twin.__dict__.update(copy.deepcopy(self.__dict__, memo))
-        return twin
+        return copy_sharing(self, (self.model, self._kernel), memo)
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
                  lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None,

@@ -67,20 +67,20 @@ class POMCP:
         low, high = model.reward_range
         self.c = max(high - low, 1e-6) if config.exploration is None else float(config.exploration)
 
-    def _uniform(self) -> float:
-        """The next uniform draw: the generator's stream, drawn 4096 at a time (one numpy call)."""
-        if self._next >= len(self._uniforms):
-            self._uniforms, self._next = self.rng.random(4096).tolist(), 0
-        self._next += 1
-        return self._uniforms[self._next - 1]
+    def _take(self, n: int) -> int:
+        """Where the next ``n`` uniform draws start in ``_uniforms``: the generator's stream, drawn
+        4096 at a time (one numpy call)."""
+        k = self._next
+        if k + n > len(self._uniforms):
+            self._uniforms, k = self.rng.random(4096).tolist(), 0
+        self._next = k + n
+        return k
 
     def _step(self, s, a):
-        k = self._next  # two draws of the stream (_uniform, inlined: this is the search's inner loop)
-        if k + 2 > len(self._uniforms):
-            self._uniforms, k = self.rng.random(4096).tolist(), 0
-        self._next = k + 2
-        nxt = min(bisect_left(self._cum_T[a][s], self._uniforms[k]), self._S - 1)
-        obs = min(bisect_left(self._cum_O[a][nxt], self._uniforms[k + 1]), self._Z - 1)
+        k = self._take(2)
+        u = self._uniforms  # after taking, which may have drawn a new block
+        nxt = min(bisect_left(self._cum_T[a][s], u[k]), self._S - 1)
+        obs = min(bisect_left(self._cum_O[a][nxt], u[k + 1]), self._Z - 1)
         return nxt, obs, self._R[a][s][nxt]
 
     def _rollout(self, s, depth):
@@ -90,7 +90,8 @@ class POMCP:
         for _ in range(depth, self.config.depth):
             if self._terminal[s]:
                 break
-            s, _, r = self._step(s, min(int(self._uniform() * A), A - 1))
+            k = self._take(1)  # before reading _uniforms: taking may draw a new block
+            s, _, r = self._step(s, min(int(self._uniforms[k] * A), A - 1))
             total += g * r
             g *= self._discount
         return total
