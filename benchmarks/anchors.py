@@ -3,7 +3,9 @@ with its build.sh into the gitignored .anchors/ on first use."""
 
 from __future__ import annotations
 
+import json
 import subprocess
+import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -25,3 +27,14 @@ def anchor(name: str) -> Path | None:
         print(f"{name}: not built ({built.stderr.strip()[-300:]})")
         return None
     return binary
+
+
+def peak_run(cmd: list[str], timeout: float, env=None) -> tuple[subprocess.CompletedProcess, float]:
+    """Run ``cmd`` as the only child of a fresh Python process: (its result, its peak RSS in MiB)."""
+    wrapper = ("import json, resource, subprocess, sys; p = subprocess.run(sys.argv[1:], capture_output=True, "
+               "text=True); print(json.dumps({'rc': p.returncode, 'out': p.stdout, 'err': p.stderr, 'peak': "
+               "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024}))")
+    done = subprocess.run([sys.executable, "-c", wrapper, *cmd], capture_output=True, text=True, timeout=timeout,
+                          env=env)
+    r = json.loads(done.stdout)
+    return subprocess.CompletedProcess(cmd, r["rc"], r["out"], r["err"]), r["peak"]

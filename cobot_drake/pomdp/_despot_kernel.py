@@ -3,7 +3,8 @@ run on a tree held in flat arrays (:class:`ArrayTree`), for the default bounds.
 
 The numbers are those of the plain Python search (``DESPOT(..., compiled=False)``) bit for bit
 (``tests/pomdp/test_despot_kernel.py`` compares whole trees): sampling counts the cumulative
-entries below the scenario's uniform number, as ``(cum < u).sum()`` does; children keep the
+entries below the scenario's uniform number, as ``(cum < u).sum()`` does (on a sparse model's
+rows, over their entries); children keep the
 particles' order (a stable counting sort); every sum is added up in numpy's order, its pairwise
 summation (:func:`pairwise_sum`) where numpy sums a contiguous run, a running total where it
 reduces a Fortran-ordered array, and the children's bounds one after another in observation order;
@@ -28,6 +29,34 @@ def _count_below(row, u):
         else:
             hi = mid
     return lo
+
+
+@njit(cache=True)
+def _draw(starts, cols, cum, r, width, u):
+    """Row ``r``'s draw for the uniform number ``u``: (its column, its entry's index). Dense rows
+    (``starts`` empty) are ``width`` entries each, column = position, drawn as ``(row < u).sum()``
+    (the last column for a ``u`` past the row's total); sparse rows (CSR, ``cum`` the running
+    total within each row) are drawn the same way over their entries."""
+    if starts.shape[0] == 0:
+        lo = r * width
+        j = min(_count_below(cum[lo:lo + width], u), width - 1)
+        return j, lo + j
+    lo, hi = starts[r], starts[r + 1]
+    j = min(_count_below(cum[lo:hi], u), hi - lo - 1)
+    return cols[lo + j], lo + j
+
+
+@njit(cache=True)
+def row_running_totals(starts, probabilities):
+    """Each CSR row's running total of its probabilities, summed in order within the row (as
+    ``np.cumsum`` of the row)."""
+    out = np.empty(probabilities.shape[0])
+    for r in range(starts.shape[0] - 1):
+        total = 0.0
+        for j in range(starts[r], starts[r + 1]):
+            total += probabilities[j]
+            out[j] = total
+    return out
 
 
 @njit(cache=True)
@@ -167,12 +196,12 @@ def _q_bounds(vflt, qint, qflt, q):
 
 
 @njit(cache=True)
-def _expand(v, vint, vflt, qint, qflt, pool, counters, streams, cum_T, cum_O, R, terminal, blind, mdp_values,
+def _expand(v, vint, vflt, qint, qflt, pool, counters, streams, model, terminal, blind, mdp_values,
             discounts, K, lam, nxt, obs, buf, order, counts):
     """Expand belief node ``v``: for every action, each particle's step on its scenario's stream,
-    the children grouped by observation (stable), their default bounds, the action's bounds."""
-    A, S = cum_T.shape[0], cum_T.shape[1]
-    Z = cum_O.shape[2]
+    the children grouped by observation (stable), their default bounds, the action's bounds.
+    ``model``: the sampling rows (:func:`run_trials`)."""
+    t_starts, t_states, t_cum, t_reward, o_starts, o_obs, o_cum, A, S, Z = model
     B = blind.shape[0]
     depth, p0, n = vint[v, V_DEPTH], vint[v, V_START], vint[v, V_COUNT]
     scale = discounts[depth] / K
@@ -181,10 +210,10 @@ def _expand(v, vint, vflt, qint, qflt, pool, counters, streams, cum_T, cum_O, R,
     for a in range(A):
         for i in range(n):
             s, sc = pool[p0 + i, 0], pool[p0 + i, 1]
-            t = min(_count_below(cum_T[a, s], streams[sc, depth, 0]), S - 1)
+            t, entry = _draw(t_starts, t_states, t_cum, a * S + s, S, streams[sc, depth, 0])
             nxt[i] = t
-            obs[i] = min(_count_below(cum_O[a, t], streams[sc, depth, 1]), Z - 1)
-            buf[i] = R[a, s, t]
+            obs[i] = _draw(o_starts, o_obs, o_cum, a * S + t, Z, streams[sc, depth, 1])[0]
+            buf[i] = t_reward[entry]
         q = counters[N_Q]
         counters[N_Q] += 1
         qint[q, Q_ACTION], qint[q, Q_FIRST_CHILD], qint[q, Q_CHILDREN] = a, counters[N_V], 0
@@ -243,15 +272,17 @@ def _weu(vint, vflt, v, K, xi, root_gap):
 
 
 @njit(cache=True)
-def run_trials(vint, vflt, qint, qflt, pool, counters, streams, cum_T, cum_O, R, terminal, blind, mdp_values,
+def run_trials(vint, vflt, qint, qflt, pool, counters, streams, model, terminal, blind, mdp_values,
                discounts, K, max_depth, xi, lam, max_trials, max_expansions, room_v, room_q):
-    """Run trials from the root (node 0) until the root's gap closes (≤ 1e-9), ``max_trials`` are
+    """``model`` is the tuple (t_starts, t_states, t_cum, t_reward, o_starts, o_obs, o_cum, A, S, Z):
+    the transition rows over (a, s) with their running totals and each entry's reward, and the
+    observation rows over (a, s'), dense (``*_starts`` empty: rows of S, and of Z, entries, the
+    tables' cumulative sums flattened) or sparse (CSR, :func:`row_running_totals`). Run trials from the root (node 0) until the root's gap closes (≤ 1e-9), ``max_trials`` are
     done, the trials have made ``max_expansions`` expansions (a trial that reaches the limit stops
     descending there, as one at the time budget does), or a trial might not fit in the arrays'
     free rows (``room_v`` belief nodes and particles, ``room_q`` action nodes). Returns (trials
     done, expansions made)."""
-    A, n_max = cum_T.shape[0], streams.shape[0]
-    Z = cum_O.shape[2]
+    A, Z, n_max = model[7], model[9], streams.shape[0]
     nxt = np.empty(n_max, np.int64)
     obs = np.empty(n_max, np.int64)
     order = np.empty(n_max, np.int64)
@@ -271,7 +302,7 @@ def run_trials(vint, vflt, qint, qflt, pool, counters, streams, cum_T, cum_O, R,
             if vint[v, V_FIRST_Q] < 0:
                 if expansions >= max_expansions:
                     break
-                _expand(v, vint, vflt, qint, qflt, pool, counters, streams, cum_T, cum_O, R, terminal, blind,
+                _expand(v, vint, vflt, qint, qflt, pool, counters, streams, model, terminal, blind,
                         mdp_values, discounts, K, lam, nxt, obs, buf, order, counts)
                 expansions += 1
             q0 = vint[v, V_FIRST_Q]

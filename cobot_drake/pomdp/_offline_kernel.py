@@ -82,21 +82,30 @@ def step_distribution(b, a, starts, states, probs, S):
 
 
 @njit(cache=True)
-def successors(b, a, starts, states, probs, O):
-    """(P(o | b, a) for every o, the observations with P > 1e-12, their next beliefs as rows)."""
-    S, Z = O.shape[1], O.shape[2]
+def successors(b, a, starts, states, probs, o_starts, o_obs, o_probs, Z):
+    """(P(o | b, a) for every o, the observations with P > 1e-12, their next beliefs as rows), on
+    the next states' observation rows (``o_*``: :func:`observations_csr`)."""
+    S = b.shape[0]
     nxt = step_distribution(b, a, starts, states, probs, S)
+    row = a * S
     p = np.zeros(Z)
     for s in range(S):
-        if nxt[s] > 0.0:
-            for z in range(Z):
-                p[z] += nxt[s] * O[a, s, z]
+        w = nxt[s]
+        if w > 0.0:
+            for k in range(o_starts[row + s], o_starts[row + s + 1]):
+                p[o_obs[k]] += w * o_probs[k]
     live = np.flatnonzero(p > 1e-12)
+    slot = np.full(Z, -1, np.int64)
+    for k in range(live.shape[0]):
+        slot[live[k]] = k
     beliefs = np.zeros((live.shape[0], S))
     for s in range(S):
-        if nxt[s] > 0.0:
-            for k in range(live.shape[0]):
-                beliefs[k, s] = nxt[s] * O[a, s, live[k]] / p[live[k]]
+        w = nxt[s]
+        if w > 0.0:
+            for k in range(o_starts[row + s], o_starts[row + s + 1]):
+                i = slot[o_obs[k]]
+                if i >= 0:
+                    beliefs[i, s] = w * o_probs[k] / p[o_obs[k]]
     return p, live, beliefs
 
 
@@ -124,17 +133,19 @@ def lower_many(beliefs, alphas, n):
 
 
 @njit(cache=True)
-def undominated(alphas, n, tolerance):
+def undominated(alphas, n, tolerance, first_new=0):
     """Which of the first ``n`` vectors to keep: in order, each kept vector removes every other kept
     one that is below it (+ ``tolerance``) everywhere. Compared state by state, stopping at the
-    first state where the other is higher."""
+    first state where the other is higher. The vectors before ``first_new`` are the survivors of
+    an earlier call, none below another, so only pairs with a newer vector are compared: the
+    same result at a fraction of the n² comparisons."""
     S = alphas.shape[0]
     keep = np.ones(n, np.bool_)
     for i in range(n):
         if not keep[i]:
             continue
         for j in range(n):
-            if j == i or not keep[j]:
+            if j == i or not keep[j] or (i < first_new and j < first_new):
                 continue
             below = True
             for s in range(S):
@@ -216,31 +227,50 @@ def backup_lower(b, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, 
 
 # -- initial bounds of a sparse model ----------------------------------------------------------------
 def qmdp(starts, states, probs, expected_reward, discount, terminal, tolerance, max_iterations):
-    """Q_MDP[a, s] on the CSR transitions: :func:`fast_informed_bound` with the next state observed
-    (an identity observation row per (a, s')), iterated from 0, which is value iteration."""
-    A, S = expected_reward.shape
-    identity = (np.arange(A * S + 1, dtype=np.int64), np.tile(np.arange(S, dtype=np.int64), A), np.ones(A * S))
-    return fast_informed_bound(starts, states, probs, *identity, S, expected_reward, discount, terminal,
-                               np.zeros((A, S)), tolerance, max_iterations)
+    """Q_MDP[a, s] on the CSR transitions, by value iteration from 0: :func:`fast_informed_bound`
+    with the next state observed (no observation rows)."""
+    none = np.zeros(0, np.int64)
+    return fast_informed_bound(starts, states, probs, none, none, np.zeros(0), 0, expected_reward, discount,
+                               terminal, np.zeros(expected_reward.shape), tolerance, max_iterations)
 
 
 @njit(cache=True)
 def fast_informed_bound(starts, states, probs, o_starts, o_obs, o_probs, Z, expected_reward, discount, terminal,
                         q, tolerance, max_iterations):
     """FIB Q[a, s] = R(s, a) + γ Σ_o max_a' Σ_s' T(s'|s, a) O(o|s', a) Q[a', s'] (Hauskrecht 2000), iterated
-    from ``q`` (Q_MDP, an upper bound: each iterate stays one) on the sparse rows."""
+    from ``q`` (Q_MDP, an upper bound: each iterate stays one) on the sparse rows. With no
+    observation rows (``o_starts`` empty) the next state is observed: Q_MDP by value iteration,
+    Σ_s' T(s'|s, a) max_a' Q[a', s'], the max taken once per state and sweep (the same numbers as
+    an identity observation row per (a, s'), whose max over a' of T·Q is T·max Q exactly: rounding
+    is monotone; at 1/A of its work)."""
     A, S = expected_reward.shape
+    observed = o_starts.shape[0] == 0
     acc = np.zeros((Z, A))
     touched = np.zeros(Z, np.bool_)
     seen = np.empty(Z, np.int64)  # the observations touched in this row, in order
     new = np.empty((A, S))
+    v = np.empty(S if observed else 0)
     for _ in range(max_iterations):
+        if observed:
+            for t in range(S):
+                best = q[0, t]
+                for b in range(1, A):
+                    if q[b, t] > best:
+                        best = q[b, t]
+                v[t] = best
         change = 0.0
         for a in range(A):
             row = a * S
             for s in range(S):
                 if terminal[s]:
                     new[a, s] = 0.0
+                    continue
+                if observed:
+                    f = 0.0
+                    for j in range(starts[row + s], starts[row + s + 1]):
+                        f += probs[j] * v[states[j]]
+                    new[a, s] = expected_reward[a, s] + discount * f
+                    change = max(change, abs(new[a, s] - q[a, s]))
                     continue
                 n_seen = 0
                 for j in range(starts[row + s], starts[row + s + 1]):
@@ -281,8 +311,8 @@ def warm_up() -> None:
     R, terminal, b = np.array([[1.0, 0.0]]), np.array([False, True]), np.array([0.5, 0.5])
     csr, obs = transitions_csr(T), observations_csr(O)
     alphas, keep = np.zeros((2, 2)), np.ones(1, dtype=np.bool_)
-    undominated(alphas, 2, 1e-12)
-    successors(b, 0, *csr, O)
+    undominated(alphas, 2, 1e-12, 0)
+    successors(b, 0, *csr, *obs, 2)
     lower_many(b[None, :], alphas, 1)
     backup_lower(b, alphas, 1, *csr, *obs, 2, R, 0.9, terminal)
     sawtooth(b[None, :], np.ones(2), *supports(b[None, :]), np.zeros(1), keep)

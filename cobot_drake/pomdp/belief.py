@@ -50,15 +50,19 @@ def observation_probabilities(model: POMDP, belief: np.ndarray, action: int) -> 
 
 def update(model: POMDP, belief: np.ndarray, action: int, observation: int,
            recovery: Recovery | str = Recovery.RAISE, transition: bool = True) -> np.ndarray:
-    """One filter step; never returns NaN. ``transition=False`` only weighs ``belief`` by the
+    """One filter step (on a dense model's tables or a sparse model's rows); never returns NaN. ``transition=False`` only weighs ``belief`` by the
     observation (the first observation of an episode is of the initial state itself)."""
-    prior = predict(model, belief, action) if transition else belief
-    unnormalized = model.O[action][:, observation] * prior
+    if not isinstance(model, POMDP):  # a SparsePOMDP: its rows, not dense tables
+        prior = model.step(belief, action) if transition else belief
+        likelihood = model.observation_likelihood(action, observation)
+    else:
+        prior = predict(model, belief, action) if transition else belief
+        likelihood = model.O[action][:, observation]
+    unnormalized = likelihood * prior
     total = unnormalized.sum()
     if total > 0.0:
         return unnormalized / total
     if Recovery(recovery) is Recovery.LIKELIHOOD:
-        likelihood = model.O[action][:, observation]
         if likelihood.sum() > 0.0:
             return likelihood / likelihood.sum()
     raise ImpossibleObservation(model, action, observation)

@@ -12,6 +12,7 @@ import sys
 import numpy as np
 
 from .belief import ImpossibleObservation
+from .compiled import prepare
 from .evaluate import evaluate
 from .model import ModelError
 from .offline import solve
@@ -94,7 +95,7 @@ def _solve(args, out):
     def progress(t, n, lb, ub):
         print(f"{t:8.1f} {n:7d} {lb:12.6f} {ub:12.6f} {ub - lb:10.6f}", file=out, flush=True)
 
-    _compiled("the offline solver", _offline_warm_up)
+    prepare(("the offline solver",))
     sol = solve(model, time_limit=args.time_limit, target_gap=args.target_gap, progress=progress)
     progress(sol.elapsed_s, sol.trials, sol.lower_bound, sol.upper_bound)
     print(f"alpha vectors: {len(sol.alphas)}, upper-bound points: {len(sol.point_values)}", file=out)
@@ -109,7 +110,7 @@ def _solve(args, out):
 
 
 def _evaluate(args, out):
-    model = _dense(_load(args), "evaluate")
+    model = _dense(_load(args), "evaluate", args.planner)
     seeds = np.random.SeedSequence(args.seed).spawn(2)
     world_rng, planner_rng = np.random.default_rng(seeds[0]), np.random.default_rng(seeds[1])
     declared = {s.name for s in PLANNERS[args.planner].settings}
@@ -136,27 +137,13 @@ def _evaluate(args, out):
         print(json.dumps(ev.as_dict()), file=out)
 
 
-def _offline_warm_up():
-    from ._offline_kernel import warm_up
-    warm_up()
-
-
-def _compiled(what: str, warm_up, err=None) -> None:
-    """Compile (or load from numba's cache) ``what``'s kernels before its clock starts, saying so:
-    the first use on an install compiles them, later ones load them."""
-    import time
-    err = err or sys.stderr
-    print(f"preparing {what}'s compiled kernels (compiled on first use, then cached) ...", end="", file=err, flush=True)
-    t0 = time.perf_counter()
-    warm_up()
-    print(f" {time.perf_counter() - t0:.1f} s", file=err, flush=True)
-
-
-def _dense(model, command: str):
-    """The model, if it has dense tables (simulation draws from T); else a usage error."""
-    if isinstance(model, SparsePOMDP):
+def _dense(model, command: str, planner: str | None = None):
+    """The model, if it has dense tables or the command takes sparse rows (``evaluate`` with
+    DESPOT); else a usage error naming what does take it."""
+    if isinstance(model, SparsePOMDP) and planner != "despot":
         raise UsageError(f"{command}: {model.name} was read into the sparse model ({model.n_states} states); "
-                         f"{command} needs dense tables: 'solve' takes it")
+                         f"{command} needs dense tables{f' with --planner {planner}' if planner else ''}: 'solve' "
+                         f"and 'evaluate --planner despot' take it")
     return model
 
 

@@ -11,24 +11,48 @@ first use compiles them.
 
 from __future__ import annotations
 
+import sys
 import time
 
 
-def warm_up(report=None) -> float:
-    """Compile or load the offline solver's and DESPOT's kernels; returns the seconds it took."""
-    import numpy as np
+def _offline() -> None:
     from . import _offline_kernel
+    _offline_kernel.warm_up()
+
+
+def _despot() -> None:
+    import numpy as np
     from .despot import DESPOT, DESPOTConfig
     from .problems import tiger
-    start = time.perf_counter()
-    _offline_kernel.warm_up()
     model = tiger()
     DESPOT(model, np.random.default_rng(0), DESPOTConfig(scenarios=8, budget_s=None, max_trials=2)).plan(
         model.initial_belief)
+
+
+KERNELS = {"the offline solver": _offline, "DESPOT": _despot}  # what compiles them, by what uses them
+
+
+def warm_up(report=None, kernels=tuple(KERNELS)) -> float:
+    """Compile or load the kernels named (default: all of :data:`KERNELS`); returns the seconds it took."""
+    start = time.perf_counter()
+    for name in kernels:
+        KERNELS[name]()
     took = time.perf_counter() - start
     if report:
         report(f"compiled kernels ready in {took:.1f} s")
     return took
+
+
+def prepare(kernels: tuple[str, ...], err=None) -> None:
+    """Compile (or load from numba's cache) the ``kernels`` (names of :data:`KERNELS`) before a
+    command's work and clock start, saying so on ``err``: an install's first use compiles them,
+    later uses load them."""
+    err = err or sys.stderr
+    print(f"preparing the compiled kernels of {' and '.join(kernels)} (compiled on first use, then cached) ...",
+          end="", file=err, flush=True)
+    t0 = time.perf_counter()
+    warm_up(kernels=kernels)
+    print(f" {time.perf_counter() - t0:.1f} s", file=err, flush=True)
 
 
 if __name__ == "__main__":

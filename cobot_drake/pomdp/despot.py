@@ -29,6 +29,7 @@ from .copying import copy_sharing
 from .mdp import blind_policy_values, value_iteration
 from .model import POMDP
 from .planning import PlanResult, SearchStats, sample_states
+from .sparse import SparsePOMDP
 
 
 class LowerBound(Protocol):
@@ -45,7 +46,7 @@ class BlindPolicyLowerBound:
     """Value of the best single action repeated forever, exact per state: max_a Σ_i V_a(s_i)."""
 
     def __init__(self, model: POMDP):
-        self.values = blind_policy_values(model)
+        self.values = model.blind_policy_values() if isinstance(model, SparsePOMDP) else blind_policy_values(model)
 
     def __call__(self, states, scenarios, depth):
         totals = self.values[:, states].sum(axis=1)
@@ -78,7 +79,7 @@ class MDPUpperBound:
     """Σ_i V_MDP(s_i): the value with the state revealed."""
 
     def __init__(self, model: POMDP):
-        self.values = value_iteration(model).values
+        self.values = model.mdp_values() if isinstance(model, SparsePOMDP) else value_iteration(model).values
 
     def __call__(self, states):
         return float(self.values[states].sum())
@@ -124,8 +125,8 @@ class DESPOT:
     """
 
     def __deepcopy__(self, memo):
-        """Its own random generator and tree; the model and the compiled kernels are shared."""
-        return copy_sharing(self, (self.model, self._kernel), memo)
+        """Its own random generator and tree; the model, its sampling rows and the compiled kernels are shared."""
+        return copy_sharing(self, (self.model, self._kernel, self._rows, self._terminal), memo)
 
     def __init__(self, model: POMDP, rng: np.random.Generator, config: DESPOTConfig = DESPOTConfig(),
                  lower_bound: LowerBound | None = None, upper_bound: UpperBound | None = None,
@@ -139,13 +140,14 @@ class DESPOT:
         self.K, self.depth = config.scenarios, config.depth
         self.lower_bound = lower_bound or BlindPolicyLowerBound(model)
         self.upper_bound = upper_bound or MDPUpperBound(model)
-        # C-ordered whatever the model's tables are: the kernels compile once for every model
-        self._cum_T = np.ascontiguousarray(np.cumsum(model.T, axis=2))
-        self._cum_O = np.ascontiguousarray(np.cumsum(model.O, axis=2))
+        self._rows = self._sampling_rows(model)
+        self._terminal = np.array(model.terminal, dtype=bool)  # writeable: one compiled type for every model
         self._discounts = model.discount ** np.arange(config.depth + 2)
         self._streams = np.zeros((0, 0, 2))
         self._expand_cost = 0.0
         self._tree = self._kernel = None  # the compiled search (default bounds only: same numbers, faster)
+        if isinstance(model, SparsePOMDP) and not (compiled and self._default_bounds()):
+            raise ValueError(f"model '{model.name}' is sparse: DESPOT searches it compiled, with the default bounds")
         if compiled and self._default_bounds():
             from . import _despot_kernel as kernel
             self._kernel = kernel
@@ -156,6 +158,37 @@ class DESPOT:
             # compile (or load from numba's cache) now, for these arrays' types: never inside a
             # budgeted decision
             self._run_trials(np.zeros((1, config.depth + 1, 2)), 0, 0)
+
+    @staticmethod
+    def _sampling_rows(model) -> tuple:
+        """The rows the compiled search draws from (:func:`._despot_kernel.run_trials`), all
+        C-ordered and writeable whatever the model's tables are, so the kernels compile once for
+        every model. A dense model's are its tables' cumulative sums; a sparse model's are its CSR
+        rows with their running totals, and each entry's reward is R(s, a) (a sparse model keeps
+        E[R | s, a]: the same expected return, exact where the reward does not depend on s')."""
+        A, S, Z = model.n_actions, model.n_states, model.n_observations
+        none = np.zeros(0, np.int64)
+        if isinstance(model, SparsePOMDP):
+            from ._despot_kernel import row_running_totals
+            starts, states, probs = model.transitions
+            o_starts, o_obs, o_probs = model.observation_rows
+            reward = np.repeat(np.ascontiguousarray(model.expected_reward, dtype=float).reshape(-1), np.diff(starts))
+            return (starts, states, row_running_totals(starts, probs), reward, o_starts, o_obs,
+                    row_running_totals(o_starts, o_probs), A, S, Z)
+        cum_T = np.ascontiguousarray(np.cumsum(model.T, axis=2))
+        cum_O = np.ascontiguousarray(np.cumsum(model.O, axis=2))
+        return (none, none, cum_T.reshape(-1), np.array(model.R, dtype=float, order="C").reshape(-1), none, none,
+                cum_O.reshape(-1), A, S, Z)
+
+    @property
+    def _cum_T(self) -> np.ndarray:
+        """A dense model's cumulative transition table (A, S, S), as the Python search reads it."""
+        return self._rows[2].reshape(self.model.n_actions, self.model.n_states, self.model.n_states)
+
+    @property
+    def _cum_O(self) -> np.ndarray:
+        """A dense model's cumulative observation table (A, S, Z)."""
+        return self._rows[6].reshape(self.model.n_actions, self.model.n_states, self.model.n_observations)
 
     # -- tree mechanics ----------------------------------------------------------------
     def _new_vnode(self, depth, states, scenarios):
@@ -259,9 +292,9 @@ class DESPOT:
     # -- the compiled search ----------------------------------------------------------------
     def _run_trials(self, streams, max_trials, max_expansions):
         """One call of the compiled trials on the kept tree (:func:`._despot_kernel.run_trials`)."""
-        t, m, cfg = self._tree, self.model, self.config
-        return self._kernel.run_trials(t.vint, t.vflt, t.qint, t.qflt, t.pool, t.counters, streams, self._cum_T,
-                                       self._cum_O, m.R, m.terminal, self.lower_bound.values,
+        t, cfg = self._tree, self.config
+        return self._kernel.run_trials(t.vint, t.vflt, t.qint, t.qflt, t.pool, t.counters, streams, self._rows,
+                                       self._terminal, self.lower_bound.values,
                                        self.upper_bound.values, self._discounts, self.K, self.depth, cfg.xi,
                                        cfg.regularization, max_trials, max_expansions, *self._room)
 

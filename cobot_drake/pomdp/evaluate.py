@@ -42,7 +42,8 @@ def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.
              progress: Callable[[int, int], None] | None = None,
              recovery: Recovery | str = Recovery.RAISE,
              tail_value: Callable[[np.ndarray], float] | None = None) -> Evaluation:
-    """Run ``episodes`` episodes of at most ``steps`` decisions; the world's draws use ``rng``
+    """Run ``episodes`` episodes of at most ``steps`` decisions (a sparse model's world steps on its
+    rows, each step earning E[R | s, a]); the world's draws use ``rng``
     (keep it apart from the planner's so planners are compared on the same worlds).
 
     ``tail_value(b)``, if given, is added as γ^H · tail_value(b_H) to episodes still running after
@@ -61,9 +62,13 @@ def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.
             t0 = time.perf_counter()
             a = planner.plan(b).action
             times.append(time.perf_counter() - t0)
-            nxt = int(rng.choice(model.n_states, p=model.T[a, s]))
-            o = int(rng.choice(model.n_observations, p=model.O[a, nxt]))
-            total += g * float(model.R[a, s, nxt])
+            if not isinstance(model, POMDP):  # a SparsePOMDP
+                nxt, o, reward = model.sample(s, a, rng)
+            else:
+                nxt = int(rng.choice(model.n_states, p=model.T[a, s]))
+                o = int(rng.choice(model.n_observations, p=model.O[a, nxt]))
+                reward = float(model.R[a, s, nxt])
+            total += g * reward
             g *= model.discount
             b = update(model, b, a, o, recovery)
             s = nxt

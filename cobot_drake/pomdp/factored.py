@@ -1,10 +1,12 @@
 """A factored POMDPX file read into the sparse model (:class:`~.sparse.SparsePOMDP`), for models
-whose dense tables would not fit (RockSample(7,8): 12,545 states, a dense T of 16 GiB).
+whose dense tables would not fit (RockSample(7,8): 12,545 states, a dense T of 16 GiB;
+RockSample(11,11): 247,809 states and 366 joint observations).
 
 The joint transition rows are built factor by factor: starting from every (a, s), each current
-state variable's distribution P(s'_j | its parents) multiplies the partial rows by its non-zero
-values only, so the work and the memory follow the rows' non-zeros, never S². The rewards are
-evaluated on those (a, s, s') entries and summed into R(s, a); O stays dense (A, S, Z).
+state variable's distribution P(s'_j | its parents) extends the partial rows by its non-zero
+values at their parents only, so the work and the memory follow the rows' non-zeros, never S²
+(nor S·n_j). The rewards are evaluated on those (a, s, s') entries and summed into R(s, a). The
+observation rows over (a, s') are built the same way from the observation's factors.
 
     model = read_pomdpx_sparse("RockSample_7_8.pomdpx")     # or read_model(path), which picks it
 """
@@ -16,6 +18,8 @@ from typing import Sequence
 
 import numpy as np
 
+from ._offline_kernel import row_starts
+from .pomdpx_vars import JOINT_SEPARATOR, joint_values
 from .pomdpx import _Reader
 from .sparse import SparsePOMDP
 
@@ -28,32 +32,63 @@ def read_pomdpx_sparse(path, terminal_states: Sequence[str] = (), *, normalize: 
     return sparse_from(reader, name or path.stem, terminal_states)
 
 
+def _nonzeros_at(factor: np.ndarray, a: np.ndarray, s: np.ndarray, sizes: list[int]):
+    """The non-zero entries of ``factor`` (shape [A or 1] + one axis per state variable, each its
+    size or 1, + axes over its n values: one of n and any of size 1) at the parents of each partial row (action
+    ``a``, joint state ``s``): (the row each entry extends, its value, its P), grouped by row in
+    order and by value within a row."""
+    k = len(sizes)
+    n = int(np.prod(factor.shape[1 + k:]))
+    compact = factor.reshape(factor.shape[:1 + k] + (n,))
+    config, stride = np.zeros(len(a), np.int64), 1
+    state_strides = np.cumprod([1] + sizes[::-1][:-1])[::-1]  # C order: the first variable varies slowest
+    for axis in reversed(range(1 + k)):
+        if compact.shape[axis] > 1:
+            coord = a if axis == 0 else (s // state_strides[axis - 1]) % sizes[axis - 1]
+            config += coord * stride
+        stride *= compact.shape[axis]
+    flat = compact.reshape(-1, n)
+    cfg, values = np.nonzero(flat)
+    probs = flat[cfg, values]
+    starts = row_starts(cfg, len(flat))
+    counts = np.diff(starts)[config]
+    which = np.repeat(np.arange(len(a)), counts)
+    entry = np.repeat(starts[config], counts) + np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    return which, values[entry], probs[entry]
+
+
+def _product_rows(factors, A: int, sizes: list[int], S: int):
+    """The product of ``factors`` as sparse rows over (a, s): (row a·S + s, the joint index of
+    the factors' values, P), the first factor's value the most significant."""
+    rows = np.arange(A * S, dtype=np.int64)
+    joint = np.zeros(A * S, dtype=np.int64)
+    prob = np.ones(A * S)
+    for factor in factors:
+        which, value, p = _nonzeros_at(factor, rows // S, rows % S, sizes)
+        n = int(np.prod(factor.shape[1 + len(sizes):]))
+        rows, joint, prob = rows[which], joint[which] * n + value, prob[which] * p
+    return rows, joint, prob
+
+
 def sparse_from(reader: _Reader, name: str, terminal_states: Sequence[str]) -> SparsePOMDP:
     S, A, Z = reader.sizes()
     sizes = [len(v.values) for v in reader.state_curr]
-    k = len(sizes)
-    rows = np.arange(A * S, dtype=np.int64)  # partial rows: (a·S + s, next index so far, probability)
-    nxt = np.zeros(A * S, dtype=np.int64)
-    prob = np.ones(A * S)
-    for j, factor in enumerate(reader.transition_factors()):
-        n_j = sizes[j]
-        per_row = np.broadcast_to(factor.reshape(factor.shape[:1 + k] + (n_j,)), [A] + sizes + [n_j])
-        table = per_row.reshape(A * S, n_j)[rows]  # the partial rows' distributions over s'_j
-        entry, value = np.nonzero(table)
-        rows, nxt, prob = rows[entry], nxt[entry] * n_j + value, prob[entry] * table[entry, value]
+    rows, nxt, prob = _product_rows(reader.transition_factors(), A, sizes, S)
     a, s = rows // S, rows % S
     reward = np.zeros(len(rows))
-    tables = reader.reward_tables()  # parsed once
-    if tables:
-        prev_coords = np.unravel_index(s, sizes)
-        next_coords = np.unravel_index(nxt, sizes)
-        for table in tables:
-            axes = [a] + list(prev_coords) + list(next_coords)
-            index = tuple(c if table.shape[d] > 1 else np.zeros_like(c) for d, c in enumerate(axes))
-            reward += table[index]
+    strides = np.cumprod([1] + sizes[::-1][:-1])[::-1]
+    k = len(sizes)
+    for table in reader.reward_tables():  # over [action] + previous + current variables, size 1 where it does not depend
+        index = [a if table.shape[0] > 1 else 0]
+        for d in range(2 * k):
+            j, state = d % k, (s if d < k else nxt)
+            index.append((state // strides[j]) % sizes[j] if table.shape[1 + d] > 1 else 0)
+        reward += table[tuple(index)]
     expected = np.bincount(rows, weights=prob * reward, minlength=A * S).reshape(A, S)
-    O, observations, _ = reader.observation_tables()
-    entries = np.column_stack([a, s, nxt, prob])
-    return SparsePOMDP.create(name, reader.state_names(), reader.action_var.values, observations, entries, O,
+    parts, names, _ = reader.observation_parts()
+    o_rows, obs, o_prob = _product_rows(parts, A, sizes, S)
+    observations = [JOINT_SEPARATOR.join(c) for c in joint_values(names)] if parts else ["none"]
+    return SparsePOMDP.create(name, reader.state_names(), reader.action_var.values, observations,
+                              np.column_stack([a, s, nxt, prob]), np.column_stack([o_rows // S, o_rows % S, obs, o_prob]),
                               expected, discount=reader.discount(), initial_belief=reader.initial_belief(),
                               terminal_states=terminal_states)

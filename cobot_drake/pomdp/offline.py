@@ -31,8 +31,9 @@ from . import _offline_kernel as _kernel
 
 def _rows(model):
     """A model's transition and observation rows, sparse (CSR over (a, s)), as the kernels read them."""
-    transitions = model.transitions if isinstance(model, SparsePOMDP) else _kernel.transitions_csr(model.T)
-    return transitions, _kernel.observations_csr(model.O)
+    if isinstance(model, SparsePOMDP):
+        return model.transitions, model.observation_rows
+    return _kernel.transitions_csr(model.T), _kernel.observations_csr(model.O)
 
 
 def fast_informed_bound(model, tolerance: float = 1e-9, max_iterations: int = 20_000) -> np.ndarray:
@@ -134,13 +135,14 @@ class _Bounds:
     def __init__(self, model):
         self.m = model
         self.csr, self.obs_csr = _rows(model)  # sparse T_a rows (b·T_a, T_a·v) and O(· | a, s') rows
-        blind = _sparse_blind_values(model) if isinstance(model, SparsePOMDP) else blind_policy_values(model)
+        blind = model.blind_policy_values() if isinstance(model, SparsePOMDP) else blind_policy_values(model)
         self.corners = fast_informed_bound(model).max(axis=0)
         self._alphas = _Columns(blind)
+        self._pruned = 0  # the vectors before this index survived the last prune
         self.alpha_actions = np.arange(model.n_actions)
         # writeable copies of the tables the kernels read: numba compiles once per array type, and
         # a dense model's tables are read-only (another type, compiled inside the time limit)
-        self.O, self.reward, self.terminal = (np.array(x) for x in (model.O, model.expected_reward, model.terminal))
+        self.reward, self.terminal = (np.array(x) for x in (model.expected_reward, model.terminal))
         self._set_points(np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
 
     @property
@@ -190,7 +192,7 @@ class _Bounds:
 
     def successors(self, b, a):
         """P(o|b,a), the observations with P > 0 and their next beliefs (rows)."""
-        return _kernel.successors(b, a, *self.csr, self.O)
+        return _kernel.successors(b, a, *self.csr, *self.obs_csr, self.m.n_observations)
 
     def q_upper(self, b):
         """Q_U(b, a) for every action, with each action's (P(o), live o, next beliefs, their U)."""
@@ -228,9 +230,10 @@ class _Bounds:
 
     def prune(self):
         # lower: drop pointwise-dominated vectors (never one that is best somewhere)
-        keep = _kernel.undominated(self._alphas.store, self._alphas.n, 1e-12)
+        keep = _kernel.undominated(self._alphas.store, self._alphas.n, 1e-12, self._pruned)
         self.alpha_actions = self.alpha_actions[keep]
         self._alphas.keep(keep)
+        self._pruned = self._alphas.n  # the survivors: none below another
         # upper: drop points that the others already bound at least as tightly
         n = len(self.point_values)
         if n > 1:
@@ -243,25 +246,6 @@ class _Bounds:
             entries = np.repeat(keep, np.diff(self.point_starts))
             self._set_points(np.concatenate([[0], np.cumsum(counts)]).astype(np.int64), self.point_states[entries],
                              self.point_probs[entries], self.point_values[keep])
-
-
-def _sparse_blind_values(model) -> np.ndarray:
-    """:func:`~cobot_drake.pomdp.mdp.blind_policy_values` of a SparsePOMDP, by sparse LU."""
-    from scipy.sparse import csr_array, identity
-    from scipy.sparse.linalg import spsolve
-    S, live = model.n_states, ~model.terminal
-    starts, states, probs = model.transitions
-    values = np.zeros((model.n_actions, S))
-    for a in range(model.n_actions):
-        rows = starts[a * S:(a + 1) * S + 1]
-        T = csr_array((probs[rows[0]:rows[-1]], states[rows[0]:rows[-1]], rows - rows[0]), shape=(S, S))
-        T_live = T[live][:, live]
-        system = (identity(int(live.sum()), format="csc") - model.discount * T_live).tocsc()
-        v = spsolve(system, model.expected_reward[a, live])
-        if not np.all(np.isfinite(v)):
-            raise ValueError(f"model '{model.name}': action '{model.actions[a]}' repeated forever has unbounded value")
-        values[a, live] = v
-    return values
 
 
 def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, relative_gap: bool = True,
@@ -293,10 +277,12 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         return target_gap * max(1.0, abs(lb)) if relative_gap else target_gap
 
     def explore(eps):
+        """One trial: descend, then back the beliefs up from the deepest; the time limit stops
+        either part (every backup keeps both bounds valid, so a cut trial only helps less)."""
         b, ub_b = b0, float(bounds.upper_many(b0[None, :])[0])
         stack = []
         for d in range(max_depth):
-            if ub_b - bounds.lower(b) <= eps * model.discount ** (-d):
+            if ub_b - bounds.lower(b) <= eps * model.discount ** (-d) or clock() - start >= time_limit:
                 break
             q, cache = bounds.q_upper(b)
             p, live, nb, u = cache[int(np.argmax(q))]
@@ -307,7 +293,9 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             stack.append(b)
             b, ub_b = nb[k], float(u[k])
         stack.append(b)
-        for b in reversed(stack):
+        for i, b in enumerate(reversed(stack)):
+            if i and clock() - start >= time_limit:
+                break
             bounds.backup_lower(b)
             q, _ = bounds.q_upper(b)
             bounds.backup_upper(b, q)
@@ -330,14 +318,15 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         eps = max(target(lb), fractions[trials % len(fractions)] * (ub - lb))
         explore(eps)
         trials += 1
-        if trials % 25 == 0:
+        if trials % 25 == 0 and clock() - start < time_limit:
             bounds.prune()
         lb, ub = bounds_at_root()
         if progress and clock() - last_report >= 1.0:
             last_report = clock()
             progress(last_report - start, trials, lb, ub)
         history.append((clock() - start, trials, lb, ub))
-    bounds.prune()
+    if clock() - start < time_limit:  # past it, the dominated vectors stay: harmless, and pruning can take seconds
+        bounds.prune()
     lb, ub = bounds_at_root()
     return OfflineSolution(model=model, alphas=bounds.alphas, alpha_actions=bounds.alpha_actions,
                            corner_values=bounds.corners, point_rows=bounds.point_rows, point_values=bounds.point_values,
@@ -354,7 +343,7 @@ class AlphaVectorPolicy:
         self.solution = solution
         self.model = solution.model
         self.plan_depth = plan_depth
-        self._csr = _rows(self.model)[0]
+        self._csr, self._obs_csr = _rows(self.model)
 
     def plan(self, belief) -> PlanResult:
         t0 = time.perf_counter()
@@ -365,13 +354,14 @@ class AlphaVectorPolicy:
         planned = [action]
         nb = b
         for _ in range(self.plan_depth - 1):  # follow the most likely observation
-            nxt = _kernel.step_distribution(nb, planned[-1], *self._csr, self.model.n_states)
-            joint = nxt[:, None] * self.model.O[planned[-1]]
-            p = joint.sum(axis=0)
-            o = int(np.argmax(p))
-            if p[o] <= 0 or np.all(self.model.terminal[joint[:, o] > 0]):
+            p, live, beliefs = _kernel.successors(nb, planned[-1], *self._csr, *self._obs_csr,
+                                                  self.model.n_observations)
+            if not len(live):
                 break
-            nb = joint[:, o] / p[o]
+            k = int(np.argmax(p[live]))
+            if np.all(self.model.terminal[beliefs[k] > 0]):
+                break
+            nb = beliefs[k]
             planned.append(int(sol.alpha_actions[int(np.argmax(sol.alphas @ nb))]))
         stats = SearchStats(trials=0, nodes=len(sol.alphas), lower=float(values.max()),
                             upper=sol.upper(b), elapsed_s=time.perf_counter() - t0)

@@ -260,12 +260,12 @@ class _Reader:
             raise POMDPXError(f"{self.where('StateTransitionFunction')}: no table for {missing}")
         return factors
 
-    def observation_tables(self) -> tuple[np.ndarray, list[str], bool]:
-        """O (A, S, Z): the product of the observation variables and the fully observed state
-        variables; their joint names; whether every state variable is fully observed."""
+    def observation_parts(self) -> tuple[list[np.ndarray], list[tuple[str, ...]], bool]:
+        """The observation's factors, each P(its values | a, s') over [action] + current variables
+        + [its values] (size 1 where it does not depend): the observation variables' tables, then
+        an identity for each fully observed state variable; their value names; whether every
+        state variable is fully observed. The joint observation is their product, in this order."""
         act, curr, k = self.action_var, self.state_curr, len(self.state_curr)
-        sizes = [len(v.values) for v in curr]
-        S, A, _ = self.sizes()
         obs_parts: list[np.ndarray] = []
         obs_names: list[tuple[str, ...]] = []
         ofn = self.root.find("ObsFunction")
@@ -286,11 +286,19 @@ class _Reader:
             raise POMDPXError(f"{self.where('ObsFunction')}: no table for {missing}")
         for v in curr:
             if v.fully_observed:
-                eye = np.eye(len(v.values))
-                shape = [1] + [len(v.values) if j == v.index else 1 for j in range(k)] + [len(v.values)]
-                obs_parts.append(np.zeros([1] + sizes + [len(v.values)]) + eye.reshape(shape))
+                n = len(v.values)
+                shape = [1] + [n if j == v.index else 1 for j in range(k)] + [n]
+                obs_parts.append(np.eye(n).reshape(shape))
                 obs_names.append(v.values)
         fully_observable = all(v.fully_observed for v in curr) and not self.obs_vars
+        return obs_parts, obs_names, fully_observable
+
+    def observation_tables(self) -> tuple[np.ndarray, list[str], bool]:
+        """O (A, S, Z): the product of :meth:`observation_parts`; the joint observations' names;
+        whether every state variable is fully observed."""
+        sizes = [len(v.values) for v in self.state_curr]
+        S, A, _ = self.sizes()
+        obs_parts, obs_names, fully_observable = self.observation_parts()
         if not obs_parts:
             return np.ones((A, S, 1)), ["none"], fully_observable
         O = np.ones((A, S, 1))

@@ -141,3 +141,20 @@ def test_the_particle_filter_recovers_like_the_exact_one_and_needs_a_particle():
     for bad in (0, -3, 2.5, True):
         with pytest.raises(ValueError, match="at least one particle"):
             ParticleUpdater(bad, np.random.default_rng(0))
+
+
+def test_the_filter_on_a_sparse_models_rows_is_the_filter_on_its_dense_tables():
+    from cobot_drake.pomdp.belief import update
+    from cobot_drake.pomdp.problems import rock_sample
+    dense, sparse = rock_sample(4, 4), rock_sample(4, 4, sparse=True)
+    rng = np.random.default_rng(0)
+    b_dense = b_sparse = dense.initial_belief
+    for _ in range(6):
+        a = int(rng.integers(dense.n_actions))
+        p = (b_dense @ dense.T[a]) @ dense.O[a]
+        o = int(rng.choice(dense.n_observations, p=p / p.sum()))
+        b_dense, b_sparse = update(dense, b_dense, a, o), update(sparse, b_sparse, a, o)
+        np.testing.assert_allclose(b_sparse, b_dense, atol=1e-12)
+    s, a = int(np.flatnonzero(dense.initial_belief)[0]), 4  # a world step draws from the rows
+    nxt, o, r = sparse.sample(s, a, np.random.default_rng(1))
+    assert dense.T[a, s, nxt] > 0 and dense.O[a, nxt, o] > 0 and r == pytest.approx(dense.expected_reward[a, s])

@@ -1,7 +1,11 @@
 """The warm-up compiles every specialisation the cell's robots use, so a package built with it
-(setup.py) compiles nothing on first use."""
+(setup.py) compiles nothing on first use; a command says so while it prepares them."""
+
+import io
 
 import pytest
+
+from cobot_drake.pomdp import compiled
 
 
 @pytest.mark.slow
@@ -11,7 +15,7 @@ def test_after_the_warm_up_a_robots_run_compiles_nothing_new():
     from cobot_drake.pomdp import _despot_kernel, _offline_kernel
     from cobot_drake.pomdp.compiled import warm_up
     from cobot_drake.scenario import ScenarioConfig
-    warm_up()
+    warm_up(kernels=("DESPOT",))  # what a run or a study prepares
     kernels = {(m.__name__, n): getattr(m, n) for m in (_despot_kernel, _offline_kernel) for n in dir(m)
                if hasattr(getattr(m, n), "signatures")}
     before = {key: len(k.signatures) for key, k in kernels.items()}
@@ -19,3 +23,23 @@ def test_after_the_warm_up_a_robots_run_compiles_nothing_new():
                                                                            proactive_model="v2")):
         ScenarioRunner(make_cell(cfg)).run()
     assert {key for key, k in kernels.items() if len(k.signatures) > before[key]} == set()
+
+
+def test_a_command_says_which_kernels_it_prepares_and_how_long_it_took(monkeypatch):
+    ran, err = [], io.StringIO()
+    monkeypatch.setitem(compiled.KERNELS, "a solver", lambda: ran.append("a solver"))
+    monkeypatch.setattr(compiled.time, "perf_counter", iter([10.0, 10.0, 12.5, 12.5, 12.5]).__next__)
+    compiled.prepare(("a solver",), err=err)
+    assert ran == ["a solver"]
+    assert err.getvalue() == ("preparing the compiled kernels of a solver (compiled on first use, then cached) ... "
+                              "2.5 s\n")
+
+
+def test_the_warm_up_runs_only_the_kernels_named(monkeypatch):
+    ran = []
+    for name in list(compiled.KERNELS):
+        monkeypatch.setitem(compiled.KERNELS, name, lambda name=name: ran.append(name))
+    compiled.warm_up(kernels=("DESPOT",))
+    assert ran == ["DESPOT"]
+    compiled.warm_up()
+    assert ran == ["DESPOT", *compiled.KERNELS]

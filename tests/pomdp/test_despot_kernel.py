@@ -132,3 +132,38 @@ def test_the_reference_model_searches_alike(proactive_reference):
         n = DESPOT(proactive_reference, np.random.default_rng(seed), config, compiled=False).plan(b)
         assert (a.action, a.planned_actions, a.stats.trials, a.stats.nodes, a.stats.lower, a.stats.upper) == \
             (n.action, n.planned_actions, n.stats.trials, n.stats.nodes, n.stats.lower, n.stats.upper)
+
+
+def test_on_a_sparse_model_the_search_builds_its_dense_twins_tree():
+    """A sparse model's rows draw the states and observations its dense twin's tables draw (the
+    running totals at the non-zero entries are the same numbers), so the compiled search builds
+    the same tree; RockSample's reward does not depend on s', so R(s, a) per entry is exact."""
+    dense, sparse = rock_sample(4, 4), rock_sample(4, 4, sparse=True)
+    trees = []
+    for model in (dense, sparse):
+        planner = DESPOT(model, np.random.default_rng(3), DESPOTConfig(scenarios=50, depth=30, budget_s=None,
+                                                                        max_trials=40))
+        result = planner.plan(model.initial_belief)
+        trees.append((result.action, result.planned_actions, _array_tree(planner._tree, model.n_actions)))
+    (a, plan, tree), (b, plan_sparse, tree_sparse) = trees
+    assert (a, plan) == (b, plan_sparse)
+    flat = lambda t: [x for x in np.asarray(_flatten(t), dtype=float)]  # noqa: E731
+    np.testing.assert_allclose(flat(tree_sparse), flat(tree), rtol=0, atol=1e-9)
+
+
+def _flatten(node):
+    out = []
+    for x in node:
+        if isinstance(x, (list, tuple)):
+            out.extend(_flatten(x))
+        else:
+            out.append(x)
+    return out
+
+
+def test_a_sparse_model_is_searched_only_by_the_compiled_search():
+    from cobot_drake.pomdp.despot import MDPUpperBound
+    sparse = rock_sample(4, 4, sparse=True)
+    with pytest.raises(ValueError, match="sparse"):
+        DESPOT(sparse, np.random.default_rng(0), DESPOTConfig(budget_s=None, max_trials=1), compiled=False)
+    np.testing.assert_allclose(MDPUpperBound(sparse).values, MDPUpperBound(rock_sample(4, 4)).values, atol=1e-6)

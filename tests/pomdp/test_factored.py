@@ -49,3 +49,33 @@ def test_the_pomdp_command_solves_it_and_says_what_needs_dense_tables(rocksample
                                "--policy-file", str(tmp_path / "rs.policy")], capture_output=True, text=True,
                               timeout=300, env=env)
     assert simulate.returncode == 2 and "needs dense tables" in simulate.stderr
+
+
+def test_the_pomdp_command_evaluates_despot_on_the_sparse_model(rocksample):
+    env = {**__import__("os").environ, "COBOT_DRAKE_MAX_MODEL_MIB": "1"}
+    run = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "evaluate", str(rocksample), "--planner", "despot",
+                          "--episodes", "2", "--steps", "5", "--trials", "5", "--json"], capture_output=True, text=True,
+                         timeout=300, env=env)
+    assert run.returncode == 0, run.stderr
+    import json
+    assert json.loads(run.stdout.strip().splitlines()[-1])["episodes"] == 2
+    pomcp = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "evaluate", str(rocksample), "--planner",
+                            "pomcp", "--episodes", "1"], capture_output=True, text=True, timeout=300, env=env)
+    assert pomcp.returncode == 2 and "needs dense tables with --planner pomcp" in pomcp.stderr, pomcp.stderr
+
+
+def test_the_observation_rows_are_built_factor_by_factor_without_a_dense_table(rocksample, monkeypatch):
+    """The sparse reader never builds the dense (A, S, Z) observation table: its rows equal the
+    dense reader's O, read under a limit that the dense O alone would exceed."""
+    dense = read_pomdpx(rocksample)
+    A, S, Z = dense.O.shape
+    monkeypatch.setenv("COBOT_DRAKE_MAX_MODEL_MIB", str(A * S * Z * 8 / 2 ** 20 / 2))
+    sparse = read_pomdpx_sparse(rocksample)
+    starts, obs, probs = sparse.observation_rows
+    assert len(obs) < A * S * Z / 4  # few observations per (a, s')
+    O = np.zeros((A * S, Z))
+    for row in range(A * S):
+        O[row, obs[starts[row]:starts[row + 1]]] = probs[starts[row]:starts[row + 1]]
+    assert np.array_equal(O.reshape(A, S, Z), dense.O)
+    with pytest.raises(Exception, match="a dense O"):
+        sparse.O

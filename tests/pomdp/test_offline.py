@@ -131,10 +131,11 @@ def test_factored_rocksample_is_the_flat_one(tmp_path):
 def test_a_sparse_model_solves_as_its_dense_twin():
     """rock_sample(sparse=True) is the dense model with sparse rows: the same initial bounds and,
     for a trial cap, the same solve (the sparse FIB and blind values differ in rounding only)."""
-    from cobot_drake.pomdp.mdp import blind_policy_values
-    from cobot_drake.pomdp.offline import _Bounds, _sparse_blind_values
+    from cobot_drake.pomdp.mdp import blind_policy_values, value_iteration
+    from cobot_drake.pomdp.offline import _Bounds
     dense, sparse = rock_sample(), rock_sample(sparse=True)
-    np.testing.assert_allclose(_sparse_blind_values(sparse), blind_policy_values(dense), atol=1e-9)
+    np.testing.assert_allclose(sparse.blind_policy_values(), blind_policy_values(dense), atol=1e-9)
+    np.testing.assert_allclose(sparse.mdp_values(), value_iteration(dense).values, atol=1e-6)
     np.testing.assert_allclose(_Bounds(sparse).corners, _Bounds(dense).corners, atol=1e-6)
     a, b = (solve(m, time_limit=60, max_trials=40) for m in (dense, sparse))
     assert a.lower_bound == pytest.approx(b.lower_bound, abs=1e-6)
@@ -157,3 +158,48 @@ def test_sparse_model_errors_name_the_table():
     with pytest.raises(ModelError, match="initial belief"):
         SparsePOMDP.create("m", ["a", "b"], ["go"], ["o"], [(0, 0, 1, 1.0), (0, 1, 1, 1.0)], O, R, discount=0.9,
                            initial_belief=[0.5, 0.2])
+
+
+def test_qmdp_is_the_fast_informed_bound_with_the_next_state_observed():
+    """The value-iteration kernel gives, number for number, what the FIB kernel gives with an
+    identity observation row per (a, s'), which it replaced at 1/A of the work."""
+    from cobot_drake.pomdp import _offline_kernel as kernel
+    from cobot_drake.pomdp.offline import _rows
+    for model in (tiger(), rock_sample(), rock_sample(sparse=True)):
+        transitions, _ = _rows(model)
+        R, terminal = np.array(model.expected_reward), np.array(model.terminal)
+        A, S = R.shape
+        identity = (np.arange(A * S + 1, dtype=np.int64), np.tile(np.arange(S, dtype=np.int64), A), np.ones(A * S))
+        fib = kernel.fast_informed_bound(*transitions, *identity, S, R, model.discount, terminal, np.zeros((A, S)),
+                                         1e-9, 100_000)
+        assert np.array_equal(kernel.qmdp(*transitions, R, model.discount, terminal, 1e-9, 100_000), fib)
+
+
+def test_a_prune_compares_only_pairs_with_a_newer_vector_and_keeps_what_a_full_one_keeps():
+    from cobot_drake.pomdp import _offline_kernel as kernel
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        S, n_old, n_new = 6, 30, 15
+        old = rng.normal(size=(S, n_old)).round(1)  # rounded: ties and equal vectors occur
+        survivors = old[:, kernel.undominated(np.ascontiguousarray(old), n_old, 1e-12, 0)]
+        both = np.ascontiguousarray(np.hstack([survivors, rng.normal(size=(S, n_new)).round(1)]))
+        n = both.shape[1]
+        full = kernel.undominated(both, n, 1e-12, 0)
+        assert np.array_equal(kernel.undominated(both, n, 1e-12, survivors.shape[1]), full)
+        assert not full.all() or n < n_old  # the draws do prune something
+
+
+def test_a_solve_keeps_its_time_limit_inside_a_trial(monkeypatch):
+    """The clock is read inside a trial: a limit reached while backing up ends the solve there
+    (each backup keeps the bounds valid). Each backup takes 1 s of an injected clock."""
+    from cobot_drake.pomdp import offline
+    now = [0.0]
+    backup = offline._Bounds.backup_lower
+
+    def slow_backup(self, b):
+        now[0] += 1.0
+        return backup(self, b)
+
+    monkeypatch.setattr(offline._Bounds, "backup_lower", slow_backup)
+    sol = solve(rock_sample(), time_limit=20.0, clock=lambda: now[0])
+    assert sol.elapsed_s <= 21.0 and sol.lower_bound <= sol.upper_bound  # 34 s when only trials read the clock

@@ -67,7 +67,7 @@ def test_a_wrong_policy_file_is_refused_naming_it(tmp_path, text, reason):
 def test_pomdpsim_reads_our_policy_and_gets_our_value(tmp_path, tiger_solution):
     write_cassandra(tiger(), tmp_path / "tiger.pomdp")
     write_policy(tiger_solution.alphas, tiger_solution.alpha_actions, tmp_path / "t.policy", "tiger.pomdp")
-    sim = subprocess.run([str(POMDPSIM), "--simLen", "100", "--simNum", "2000", "--policy-file",
+    sim = subprocess.run([str(POMDPSIM), "--simLen", "100", "--simNum", "2000", "--srand", "1", "--policy-file",
                           str(tmp_path / "t.policy"), str(tmp_path / "tiger.pomdp")], capture_output=True, text=True,
                          timeout=300, cwd=tmp_path)
     assert sim.returncode == 0, sim.stdout + sim.stderr
@@ -77,5 +77,6 @@ def test_pomdpsim_reads_our_policy_and_gets_our_value(tmp_path, tiger_solution):
                           capture_output=True, text=True, timeout=300)
     import json
     mine = json.loads(ours.stdout.strip().splitlines()[-1])
-    # the two means differ by less than their two 95 % half-widths combined (both are simulations)
+    # the two means differ by less than their two 95 % half-widths combined (both are simulations,
+    # each from a fixed seed: pomdpsim's default seed is the time, which made this test fail now and then)
     assert abs(mine["mean_return"] - theirs) <= mine["ci95"] + (high - low) / 2
