@@ -13,6 +13,7 @@ Frame: x toward the belt, y to the worker's left, z up, origin between the feet.
 from __future__ import annotations
 
 import functools
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -123,12 +124,18 @@ class HARConfig:
         return max(2, int(round(self.rate_hz * self.window_s)))
 
 
+def _clean_window(gesture: str, person: Person, rep: Repetition, start_s: float, config: HARConfig) -> np.ndarray:
+    """Joints (frames, 15, 3) seen from ``start_s`` seconds into the gesture, without sensor noise."""
+    times = start_s + np.arange(config.frames) / config.rate_hz
+    return np.stack([pose(gesture, t, person, rep) for t in times])
+
+
 def window(gesture: str, person: Person, rep: Repetition, start_s: float, config: HARConfig,
            rng: np.random.Generator) -> np.ndarray:
-    """Noisy joints (frames, 15, 3) seen from ``start_s`` seconds into the gesture."""
-    times = start_s + np.arange(config.frames) / config.rate_hz
-    clean = np.stack([pose(gesture, t, person, rep) for t in times])
-    return clean + rng.normal(0.0, config.sensor_noise_m, clean.shape)
+    """Noisy joints (frames, 15, 3) seen from ``start_s`` seconds into the gesture: the sensor's
+    noise is σ times a standard normal draw (``rng.normal(0, σ)`` draws the same numbers)."""
+    clean = _clean_window(gesture, person, rep, start_s, config)
+    return clean + config.sensor_noise_m * rng.normal(0.0, 1.0, clean.shape)
 
 
 def features(joints: np.ndarray) -> np.ndarray:
@@ -151,8 +158,32 @@ def sample_window(gesture: str, rng: np.random.Generator, config: HARConfig) -> 
     """A window as the loop sees it: the first ``window_s`` seconds of a gesture by a random
     person. The robot labels each step from its onset, so training and calibration use the same
     windows (later windows of a grasp and a stop gesture are easier to tell apart)."""
+    clean, unit = _sample_parts(gesture, rng, config)
+    return clean + config.sensor_noise_m * unit
+
+
+def _sample_parts(gesture: str, rng: np.random.Generator, config: HARConfig) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`sample_window`'s draws: (the clean window, its unit noise); the window is clean + σ·unit."""
     person, rep = Person.sample(rng), Repetition.sample(rng)
-    return window(gesture, person, rep, onset_phase(rng, config), config, rng)
+    clean = _clean_window(gesture, person, rep, onset_phase(rng, config), config)
+    return clean, rng.normal(0.0, 1.0, clean.shape)
+
+
+@functools.lru_cache(maxsize=4)
+def _windows(config: HARConfig, per_class: int, seed: int) -> tuple[tuple[int, np.ndarray, np.ndarray], ...]:
+    """``per_class`` sampled windows of each gesture in turn, from one generator of ``seed``, as
+    (gesture index, clean window, unit noise). ``config`` has no sensor noise: the draws do not
+    depend on it, so every noise level scales the same ones (common random numbers, e.g. for
+    :func:`noise_for_error`'s bisection)."""
+    rng = np.random.default_rng(seed)
+    return tuple((k, *_sample_parts(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(per_class))
+
+
+def _noisy_windows(config: HARConfig, per_class: int, seed: int):
+    """(gesture index, window) of :func:`_windows` at ``config``'s sensor noise: the windows
+    ``sample_window`` gives from one generator of ``seed``, drawn ``per_class`` per gesture in turn."""
+    quiet, sigma = dataclasses.replace(config, sensor_noise_m=0.0), config.sensor_noise_m
+    return ((k, clean + sigma * unit) for k, clean, unit in _windows(quiet, per_class, seed))
 
 
 @dataclass(frozen=True)
@@ -184,23 +215,16 @@ class GestureClassifier:
 
     def confusion(self, per_class: int = 300, seed: int = 1) -> np.ndarray:
         """Row-normalised confusion matrix (true × predicted) on fresh synthetic windows."""
-        rng = np.random.default_rng(seed)
         m = np.zeros((len(GESTURES), len(GESTURES)))
-        for i, g in enumerate(GESTURES):
-            for _ in range(per_class):
-                m[i, GESTURES.index(self.classify(sample_window(g, rng, self.config), g).gesture)] += 1
+        for i, joints in _noisy_windows(self.config, per_class, seed):
+            m[i, GESTURES.index(self.classify(joints, GESTURES[i]).gesture)] += 1
         return m / per_class
 
 
 @functools.lru_cache(maxsize=8)
 def _train(config: HARConfig):
-    rng = np.random.default_rng(config.train_seed)
-    X, y = [], []
-    for k, g in enumerate(GESTURES):
-        for _ in range(config.train_per_class):
-            X.append(features(sample_window(g, rng, config)))
-            y.append(k)
-    X, y = np.array(X), np.array(y)
+    pairs = [(k, features(joints)) for k, joints in _noisy_windows(config, config.train_per_class, config.train_seed)]
+    X, y = np.array([x for _, x in pairs]), np.array([k for k, _ in pairs])
     means = np.stack([X[y == k].mean(axis=0) for k in range(len(GESTURES))])
     centred = X - means[y]
     cov = centred.T @ centred / (len(X) - len(GESTURES))

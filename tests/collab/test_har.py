@@ -71,3 +71,20 @@ def test_the_loop_sees_the_calibrated_error():
                 wrong[d.human_action].append(d.observation.split("|")[0] != d.human_action)
     assert set(wrong) == set(GESTURES)
     assert 0.06 <= np.mean([np.mean(v) for v in wrong.values()]) <= 0.14
+
+
+def test_every_noise_level_scales_the_same_draws():
+    """The windows a confusion matrix or the training sees are sample_window's from one generator,
+    and their noise is σ times draws that do not depend on σ (common random numbers for the
+    noise bisection)."""
+    from cobot_drake.collab.har import GESTURES, _noisy_windows
+    config = HARConfig(sensor_noise_m=0.03)
+    rng = np.random.default_rng(9)
+    expected = [(k, sample_window(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(2)]
+    got = list(_noisy_windows(config, 2, 9))
+    assert [k for k, _ in got] == [k for k, _ in expected]
+    assert all(np.array_equal(a, b) for (_, a), (_, b) in zip(got, expected))
+    louder = list(_noisy_windows(HARConfig(sensor_noise_m=0.06), 2, 9))
+    quiet = list(_noisy_windows(HARConfig(sensor_noise_m=0.0), 2, 9))
+    for (_, a), (_, b), (_, c) in zip(got, louder, quiet):
+        np.testing.assert_allclose(b - c, 2 * (a - c), atol=1e-12)
