@@ -46,6 +46,11 @@ class SparsePOMDP(ModelSizes):
     initial_belief: np.ndarray
     terminal: np.ndarray  # (S,) bool
 
+    def __repr__(self) -> str:  # numpy arrays make the dataclass repr unreadable
+        return (f"SparsePOMDP({self.name!r}, {self.n_states} states, {self.n_actions} actions, "
+                f"{self.n_observations} observations, {len(self.next_states)} transition and "
+                f"{len(self.o_observations)} observation entries, discount={self.discount})")
+
     @property
     def transitions(self):
         return self.starts, self.next_states, self.probabilities

@@ -57,6 +57,7 @@ def test_the_pomdp_command_evaluates_despot_on_the_sparse_model(rocksample):
                           "--episodes", "2", "--steps", "5", "--trials", "5", "--json"], capture_output=True, text=True,
                          timeout=300, env=env)
     assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith("SparsePOMDP('rs44', 272 states") and len(run.stdout.splitlines()[0]) < 200, run.stdout
     import json
     assert json.loads(run.stdout.strip().splitlines()[-1])["episodes"] == 2
     pomcp = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "evaluate", str(rocksample), "--planner",
