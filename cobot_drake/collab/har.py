@@ -130,14 +130,6 @@ def _clean_window(gesture: str, person: Person, rep: Repetition, start_s: float,
     return np.stack([pose(gesture, t, person, rep) for t in times])
 
 
-def window(gesture: str, person: Person, rep: Repetition, start_s: float, config: HARConfig,
-           rng: np.random.Generator) -> np.ndarray:
-    """Noisy joints (frames, 15, 3) seen from ``start_s`` seconds into the gesture: the sensor's
-    noise is σ times a standard normal draw (``rng.normal(0, σ)`` draws the same numbers)."""
-    clean = _clean_window(gesture, person, rep, start_s, config)
-    return clean + config.sensor_noise_m * rng.normal(0.0, 1.0, clean.shape)
-
-
 def features(joints: np.ndarray) -> np.ndarray:
     """Window features: mean and spread of each joint relative to the torso, and torso motion."""
     joints = np.asarray(joints, dtype=float)
@@ -163,7 +155,8 @@ def sample_window(gesture: str, rng: np.random.Generator, config: HARConfig) -> 
 
 
 def _sample_parts(gesture: str, rng: np.random.Generator, config: HARConfig) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`sample_window`'s draws: (the clean window, its unit noise); the window is clean + σ·unit."""
+    """:func:`sample_window`'s draws: (the clean window, its unit noise); the window is clean + σ·unit
+    (``rng.normal(0, σ)`` would draw the same numbers, σ times these)."""
     person, rep = Person.sample(rng), Repetition.sample(rng)
     clean = _clean_window(gesture, person, rep, onset_phase(rng, config), config)
     return clean, rng.normal(0.0, 1.0, clean.shape)

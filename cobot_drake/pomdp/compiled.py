@@ -32,27 +32,26 @@ def _despot() -> None:
 KERNELS = {"the offline solver": _offline, "DESPOT": _despot}  # what compiles them, by what uses them
 
 
-def warm_up(report=None, kernels=tuple(KERNELS)) -> float:
-    """Compile or load the kernels named (default: all of :data:`KERNELS`); returns the seconds it took."""
-    start = time.perf_counter()
+def warm_up(report=None, kernels=tuple(KERNELS), clock=time.perf_counter) -> float:
+    """Compile or load the kernels named (default: all of :data:`KERNELS`); returns the seconds it
+    took on ``clock``."""
+    start = clock()
     for name in kernels:
         KERNELS[name]()
-    took = time.perf_counter() - start
+    took = clock() - start
     if report:
         report(f"compiled kernels ready in {took:.1f} s")
     return took
 
 
-def prepare(kernels: tuple[str, ...], err=None) -> None:
+def prepare(kernels: tuple[str, ...], err=None, clock=time.perf_counter) -> None:
     """Compile (or load from numba's cache) the ``kernels`` (names of :data:`KERNELS`) before a
-    command's work and clock start, saying so on ``err``: an install's first use compiles them,
-    later uses load them."""
+    command's work and clock start, saying so on ``err``, with the seconds it took on ``clock``: an
+    install's first use compiles them, later uses load them."""
     err = err or sys.stderr
     print(f"preparing the compiled kernels of {' and '.join(kernels)} (compiled on first use, then cached) ...",
           end="", file=err, flush=True)
-    t0 = time.perf_counter()
-    warm_up(kernels=kernels)
-    print(f" {time.perf_counter() - t0:.1f} s", file=err, flush=True)
+    print(f" {warm_up(kernels=kernels, clock=clock):.1f} s", file=err, flush=True)
 
 
 if __name__ == "__main__":

@@ -46,7 +46,7 @@ class BlindPolicyLowerBound:
     """Value of the best single action repeated forever, exact per state: max_a Σ_i V_a(s_i)."""
 
     def __init__(self, model: POMDP):
-        self.values = model.blind_policy_values() if isinstance(model, SparsePOMDP) else blind_policy_values(model)
+        self.values = blind_policy_values(model)
 
     def __call__(self, states, scenarios, depth):
         totals = self.values[:, states].sum(axis=1)

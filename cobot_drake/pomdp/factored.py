@@ -32,22 +32,29 @@ def read_pomdpx_sparse(path, terminal_states: Sequence[str] = (), *, normalize: 
     return sparse_from(reader, name or path.stem, terminal_states)
 
 
+def _coordinate(s: np.ndarray, j: int, sizes: list[int]) -> np.ndarray:
+    """State variable ``j``'s value in each joint state ``s`` (C order: the first variable varies slowest)."""
+    return (s // int(np.prod(sizes[j + 1:], dtype=np.int64))) % sizes[j]
+
+
+def _values(factor: np.ndarray, k: int) -> int:
+    """How many values a factor gives: the product of its axes after [action] + the k parent axes."""
+    return int(np.prod(factor.shape[1 + k:]))
+
+
 def _nonzeros_at(factor: np.ndarray, a: np.ndarray, s: np.ndarray, sizes: list[int]):
     """The non-zero entries of ``factor`` (shape [A or 1] + one axis per state variable, each its
-    size or 1, + axes over its n values: one of n and any of size 1) at the parents of each partial row (action
-    ``a``, joint state ``s``): (the row each entry extends, its value, its P), grouped by row in
-    order and by value within a row."""
+    size or 1, + axes over its n values: one of n and any of size 1) at the parents of each partial
+    row (action ``a``, joint state ``s``): (the row each entry extends, its value, its P), grouped by
+    row in order and by value within a row."""
     k = len(sizes)
-    n = int(np.prod(factor.shape[1 + k:]))
-    compact = factor.reshape(factor.shape[:1 + k] + (n,))
+    compact = factor.reshape(factor.shape[:1 + k] + (_values(factor, k),))
     config, stride = np.zeros(len(a), np.int64), 1
-    state_strides = np.cumprod([1] + sizes[::-1][:-1])[::-1]  # C order: the first variable varies slowest
     for axis in reversed(range(1 + k)):
         if compact.shape[axis] > 1:
-            coord = a if axis == 0 else (s // state_strides[axis - 1]) % sizes[axis - 1]
-            config += coord * stride
+            config += (a if axis == 0 else _coordinate(s, axis - 1, sizes)) * stride
         stride *= compact.shape[axis]
-    flat = compact.reshape(-1, n)
+    flat = compact.reshape(-1, compact.shape[-1])
     cfg, values = np.nonzero(flat)
     probs = flat[cfg, values]
     starts = row_starts(cfg, len(flat))
@@ -65,8 +72,7 @@ def _product_rows(factors, A: int, sizes: list[int], S: int):
     prob = np.ones(A * S)
     for factor in factors:
         which, value, p = _nonzeros_at(factor, rows // S, rows % S, sizes)
-        n = int(np.prod(factor.shape[1 + len(sizes):]))
-        rows, joint, prob = rows[which], joint[which] * n + value, prob[which] * p
+        rows, joint, prob = rows[which], joint[which] * _values(factor, len(sizes)) + value, prob[which] * p
     return rows, joint, prob
 
 
@@ -76,13 +82,11 @@ def sparse_from(reader: _Reader, name: str, terminal_states: Sequence[str]) -> S
     rows, nxt, prob = _product_rows(reader.transition_factors(), A, sizes, S)
     a, s = rows // S, rows % S
     reward = np.zeros(len(rows))
-    strides = np.cumprod([1] + sizes[::-1][:-1])[::-1]
     k = len(sizes)
     for table in reader.reward_tables():  # over [action] + previous + current variables, size 1 where it does not depend
         index = [a if table.shape[0] > 1 else 0]
         for d in range(2 * k):
-            j, state = d % k, (s if d < k else nxt)
-            index.append((state // strides[j]) % sizes[j] if table.shape[1 + d] > 1 else 0)
+            index.append(_coordinate(s if d < k else nxt, d % k, sizes) if table.shape[1 + d] > 1 else 0)
         reward += table[tuple(index)]
     expected = np.bincount(rows, weights=prob * reward, minlength=A * S).reshape(A, S)
     parts, names, _ = reader.observation_parts()

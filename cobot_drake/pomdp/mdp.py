@@ -80,8 +80,11 @@ def _greedy(q: np.ndarray, atol: float = 1e-9) -> np.ndarray:
 def blind_policy_values(model: POMDP) -> np.ndarray:
     """V_a[a, s]: value of repeating action ``a`` forever from ``s`` (each row is a lower bound).
 
-    Solved exactly: (I - γ T_a) V_a = ER_a, with terminal states pinned to 0.
+    Solved exactly: (I - γ T_a) V_a = ER_a, with terminal states pinned to 0 (a sparse model by
+    sparse LU on its rows: :meth:`.sparse.SparsePOMDP.blind_policy_values`).
     """
+    if not isinstance(model, POMDP):  # a SparsePOMDP
+        return model.blind_policy_values()
     S = model.n_states
     live = ~model.terminal
     values = np.zeros((model.n_actions, S))

@@ -135,7 +135,7 @@ class _Bounds:
     def __init__(self, model):
         self.m = model
         self.csr, self.obs_csr = _rows(model)  # sparse T_a rows (b·T_a, T_a·v) and O(· | a, s') rows
-        blind = model.blind_policy_values() if isinstance(model, SparsePOMDP) else blind_policy_values(model)
+        blind = blind_policy_values(model)
         self.corners = fast_informed_bound(model).max(axis=0)
         self._alphas = _Columns(blind)
         self._pruned = 0  # the vectors before this index survived the last prune

@@ -25,8 +25,8 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from ._offline_kernel import qmdp, row_starts, step_distribution
-from .model import (ROW_TOLERANCE, ModelError, ModelSizes, _as_names, _check_discount, _check_distribution,
-                    _check_rows, _table, _terminal_mask, max_model_bytes)
+from .model import (ROW_TOLERANCE, ModelError, ModelSizes, _as_names, _check_discount, _check_distribution, _table,
+                    _terminal_mask, max_model_bytes)
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,27 +92,16 @@ class SparsePOMDP(ModelSizes):
         terminal = _terminal_mask(name, states, terminal_states)
         entries = np.asarray(rows, dtype=float) if isinstance(rows, np.ndarray) else np.array(list(rows), dtype=float)
         row, nxt, p = _csr_entries(name, "T", entries, (A, S, S), ("action", "state", "next state"), terminal, True)
-        sums = np.bincount(row, weights=p, minlength=A * S)
-        off = np.flatnonzero(np.abs(sums - 1.0) > ROW_TOLERANCE)
-        if len(off):
-            k = int(off[0])
-            raise ModelError(f"model '{name}': T[{actions[k // S]}, {states[k % S]}] sums to {sums[k]:.6g}, not 1")
-        if dense_O:
+        _check_row_sums(row, p, A * S, lambda k, total: f"model '{name}': T[{actions[k // S]}, {states[k % S]}] "
+                                                        f"sums to {total:.6g}, not 1")
+        if dense_O:  # the table's positive entries, checked as every entry is
             O = _table(name, "O", O, (A, S, Z))
-            O[:, terminal] = 0.0
-            O[:, terminal, 0] = 1.0
-            _check_rows(name, "O", O, actions, states, False, row_kind="next state")
-            o_row, o_obs = np.nonzero(O.reshape(A * S, Z) > 0)
-            o_p = O.reshape(A * S, Z)[o_row, o_obs]
-        else:
-            o_row, o_obs, o_p = _csr_entries(name, "O", np.asarray(O, dtype=float), (A, S, Z),
-                                             ("action", "next state", "observation"), terminal, False)
-            o_sums = np.bincount(o_row, weights=o_p, minlength=A * S)
-            off = np.flatnonzero(np.abs(o_sums - 1.0) > ROW_TOLERANCE)
-            if len(off):
-                k = int(off[0])
-                raise ModelError(f"model '{name}': table O, action '{actions[k // S]}', next state "
-                                 f"'{states[k % S]}': row sums to {o_sums[k]:.9g}, not 1")
+            a, t, z = np.nonzero(O > 0)
+            O = np.column_stack([a, t, z, O[a, t, z]])
+        o_row, o_obs, o_p = _csr_entries(name, "O", np.asarray(O, dtype=float), (A, S, Z),
+                                         ("action", "next state", "observation"), terminal, False)
+        _check_row_sums(o_row, o_p, A * S, lambda k, total: f"model '{name}': table O, action '{actions[k // S]}', "
+                                                            f"next state '{states[k % S]}': row sums to {total:.9g}, not 1")
         R = np.array(R, dtype=float)
         if R.shape != (A, S) or not np.all(np.isfinite(R)):
             raise ModelError(f"model '{name}': R must be a finite (A, S) table, got shape {R.shape}")
@@ -169,6 +158,16 @@ class SparsePOMDP(ModelSizes):
         lo, hi = self.o_starts[r], self.o_starts[r + 1]
         o = int(self.o_observations[lo + rng.choice(hi - lo, p=self.o_probabilities[lo:hi])])
         return nxt, o, float(self.expected_reward[a, s])
+
+
+def _check_row_sums(row: np.ndarray, p: np.ndarray, n_rows: int, message) -> None:
+    """A ModelError unless every CSR row of entries (``row``, ``p``) sums to 1; ``message(k, total)``
+    names the first bad row and its sum."""
+    sums = np.bincount(row, weights=p, minlength=n_rows)
+    off = np.flatnonzero(np.abs(sums - 1.0) > ROW_TOLERANCE)
+    if len(off):
+        k = int(off[0])
+        raise ModelError(message(k, sums[k]))
 
 
 def _csr_entries(name: str, table: str, entries: np.ndarray, shape: tuple[int, int, int], axes: tuple[str, str, str],

@@ -28,8 +28,7 @@ def test_after_the_warm_up_a_robots_run_compiles_nothing_new():
 def test_a_command_says_which_kernels_it_prepares_and_how_long_it_took(monkeypatch):
     ran, err = [], io.StringIO()
     monkeypatch.setitem(compiled.KERNELS, "a solver", lambda: ran.append("a solver"))
-    monkeypatch.setattr(compiled.time, "perf_counter", iter([10.0, 10.0, 12.5, 12.5, 12.5]).__next__)
-    compiled.prepare(("a solver",), err=err)
+    compiled.prepare(("a solver",), err=err, clock=iter([10.0, 12.5]).__next__)  # an injected clock
     assert ran == ["a solver"]
     assert err.getvalue() == ("preparing the compiled kernels of a solver (compiled on first use, then cached) ... "
                               "2.5 s\n")

@@ -202,4 +202,4 @@ def test_a_solve_keeps_its_time_limit_inside_a_trial(monkeypatch):
 
     monkeypatch.setattr(offline._Bounds, "backup_lower", slow_backup)
     sol = solve(rock_sample(), time_limit=20.0, clock=lambda: now[0])
-    assert sol.elapsed_s <= 21.0 and sol.lower_bound <= sol.upper_bound  # 34 s when only trials read the clock
+    assert sol.elapsed_s <= 21.0 and sol.lower_bound <= sol.upper_bound  # on the injected clock; 34 when only trials read it
