@@ -1,9 +1,15 @@
-"""The offline solver's sawtooth upper bound compiled with numba, on the belief points' supports.
+"""The offline solver's belief operations compiled with numba, on sparse beliefs.
 
-U(b) = b·V_c + min(0, min_i c_i(b) (v_i − p_i·V_c)), c_i(b) = min over the support of p_i of
-b(s)/p_i(s): the bound of the dense :func:`cobot_drake.pomdp.offline._sawtooth` (up to the
-rounding of b·V_c), but each point costs only its support, and stops at the first state the
-belief does not hold (c_i = 0: that point cannot lower the bound).
+A belief is a sparse row: its states in increasing order and their probabilities; a batch of
+beliefs is CSR rows (row starts, states, probabilities). Every operation costs the support it
+reads, never the model's state count, except the one new alpha vector a backup builds over every
+state. Work arrays of S entries (``scratch``: zeros, ``mark``: False) are passed in and handed
+back as they came.
+
+The sawtooth upper bound: U(b) = b·V_c + min(0, min_i c_i(b) (v_i − p_i·V_c)), c_i(b) = min over
+the support of p_i of b(s)/p_i(s) (:func:`sawtooth_rows`); each point costs only its support and
+stops at the first state the belief does not hold (c_i = 0: that point cannot lower the bound).
+Alpha vectors are stored as rows, (capacity, S).
 """
 
 from __future__ import annotations
@@ -33,44 +39,19 @@ def supports(points: np.ndarray):
     return starts, states, 1.0 / probs
 
 
-@njit(cache=True)
-def sawtooth(beliefs, corners, starts, states, inverse, drop, keep):
-    """The sawtooth bound at each row of ``beliefs``; ``drop[i] = v_i − p_i·V_c``; only the
-    points with ``keep[i]`` count."""
-    n, S = beliefs.shape
-    out = np.empty(n)
-    for k in range(n):
-        b = beliefs[k]
-        base = 0.0
-        for s in range(S):
-            base += b[s] * corners[s]
-        best = np.inf
-        for i in range(drop.shape[0]):
-            if not keep[i]:
-                continue
-            c = np.inf
-            for j in range(starts[i], starts[i + 1]):
-                r = b[states[j]] * inverse[j]
-                if r < c:
-                    c = r
-                    if c == 0.0:
-                        break
-            v = c * drop[i]
-            if v < best:
-                best = v
-        out[k] = min(base, base + best)  # base when no point counts (best = inf)
-    return out
-
-
-# -- belief steps and lower-bound backups on the beliefs' supports ---------------------------------
 def transitions_csr(T: np.ndarray):
     """Every action's T_a as CSR rows over (a, s): (row starts (A·S + 1), next states, probabilities)."""
     return csr_rows(T)
 
 
+def observations_csr(O: np.ndarray):
+    """Every (a, s')'s observations with P > 0, as CSR rows: (row starts, observations, probabilities)."""
+    return csr_rows(O)
+
+
 @njit(cache=True)
 def step_distribution(b, a, starts, states, probs, S):
-    """b·T_a: the next-state distribution (dense), from the support of ``b``."""
+    """b·T_a: the next-state distribution (dense), from the support of a dense ``b``."""
     out = np.zeros(S)
     row = a * S
     for s in range(S):
@@ -82,64 +63,145 @@ def step_distribution(b, a, starts, states, probs, S):
 
 
 @njit(cache=True)
-def successors(b, a, starts, states, probs, o_starts, o_obs, o_probs, Z):
-    """(P(o | b, a) for every o, the observations with P > 1e-12, their next beliefs as rows), on
-    the next states' observation rows (``o_*``: :func:`observations_csr`)."""
-    S = b.shape[0]
-    nxt = step_distribution(b, a, starts, states, probs, S)
+def _step(b_states, b_probs, a, starts, states, probs, terminal, skip_terminal, scratch, mark):
+    """b·T_a into ``scratch`` (from b's non-terminal states when ``skip_terminal``): the next
+    states reached, in increasing order (``mark`` set at them; :func:`_clear` undoes both)."""
+    S = scratch.shape[0]
     row = a * S
-    p = np.zeros(Z)
-    for s in range(S):
-        w = nxt[s]
-        if w > 0.0:
-            for k in range(o_starts[row + s], o_starts[row + s + 1]):
-                p[o_obs[k]] += w * o_probs[k]
-    live = np.flatnonzero(p > 1e-12)
-    slot = np.full(Z, -1, np.int64)
-    for k in range(live.shape[0]):
-        slot[live[k]] = k
-    beliefs = np.zeros((live.shape[0], S))
-    for s in range(S):
-        w = nxt[s]
-        if w > 0.0:
-            for k in range(o_starts[row + s], o_starts[row + s + 1]):
-                i = slot[o_obs[k]]
-                if i >= 0:
-                    beliefs[i, s] = w * o_probs[k] / p[o_obs[k]]
-    return p, live, beliefs
+    size = 0
+    for k in range(b_states.shape[0]):
+        s = b_states[k]
+        size += starts[row + s + 1] - starts[row + s]
+    reached = np.empty(size, np.int64)
+    m = 0
+    for k in range(b_states.shape[0]):
+        s, w = b_states[k], b_probs[k]
+        if skip_terminal and terminal[s]:
+            continue
+        for j in range(starts[row + s], starts[row + s + 1]):
+            t = states[j]
+            if not mark[t]:
+                mark[t] = True
+                reached[m] = t
+                m += 1
+            scratch[t] += w * probs[j]
+    return np.sort(reached[:m])
 
 
 @njit(cache=True)
-def lower_many(beliefs, alphas, n):
-    """max over the first ``n`` alpha vectors of α·b, for each row b, on b's support.
-    ``alphas`` is stored by state, (S, capacity): a state's entries of every vector are adjacent."""
-    out = np.empty(beliefs.shape[0])
-    S = beliefs.shape[1]
-    values = np.empty(n)
-    for r in range(beliefs.shape[0]):
-        b = beliefs[r]
-        values[:] = 0.0
-        for s in range(S):
-            w = b[s]
-            if w > 0.0:
-                for i in range(n):
-                    values[i] += alphas[s, i] * w
+def _clear(reached, scratch, mark):
+    for t in reached:
+        scratch[t] = 0.0
+        mark[t] = False
+
+
+@njit(cache=True)
+def successor_rows(b_states, b_probs, a, starts, states, probs, o_starts, o_obs, o_probs, Z, scratch, mark):
+    """(P(o | b, a) for every o, the observations with P > 1e-12, their next beliefs as CSR rows
+    (starts, states, probabilities)), on the next states' observation rows (``o_*``:
+    :func:`observations_csr`)."""
+    S = scratch.shape[0]
+    row = a * S
+    reached = _step(b_states, b_probs, a, starts, states, probs, mark, False, scratch, mark)  # (no terminal read)
+    p = np.zeros(Z)
+    count = np.zeros(Z, np.int64)
+    for t in reached:
+        w = scratch[t]
+        for k in range(o_starts[row + t], o_starts[row + t + 1]):
+            p[o_obs[k]] += w * o_probs[k]
+            count[o_obs[k]] += 1
+    live = np.flatnonzero(p > 1e-12)
+    slot = np.full(Z, -1, np.int64)
+    out_starts = np.zeros(live.shape[0] + 1, np.int64)
+    for i in range(live.shape[0]):
+        slot[live[i]] = i
+        out_starts[i + 1] = out_starts[i] + count[live[i]]
+    fill = out_starts[:-1].copy()
+    out_states = np.empty(out_starts[-1], np.int64)
+    out_probs = np.empty(out_starts[-1])
+    for t in reached:  # increasing, so each row's states are too
+        w = scratch[t]
+        for k in range(o_starts[row + t], o_starts[row + t + 1]):
+            i = slot[o_obs[k]]
+            if i >= 0:
+                out_states[fill[i]] = t
+                out_probs[fill[i]] = w * o_probs[k] / p[o_obs[k]]
+                fill[i] += 1
+    _clear(reached, scratch, mark)
+    return p, live, out_starts, out_states, out_probs
+
+
+@njit(cache=True)
+def best_rows(starts, states, probs, alphas, n):
+    """For each CSR row b: (max over the first ``n`` alpha vectors (rows of ``alphas``) of α·b,
+    the first vector giving it)."""
+    out = np.empty(starts.shape[0] - 1)
+    which = np.zeros(starts.shape[0] - 1, np.int64)
+    for r in range(starts.shape[0] - 1):
         best = -np.inf
         for i in range(n):
-            if values[i] > best:
-                best = values[i]
+            v = 0.0
+            for k in range(starts[r], starts[r + 1]):
+                v += alphas[i, states[k]] * probs[k]
+            if v > best:
+                best, which[r] = v, i
         out[r] = best
+    return out, which
+
+
+def point_index(starts, states):
+    """The points' order by their first (least) state, those first states in that order, and
+    each point's last state: :func:`sawtooth_rows` reads only the points whose states lie within
+    a belief's first and last state (any other has a state the belief does not hold: c_i = 0)."""
+    first = states[starts[:-1]] if len(states) else np.zeros(len(starts) - 1, np.int64)
+    last = states[np.maximum(starts[1:] - 1, 0)] if len(states) else first
+    order = np.argsort(first, kind="stable").astype(np.int64)
+    return first[order], order, last
+
+
+@njit(cache=True)
+def sawtooth_rows(starts, states, probs, corners, pt_starts, pt_states, inverse, drop, keep, first, order, last,
+                  scratch):
+    """The sawtooth bound at each CSR row; the points as CSR rows (``pt_starts``, ``pt_states``,
+    ``inverse`` = 1 / p_i(s)) with their :func:`point_index` (``first``, ``order``, ``last``),
+    ``drop[i] = v_i − p_i·V_c``; only the points with ``keep[i]`` count."""
+    out = np.empty(starts.shape[0] - 1)
+    for r in range(starts.shape[0] - 1):
+        base = 0.0
+        for k in range(starts[r], starts[r + 1]):
+            scratch[states[k]] = probs[k]
+            base += probs[k] * corners[states[k]]
+        best = np.inf
+        if starts[r + 1] > starts[r]:
+            lo, hi = states[starts[r]], states[starts[r + 1] - 1]
+            for n in range(np.searchsorted(first, lo), np.searchsorted(first, hi, side="right")):
+                i = order[n]
+                if not keep[i] or last[i] > hi:
+                    continue
+                c = np.inf
+                for j in range(pt_starts[i], pt_starts[i + 1]):
+                    v = scratch[pt_states[j]] * inverse[j]
+                    if v < c:
+                        c = v
+                        if c == 0.0:
+                            break
+                v = c * drop[i]
+                if v < best:
+                    best = v
+        out[r] = min(base, base + best)  # base when no point counts (best = inf)
+        for k in range(starts[r], starts[r + 1]):
+            scratch[states[k]] = 0.0
     return out
 
 
 @njit(cache=True)
 def undominated(alphas, n, tolerance, first_new=0):
-    """Which of the first ``n`` vectors to keep: in order, each kept vector removes every other kept
-    one that is below it (+ ``tolerance``) everywhere. Compared state by state, stopping at the
-    first state where the other is higher. The vectors before ``first_new`` are the survivors of
-    an earlier call, none below another, so only pairs with a newer vector are compared: the
-    same result at a fraction of the n² comparisons."""
-    S = alphas.shape[0]
+    """Which of the first ``n`` vectors (rows) to keep: in order, each kept vector removes every
+    other kept one that is below it (+ ``tolerance``) everywhere. Compared state by state,
+    stopping at the first state where the other is higher. The vectors before ``first_new`` are
+    the survivors of an earlier call, none below another, so only pairs with a newer vector are
+    compared: the same result at a fraction of the n² comparisons."""
+    S = alphas.shape[1]
     keep = np.ones(n, np.bool_)
     for i in range(n):
         if not keep[i]:
@@ -149,7 +211,7 @@ def undominated(alphas, n, tolerance, first_new=0):
                 continue
             below = True
             for s in range(S):
-                if alphas[s, j] > alphas[s, i] + tolerance:
+                if alphas[j, s] > alphas[i, s] + tolerance:
                     below = False
                     break
             if below:
@@ -157,72 +219,77 @@ def undominated(alphas, n, tolerance, first_new=0):
     return keep
 
 
-def observations_csr(O: np.ndarray):
-    """Every (a, s')'s observations with P > 0, as CSR rows: (row starts, observations, probabilities)."""
-    return csr_rows(O)
-
-
 @njit(cache=True)
-def backup_lower(b, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, Z, expected_reward, discount,
-                 terminal):
-    """The point-based backup at ``b`` over the first ``n`` alpha vectors: (the best new vector,
-    its action, its value at b). Per action, each observation takes the vector best at its
-    (unnormalized) next belief, found on the next beliefs' support and the observations each
-    next state can give (``o_*``: :func:`observations_csr`)."""
+def backup_lower(b_states, b_probs, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, Z,
+                 expected_reward, discount, terminal, scratch, mark):
+    """The point-based backup at the sparse belief b over the first ``n`` alpha vectors: (the best
+    new vector, its action, its value at b). Per action, each observation takes the vector best
+    at its (unnormalized) next belief, found on the next states b reaches and the observations
+    each can give (``o_*``: :func:`observations_csr`); the action's value at b follows from those
+    choices, and only the best action's vector is built over every state."""
     A, S = expected_reward.shape
     best_value, best_action = -np.inf, 0
-    best_alpha = np.zeros(S)
-    reach = np.empty(S, np.int64)
     chosen = np.zeros(Z, np.int64)
+    best_chosen = np.zeros(Z, np.int64)
     for a in range(A):
-        nxt = step_distribution(b, a, starts, states, probs, S)
-        m = 0
-        for s in range(S):
-            if nxt[s] > 0.0:
-                reach[m] = s
-                m += 1
+        # b·T_a from b's non-terminal states: a terminal state's vector entry is 0
+        reached = _step(b_states, b_probs, a, starts, states, probs, terminal, True, scratch, mark)
+        row = a * S
+        size = 0
+        for t in reached:
+            size += o_starts[row + t + 1] - o_starts[row + t]
+        e_state = np.empty(size, np.int64)  # the (s', o, P(s', o | b, a)) entries
+        e_obs = np.empty(size, np.int64)
+        e_weight = np.empty(size)
         seen = np.zeros(Z, np.bool_)  # the observations possible from b under a
-        for k in range(m):
-            r = a * S + reach[k]
-            for j in range(o_starts[r], o_starts[r + 1]):
+        m = 0
+        for t in reached:
+            for j in range(o_starts[row + t], o_starts[row + t + 1]):
+                e_state[m], e_obs[m], e_weight[m] = t, o_obs[j], scratch[t] * o_probs[j]
                 seen[o_obs[j]] = True
+                m += 1
+        _clear(reached, scratch, mark)
         acc = np.zeros((Z, n))  # α_i · P(s', o | b, a), by observation
-        for k in range(m):
-            s = reach[k]
-            r = a * S + s
-            for j in range(o_starts[r], o_starts[r + 1]):
-                w = nxt[s] * o_probs[j]
-                row = acc[o_obs[j]]
-                for i in range(n):
-                    row[i] += alphas[s, i] * w
+        for i in range(n):
+            vec_i = alphas[i]
+            for k in range(m):
+                acc[e_obs[k], i] += vec_i[e_state[k]] * e_weight[k]
         chosen[:] = 0
+        future = 0.0
         for z in range(Z):
             if seen[z]:
                 best = -np.inf
                 for i in range(n):
                     if acc[z, i] > best:  # the first maximum
                         best, chosen[z] = acc[z, i], i
-        vec = np.zeros(S)  # Σ_o O(o | s', a) α_o(s')
-        for s in range(S):
-            r = a * S + s
-            for j in range(o_starts[r], o_starts[r + 1]):
-                vec[s] += o_probs[j] * alphas[s, chosen[o_obs[j]]]
-        alpha = np.empty(S)
-        value = 0.0
-        row = a * S
-        for s in range(S):
-            if terminal[s]:
-                alpha[s] = 0.0
-                continue
-            future = 0.0
-            for j in range(starts[row + s], starts[row + s + 1]):
-                future += probs[j] * vec[states[j]]
-            alpha[s] = expected_reward[a, s] + discount * future
-            value += alpha[s] * b[s]
+                future += best
+        value = discount * future
+        for k in range(b_states.shape[0]):
+            if not terminal[b_states[k]]:
+                value += b_probs[k] * expected_reward[a, b_states[k]]
         if value > best_value:
             best_value, best_action = value, a
-            best_alpha[:] = alpha
-    return best_alpha, best_action, best_value
+            best_chosen[:] = chosen
+    a = best_action
+    vec = np.zeros(S)  # Σ_o O(o | s', a) α_o(s')
+    for s in range(S):
+        r = a * S + s
+        for j in range(o_starts[r], o_starts[r + 1]):
+            vec[s] += o_probs[j] * alphas[best_chosen[o_obs[j]], s]
+    alpha = np.empty(S)
+    row = a * S
+    for s in range(S):
+        if terminal[s]:
+            alpha[s] = 0.0
+            continue
+        future = 0.0
+        for j in range(starts[row + s], starts[row + s + 1]):
+            future += probs[j] * vec[states[j]]
+        alpha[s] = expected_reward[a, s] + discount * future
+    value = 0.0
+    for k in range(b_states.shape[0]):
+        value += alpha[b_states[k]] * b_probs[k]
+    return alpha, best_action, value
 
 
 # -- initial bounds of a sparse model ----------------------------------------------------------------
@@ -308,13 +375,17 @@ def warm_up() -> None:
     compilation runs inside a solve's time limit."""
     T = np.array([[[0.5, 0.5], [0.0, 1.0]]])
     O = np.array([[[1.0, 0.0], [0.5, 0.5]]])
-    R, terminal, b = np.array([[1.0, 0.0]]), np.array([False, True]), np.array([0.5, 0.5])
+    R, terminal = np.array([[1.0, 0.0]]), np.array([False, True])
+    b_states, b_probs = np.array([0, 1], np.int64), np.array([0.5, 0.5])
+    one = np.array([0, 2], np.int64)
     csr, obs = transitions_csr(T), observations_csr(O)
     alphas, keep = np.zeros((2, 2)), np.ones(1, dtype=np.bool_)
+    scratch, mark = np.zeros(2), np.zeros(2, np.bool_)
     undominated(alphas, 2, 1e-12, 0)
-    successors(b, 0, *csr, *obs, 2)
-    lower_many(b[None, :], alphas, 1)
-    backup_lower(b, alphas, 1, *csr, *obs, 2, R, 0.9, terminal)
-    sawtooth(b[None, :], np.ones(2), *supports(b[None, :]), np.zeros(1), keep)
+    successor_rows(b_states, b_probs, 0, *csr, *obs, 2, scratch, mark)
+    best_rows(one, b_states, b_probs, alphas, 1)
+    backup_lower(b_states, b_probs, alphas, 1, *csr, *obs, 2, R, 0.9, terminal, scratch, mark)
+    sawtooth_rows(one, b_states, b_probs, np.ones(2), one, b_states, 1.0 / b_probs, np.zeros(1), keep,
+                  *point_index(one, b_states), scratch)
     q = qmdp(*csr, R, 0.9, terminal, 1e-9, 10)
     fast_informed_bound(*csr, *obs, 2, R, 0.9, terminal, q, 1e-9, 10)

@@ -1,16 +1,19 @@
 """Point-based offline solver in the style of HSVI2 (Smith & Simmons 2005).
 
-* Lower bound: a set of alpha vectors, seeded with the blind policies. Vectors are only ever
-  *added* by point-based backups at visited beliefs and removed when pointwise dominated, so the
-  bound never oscillates (the failure of textbook PBVI that replaces its set each sweep).
+* Lower bound: a set of alpha vectors, seeded with the blind policies. Vectors are *added* by
+  point-based backups at visited beliefs, and one is removed only when it is the best at none
+  of the beliefs backed up so far (nor at the root), as SARSOP prunes: the bound never falls at
+  a belief once backed up (textbook PBVI, which replaces its set each sweep, oscillates).
 * Upper bound: corner values from the fast informed bound (FIB), tightened by a set of belief
   points combined with the sawtooth interpolation.
 * Exploration: heuristic-search trials from the initial belief, choosing the action with the
   best upper bound and the observation with the largest weighted excess gap.
 
-Every belief operation (next beliefs, both bounds, the backups) runs compiled on the beliefs'
-supports and sparse transition and observation rows (:mod:`._offline_kernel`). The alpha vectors
-make a policy (:class:`AlphaVectorPolicy`) usable as a planner.
+Beliefs are kept sparse (their states and probabilities), and every belief operation (next
+beliefs, both bounds, the backups) runs compiled on their supports and the model's sparse
+transition and observation rows (:mod:`._offline_kernel`): a step costs the states a belief
+holds, not the model's. The alpha vectors make a policy (:class:`AlphaVectorPolicy`) usable as
+a planner.
 """
 
 from __future__ import annotations
@@ -79,12 +82,13 @@ class OfflineSolution:
         """The points' supports with 1/p, their drops below the corners, and an all-true mask."""
         starts, states, probs = self.point_rows
         drop = _drops(self.point_rows, self.point_values, self.corner_values)
-        return (starts, states, 1.0 / probs), drop, np.ones(len(drop), dtype=bool)
+        return (starts, states, 1.0 / probs), drop, np.ones(len(drop), dtype=bool), _kernel.point_index(starts, states)
 
     def upper(self, belief: np.ndarray) -> float:
-        support, drop, keep = self._sawtooth_data
-        return float(_kernel.sawtooth(np.array(belief, dtype=float)[None, :], self.corner_values, *support, drop,
-                                      keep)[0])
+        support, drop, keep, index = self._sawtooth_data
+        return float(_kernel.sawtooth_rows(*_kernel.csr_rows(np.asarray(belief, dtype=float)[None, :]),
+                                           self.corner_values, *support, drop, keep, *index,
+                                           np.zeros(self.model.n_states))[0])
 
 
 def _drops(rows, values, corners) -> np.ndarray:
@@ -100,49 +104,99 @@ def _dense_rows(rows, n_columns: int) -> np.ndarray:
     return out
 
 
-class _Columns:
-    """Vectors kept as the columns of a preallocated (S, capacity) array that doubles when full,
-    so that one state's entries of every vector are adjacent (the compiled kernels read them so)."""
+def sparse_belief(b: np.ndarray):
+    """A dense belief as the solver keeps it: (its states with P > 0, in order; their probabilities)."""
+    states = np.flatnonzero(b > 0)
+    return states.astype(np.int64), np.array(b[states], dtype=float)
+
+
+def _one_row(b):
+    """A sparse belief as one CSR row."""
+    return np.array([0, len(b[0])], np.int64), b[0], b[1]
+
+
+def _row(rows, k):
+    """Row ``k`` of CSR ``rows`` as a sparse belief."""
+    starts, states, probs = rows
+    return states[starts[k]:starts[k + 1]], probs[starts[k]:starts[k + 1]]
+
+
+class _Rows:
+    """Vectors kept as the rows of a preallocated (capacity, S) array that doubles when full."""
 
     def __init__(self, rows: np.ndarray):
         rows = np.asarray(rows, dtype=float)
-        self.store = np.empty((rows.shape[1], max(16, 2 * len(rows))))
-        self.store[:, :len(rows)] = rows.T
+        self.store = np.empty((max(16, 2 * len(rows)), rows.shape[1]))
+        self.store[:len(rows)] = rows
         self.n = len(rows)
 
     @property
     def rows(self) -> np.ndarray:
-        """The vectors as rows (a copy)."""
-        return np.ascontiguousarray(self.store[:, :self.n].T)
+        return self.store[:self.n]
 
     def append(self, vector) -> None:
-        if self.n == self.store.shape[1]:
-            self.store = np.concatenate([self.store, np.empty_like(self.store)], axis=1)
-        self.store[:, self.n] = vector
+        if self.n == len(self.store):  # grown in place where the allocator can (no copy of every vector)
+            self.store.resize((2 * len(self.store), self.store.shape[1]), refcheck=False)
+        self.store[self.n] = vector
         self.n += 1
 
+    def trim(self) -> None:
+        """Give back the capacity past the rows kept."""
+        self.store.resize((max(self.n, 1), self.store.shape[1]), refcheck=False)
+
     def keep(self, mask) -> None:
-        kept = self.store[:, :self.n][:, mask]
-        self.n = kept.shape[1]
-        self.store[:, :self.n] = kept
+        """Keep the rows of ``mask``, in order: each moves up over the dropped ones, in place."""
+        for to, i in enumerate(np.flatnonzero(mask)):
+            if to != i:
+                self.store[to] = self.store[i]
+        self.n = int(np.count_nonzero(mask))
+
+
+class _SparseRows:
+    """Sparse rows appended one at a time (CSR, each array grown by doubling)."""
+
+    def __init__(self):
+        self.starts, self.states, self.probs = np.zeros(16, np.int64), np.empty(1024, np.int64), np.empty(1024)
+        self.n = 0
+
+    def append(self, b) -> None:
+        states, probs = b
+        end = self.starts[self.n] + len(states)
+        if self.n + 2 > len(self.starts):
+            self.starts = np.resize(self.starts, 2 * len(self.starts))
+        if end > len(self.states):
+            size = max(end, 2 * len(self.states))
+            self.states, self.probs = np.resize(self.states, size), np.resize(self.probs, size)
+        self.states[self.starts[self.n]:end], self.probs[self.starts[self.n]:end] = states, probs
+        self.n += 1
+        self.starts[self.n] = end
+
+    @property
+    def rows(self):
+        end = self.starts[self.n]
+        return self.starts[:self.n + 1], self.states[:end], self.probs[:end]
 
 
 class _Bounds:
     """The solver's two bounds: alpha vectors below, corner values and sawtooth points above.
-    Every belief operation runs compiled on the beliefs' supports (:mod:`._offline_kernel`); the
-    points are kept as sparse rows only, so a model of many states holds no dense point table."""
+    Beliefs are sparse, ``(states, probabilities)``, and every belief operation runs compiled on
+    their supports (:mod:`._offline_kernel`); the points are kept as sparse rows only, so a model
+    of many states holds no dense point table."""
 
     def __init__(self, model):
         self.m = model
         self.csr, self.obs_csr = _rows(model)  # sparse T_a rows (b·T_a, T_a·v) and O(· | a, s') rows
         blind = blind_policy_values(model)
         self.corners = fast_informed_bound(model).max(axis=0)
-        self._alphas = _Columns(blind)
-        self._pruned = 0  # the vectors before this index survived the last prune
+        self._alphas = _Rows(blind)
         self.alpha_actions = np.arange(model.n_actions)
+        # the beliefs backed up so far, and at each the vector best there: a prune keeps those
+        self._backed_up = _SparseRows()
+        self._best_at, self._best_value = np.zeros(0, np.int64), np.zeros(0)
         # writeable copies of the tables the kernels read: numba compiles once per array type, and
         # a dense model's tables are read-only (another type, compiled inside the time limit)
         self.reward, self.terminal = (np.array(x) for x in (model.expected_reward, model.terminal))
+        self.scratch, self.mark = np.zeros(model.n_states), np.zeros(model.n_states, dtype=bool)  # the kernels' work arrays
         self._set_points(np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
 
     @property
@@ -154,6 +208,7 @@ class _Bounds:
         corners) and the mask of points that count."""
         self.point_starts, self.point_states, self.point_probs, self.point_values = starts, states, probs, values
         self.support = (starts, states, 1.0 / probs)
+        self.index = _kernel.point_index(starts, states)
         self._update_drops()
         self.keep = np.ones(len(values), dtype=bool)
 
@@ -165,82 +220,99 @@ class _Bounds:
     def point_rows(self):
         return self.point_starts, self.point_states, self.point_probs
 
-    def _point(self, i) -> np.ndarray:
-        b = np.zeros(self.m.n_states)
-        lo, hi = self.point_starts[i], self.point_starts[i + 1]
-        b[self.point_states[lo:hi]] = self.point_probs[lo:hi]
-        return b
-
     def _add_point(self, b, value):
-        live = np.flatnonzero(b > 0)
-        self.point_starts = np.append(self.point_starts, self.point_starts[-1] + len(live))
-        self.point_states = np.concatenate([self.point_states, live])
-        self.point_probs = np.concatenate([self.point_probs, b[live]])
+        states, probs = b
+        self.point_starts = np.append(self.point_starts, self.point_starts[-1] + len(states))
+        self.point_states = np.concatenate([self.point_states, states])
+        self.point_probs = np.concatenate([self.point_probs, probs])
         self.point_values = np.append(self.point_values, value)
-        self.support = (self.point_starts, self.point_states, np.concatenate([self.support[2], 1.0 / b[live]]))
-        self.drop = np.append(self.drop, value - b[live] @ self.corners[live])
+        self.support = (self.point_starts, self.point_states, np.concatenate([self.support[2], 1.0 / probs]))
+        self.index = _kernel.point_index(self.point_starts, self.point_states)
+        self.drop = np.append(self.drop, value - probs @ self.corners[states])
         self.keep = np.append(self.keep, True)
 
     def lower(self, b):
-        return float(self.lower_many(b[None, :])[0])
+        return float(self.lower_rows(_one_row(b))[0])
 
-    def lower_many(self, B):
-        return _kernel.lower_many(np.ascontiguousarray(B), self._alphas.store, self._alphas.n)
+    def lower_rows(self, rows):
+        return _kernel.best_rows(*rows, self._alphas.store, self._alphas.n)[0]
 
-    def upper_many(self, B):
-        return _kernel.sawtooth(np.ascontiguousarray(B), self.corners, *self.support, self.drop, self.keep)
+    def upper(self, b):
+        return float(self.upper_rows(_one_row(b))[0])
+
+    def upper_rows(self, rows):
+        return _kernel.sawtooth_rows(*rows, self.corners, *self.support, self.drop, self.keep, *self.index,
+                                     self.scratch)
 
     def successors(self, b, a):
-        """P(o|b,a), the observations with P > 0 and their next beliefs (rows)."""
-        return _kernel.successors(b, a, *self.csr, *self.obs_csr, self.m.n_observations)
+        """P(o|b,a), the observations with P > 0 and their next beliefs (CSR rows)."""
+        p, live, *rows = _kernel.successor_rows(*b, a, *self.csr, *self.obs_csr, self.m.n_observations,
+                                                self.scratch, self.mark)
+        return p, live, tuple(rows)
 
     def q_upper(self, b):
         """Q_U(b, a) for every action, with each action's (P(o), live o, next beliefs, their U)."""
-        succ = [self.successors(b, a) for a in range(self.m.n_actions)]
-        stacked = np.vstack([nb for _, _, nb in succ])
-        u_all = self.upper_many(stacked) if len(stacked) else np.zeros(0)
         q = np.empty(self.m.n_actions)
-        cache, at = [], 0
-        for a, (p, live, nb) in enumerate(succ):
-            u = u_all[at:at + len(live)]
-            at += len(live)
-            q[a] = b @ self.m.expected_reward[a] + self.m.discount * float(p[live] @ u)
-            cache.append((p, live, nb, u))
+        cache = []
+        states, probs = b
+        for a in range(self.m.n_actions):
+            p, live, rows = self.successors(b, a)
+            u = self.upper_rows(rows) if len(live) else np.zeros(0)
+            q[a] = probs @ self.m.expected_reward[a][states] + self.m.discount * float(p[live] @ u)
+            cache.append((p, live, rows, u))
         return q, cache
 
     def backup_lower(self, b):
         m = self.m
-        alpha, action, value = _kernel.backup_lower(b, self._alphas.store, self._alphas.n, *self.csr, *self.obs_csr,
-                                                    m.n_observations, self.reward, m.discount, self.terminal)
-        if value > self.lower(b) + 1e-12:
+        alpha, action, value = _kernel.backup_lower(*b, self._alphas.store, self._alphas.n, *self.csr, *self.obs_csr,
+                                                    m.n_observations, self.reward, m.discount, self.terminal,
+                                                    self.scratch, self.mark)
+        (here,), (best,) = _kernel.best_rows(*_one_row(b), self._alphas.store, self._alphas.n)
+        if value > here + 1e-12:
             self._alphas.append(alpha)
             self.alpha_actions = np.append(self.alpha_actions, action)
+            best, here = self._alphas.n - 1, value
+            if self._backed_up.n:  # the beliefs backed up before, where the new vector is better
+                there, _ = _kernel.best_rows(*self._backed_up.rows, alpha[None, :], 1)
+                better = there > self._best_value
+                self._best_at[better], self._best_value[better] = best, there[better]
+        self._backed_up.append(b)
+        self._best_at, self._best_value = np.append(self._best_at, best), np.append(self._best_value, here)
 
     def backup_upper(self, b, q_upper):
         value = float(q_upper.max())
-        support = np.flatnonzero(b > 1e-12)
-        if len(support) == 1:  # a corner
-            s = support[0]
+        states, probs = b
+        held = probs > 1e-12
+        if held.sum() == 1:  # a corner
+            s = states[held][0]
             if value < self.corners[s]:
                 self.corners[s] = value
                 self._update_drops()  # every point's drop changes
             return
-        if value < float(self.upper_many(b[None, :])[0]) - 1e-12:
+        if value < self.upper(b) - 1e-12:
             self._add_point(b, value)
 
-    def prune(self):
-        # lower: drop pointwise-dominated vectors (never one that is best somewhere)
-        keep = _kernel.undominated(self._alphas.store, self._alphas.n, 1e-12, self._pruned)
+    def trim(self):
+        self._alphas.trim()
+
+    def prune_lower(self):
+        """Keep the vectors best at some belief backed up so far, and the first best at the root:
+        the bound at each of those beliefs stays what it was."""
+        keep = np.zeros(self._alphas.n, dtype=bool)
+        keep[self._best_at] = True
+        keep[int(np.argmax(self._alphas.rows[:, self.root[0]] @ self.root[1]))] = True
+        self._best_at = (np.cumsum(keep) - 1)[self._best_at]
         self.alpha_actions = self.alpha_actions[keep]
         self._alphas.keep(keep)
-        self._pruned = self._alphas.n  # the survivors: none below another
-        # upper: drop points that the others already bound at least as tightly
+
+    def prune_upper(self):
+        """Drop the points that the others already bound at least as tightly."""
         n = len(self.point_values)
         if n > 1:
             keep = self.keep  # the compiled sawtooth skips the points set aside
             for i in range(n):
                 keep[i] = False
-                keep[i] = self.point_values[i] < self.upper_many(self._point(i)[None, :])[0] - 1e-12
+                keep[i] = self.point_values[i] < self.upper(_row(self.point_rows, i)) - 1e-12
             keep = keep.copy()
             counts = np.diff(self.point_starts)[keep]
             entries = np.repeat(keep, np.diff(self.point_starts))
@@ -262,15 +334,17 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     """
     _kernel.warm_up()  # compiling is not solving: before the clock starts
     start = clock()
-    b0 = np.array(model.initial_belief if initial_belief is None else as_distribution(model, initial_belief))
+    b0 = sparse_belief(np.array(model.initial_belief if initial_belief is None
+                                else as_distribution(model, initial_belief)))
     bounds = _Bounds(model)
+    bounds.root = b0
     history = []
     trials = 0
     last_report = start
 
     def bounds_at_root():
         lb = bounds.lower(b0)
-        ub = float(bounds.upper_many(b0[None, :])[0])
+        ub = bounds.upper(b0)
         return lb, max(ub, lb)
 
     def target(lb):
@@ -279,7 +353,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     def explore(eps):
         """One trial: descend, then back the beliefs up from the deepest; the time limit stops
         either part (every backup keeps both bounds valid, so a cut trial only helps less)."""
-        b, ub_b = b0, float(bounds.upper_many(b0[None, :])[0])
+        b, ub_b = b0, bounds.upper(b0)
         stack = []
         for d in range(max_depth):
             if ub_b - bounds.lower(b) <= eps * model.discount ** (-d) or clock() - start >= time_limit:
@@ -288,10 +362,10 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             p, live, nb, u = cache[int(np.argmax(q))]
             if len(live) == 0:
                 break
-            excess = u - bounds.lower_many(nb) - eps * model.discount ** (-(d + 1))
+            excess = u - bounds.lower_rows(nb) - eps * model.discount ** (-(d + 1))
             k = int(np.argmax(p[live] * excess))
             stack.append(b)
-            b, ub_b = nb[k], float(u[k])
+            b, ub_b = _row(nb, k), float(u[k])
         stack.append(b)
         for i, b in enumerate(reversed(stack)):
             if i and clock() - start >= time_limit:
@@ -318,15 +392,20 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         eps = max(target(lb), fractions[trials % len(fractions)] * (ub - lb))
         explore(eps)
         trials += 1
-        if trials % 25 == 0 and clock() - start < time_limit:
-            bounds.prune()
+        now = clock()
+        if now - start < time_limit:
+            bounds.prune_lower()  # costs the vectors' count
+            if trials % 25 == 0:
+                bounds.prune_upper()  # costs a bound per point
         lb, ub = bounds_at_root()
-        if progress and clock() - last_report >= 1.0:
-            last_report = clock()
-            progress(last_report - start, trials, lb, ub)
-        history.append((clock() - start, trials, lb, ub))
-    if clock() - start < time_limit:  # past it, the dominated vectors stay: harmless, and pruning can take seconds
-        bounds.prune()
+        if progress and now - last_report >= 1.0:
+            last_report = now
+            progress(now - start, trials, lb, ub)
+        history.append((now - start, trials, lb, ub))
+    bounds.prune_lower()
+    if clock() - start < time_limit:  # past it, the points bounded by others stay: harmless, and pruning can take seconds
+        bounds.prune_upper()
+    bounds.trim()
     lb, ub = bounds_at_root()
     return OfflineSolution(model=model, alphas=bounds.alphas, alpha_actions=bounds.alpha_actions,
                            corner_values=bounds.corners, point_rows=bounds.point_rows, point_values=bounds.point_values,
@@ -347,22 +426,22 @@ class AlphaVectorPolicy:
 
     def plan(self, belief) -> PlanResult:
         t0 = time.perf_counter()
-        b = np.array(as_distribution(self.model, belief))  # writeable, the kernels' compiled type
+        b = np.array(as_distribution(self.model, belief))
         sol = self.solution
         values = sol.alphas @ b
         action = int(sol.alpha_actions[int(np.argmax(values))])
         planned = [action]
-        nb = b
+        nb = sparse_belief(b)
+        scratch, mark = np.zeros(self.model.n_states), np.zeros(self.model.n_states, dtype=bool)
         for _ in range(self.plan_depth - 1):  # follow the most likely observation
-            p, live, beliefs = _kernel.successors(nb, planned[-1], *self._csr, *self._obs_csr,
-                                                  self.model.n_observations)
+            p, live, *rows = _kernel.successor_rows(*nb, planned[-1], *self._csr, *self._obs_csr,
+                                                    self.model.n_observations, scratch, mark)
             if not len(live):
                 break
-            k = int(np.argmax(p[live]))
-            if np.all(self.model.terminal[beliefs[k] > 0]):
+            nb = _row(rows, int(np.argmax(p[live])))
+            if np.all(self.model.terminal[nb[0]]):
                 break
-            nb = beliefs[k]
-            planned.append(int(sol.alpha_actions[int(np.argmax(sol.alphas @ nb))]))
+            planned.append(int(sol.alpha_actions[int(np.argmax(sol.alphas[:, nb[0]] @ nb[1]))]))
         stats = SearchStats(trials=0, nodes=len(sol.alphas), lower=float(values.max()),
                             upper=sol.upper(b), elapsed_s=time.perf_counter() - t0)
         return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)

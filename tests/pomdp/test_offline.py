@@ -82,24 +82,35 @@ def _dense_sawtooth(beliefs, corners, points, values):
 
 
 def test_compiled_sawtooth_is_the_dense_one():
-    """The support-wise compiled sawtooth gives the dense formula's bound, points set aside skipped."""
+    """The support-wise compiled sawtooth on sparse rows gives the dense formula's bound, points
+    set aside skipped, and points outside a belief's first and last state never read."""
     from cobot_drake.pomdp import _offline_kernel as kernel
     rng = np.random.default_rng(0)
     S = 40
+
+    def sparse_rows(n, concentration, share):
+        rows = rng.dirichlet(np.full(S, concentration), size=n) * (rng.random((n, S)) < share)
+        rows[np.arange(n), rng.integers(0, S, n)] += 1e-3  # none empty; supports start and end anywhere
+        window = rng.random(n) < 0.5  # half of them within a block of states, as a known position makes them
+        lo = rng.integers(0, S - 10, n)
+        outside = (np.arange(S)[None, :] < lo[:, None]) | (np.arange(S)[None, :] >= lo[:, None] + 10)
+        rows[window[:, None] & outside] = 0.0
+        rows[window, lo[window]] += 1e-3
+        return rows / rows.sum(axis=1, keepdims=True)
+
     for _ in range(20):
-        points = rng.dirichlet(np.full(S, 0.3), size=25) * (rng.random((25, S)) < 0.4)
-        points[:, 0] += 1e-3
-        points /= points.sum(axis=1, keepdims=True)
+        points = sparse_rows(25, 0.3, 0.4)
         corners = rng.normal(size=S) + 5.0
         values = points @ corners - rng.random(25)
-        beliefs = rng.dirichlet(np.full(S, 0.2), size=30) * (rng.random((30, S)) < 0.5)
-        beliefs[:, 0] += 1e-3
-        beliefs /= beliefs.sum(axis=1, keepdims=True)
+        beliefs = sparse_rows(30, 0.2, 0.5)
         keep = rng.random(25) < 0.7
-        got = kernel.sawtooth(beliefs, corners, *kernel.supports(points), values - points @ corners, keep)
+        support = kernel.supports(points)
+        got = kernel.sawtooth_rows(*kernel.csr_rows(beliefs), corners, *support, values - points @ corners, keep,
+                                   *kernel.point_index(*support[:2]), np.zeros(S))
         want = _dense_sawtooth(beliefs, corners, points[keep], values[keep])
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
         assert np.all(got <= beliefs @ corners + 1e-12)
+        assert np.any(got < beliefs @ corners - 1e-9)  # the points do lower the bound
 
 
 def test_hallway_is_a_navigation_pomdp_the_solver_bounds():
@@ -175,18 +186,27 @@ def test_qmdp_is_the_fast_informed_bound_with_the_next_state_observed():
         assert np.array_equal(kernel.qmdp(*transitions, R, model.discount, terminal, 1e-9, 100_000), fib)
 
 
-def test_a_prune_compares_only_pairs_with_a_newer_vector_and_keeps_what_a_full_one_keeps():
-    from cobot_drake.pomdp import _offline_kernel as kernel
-    rng = np.random.default_rng(4)
-    for _ in range(20):
-        S, n_old, n_new = 6, 30, 15
-        old = rng.normal(size=(S, n_old)).round(1)  # rounded: ties and equal vectors occur
-        survivors = old[:, kernel.undominated(np.ascontiguousarray(old), n_old, 1e-12, 0)]
-        both = np.ascontiguousarray(np.hstack([survivors, rng.normal(size=(S, n_new)).round(1)]))
-        n = both.shape[1]
-        full = kernel.undominated(both, n, 1e-12, 0)
-        assert np.array_equal(kernel.undominated(both, n, 1e-12, survivors.shape[1]), full)
-        assert not full.all() or n < n_old  # the draws do prune something
+def test_a_prune_keeps_the_bound_at_every_belief_backed_up_and_drops_the_vectors_best_at_none():
+    """The lower bound's prune keeps, at every belief backed up so far and at the root, the value
+    it had; the vectors it drops are those best at none of them."""
+    from cobot_drake.pomdp.offline import _Bounds, _row, sparse_belief
+    m = rock_sample(sparse=True)
+    rng = np.random.default_rng(3)
+    bounds = _Bounds(m)
+    bounds.root = sparse_belief(np.asarray(m.initial_belief))
+    visited, b = [], bounds.root
+    for _ in range(60):  # random walks from the root; each belief reached is backed up
+        bounds.backup_lower(b)
+        visited.append(b)
+        p, live, rows = bounds.successors(b, int(rng.integers(m.n_actions)))
+        b = bounds.root if not len(live) or rng.random() < 0.15 else _row(rows, int(rng.choice(len(live),
+                                                                                             p=p[live] / p[live].sum())))
+    before = [bounds.lower(v) for v in visited + [bounds.root]]
+    n_before = len(bounds.alphas)
+    best_somewhere = {int(np.argmax(bounds.alphas[:, v[0]] @ v[1])) for v in visited + [bounds.root]}
+    bounds.prune_lower()
+    assert [bounds.lower(v) for v in visited + [bounds.root]] == before
+    assert len(bounds.alphas) == len(best_somewhere) < n_before
 
 
 def test_a_solve_keeps_its_time_limit_inside_a_trial(monkeypatch):
