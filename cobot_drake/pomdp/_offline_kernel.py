@@ -33,12 +33,6 @@ def csr_rows(table: np.ndarray):
     return row_starts(rows, len(flat)), cols.astype(np.int64), flat[rows, cols]
 
 
-def supports(points: np.ndarray):
-    """The points' supports as CSR rows: (row starts, states, 1 / p_i(s))."""
-    starts, states, probs = csr_rows(points)
-    return starts, states, 1.0 / probs
-
-
 def transitions_csr(T: np.ndarray):
     """Every action's T_a as CSR rows over (a, s): (row starts (A·S + 1), next states, probabilities)."""
     return csr_rows(T)
@@ -195,87 +189,104 @@ def sawtooth_rows(starts, states, probs, corners, pt_starts, pt_states, inverse,
 
 
 @njit(cache=True)
-def undominated(alphas, n, tolerance, first_new=0):
-    """Which of the first ``n`` vectors (rows) to keep: in order, each kept vector removes every
-    other kept one that is below it (+ ``tolerance``) everywhere. Compared state by state,
-    stopping at the first state where the other is higher. The vectors before ``first_new`` are
-    the survivors of an earlier call, none below another, so only pairs with a newer vector are
-    compared: the same result at a fraction of the n² comparisons."""
-    S = alphas.shape[1]
-    keep = np.ones(n, np.bool_)
-    for i in range(n):
-        if not keep[i]:
-            continue
-        for j in range(n):
-            if j == i or not keep[j] or (i < first_new and j < first_new):
-                continue
-            below = True
-            for s in range(S):
-                if alphas[j, s] > alphas[i, s] + tolerance:
-                    below = False
-                    break
-            if below:
-                keep[j] = False
-    return keep
+def _next_weights(b_states, b_probs, a, starts, states, probs, o_starts, o_obs, o_probs, Z, terminal, scratch,
+                  mark):
+    """From b under action a: the next states reached from b's non-terminal states (increasing),
+    the observations possible there (increasing), and W[k, q] = P(s' = reached[k], o = live[q] | b, a)."""
+    S = scratch.shape[0]
+    reached = _step(b_states, b_probs, a, starts, states, probs, terminal, True, scratch, mark)
+    row = a * S
+    possible = np.zeros(Z, np.bool_)
+    for t in reached:
+        for j in range(o_starts[row + t], o_starts[row + t + 1]):
+            possible[o_obs[j]] = True
+    live = np.flatnonzero(possible)
+    slot = np.full(Z, -1, np.int64)
+    for q in range(live.shape[0]):
+        slot[live[q]] = q
+    W = np.zeros((reached.shape[0], live.shape[0]))
+    for k in range(reached.shape[0]):
+        t = reached[k]
+        for j in range(o_starts[row + t], o_starts[row + t + 1]):
+            W[k, slot[o_obs[j]]] += scratch[t] * o_probs[j]
+    _clear(reached, scratch, mark)
+    return reached, live, W
 
 
 @njit(cache=True)
 def backup_lower(b_states, b_probs, alphas, n, starts, states, probs, o_starts, o_obs, o_probs, Z,
                  expected_reward, discount, terminal, scratch, mark):
     """The point-based backup at the sparse belief b over the first ``n`` alpha vectors: (the best
-    new vector, its action, its value at b). Per action, each observation takes the vector best
-    at its (unnormalized) next belief, found on the next states b reaches and the observations
-    each can give (``o_*``: :func:`observations_csr`); the action's value at b follows from those
-    choices, and only the best action's vector is built over every state."""
+    new vector, its action, its value at b). Per action, each observation takes the (first)
+    vector best at its unnormalized next belief; the action's value at b follows from those
+    choices (a terminal state's entry is 0), and only the best action's vector is built over
+    every state. The actions that reach the same next states (a model's sensing actions leave
+    the state as it is) share one gather of the vectors' entries there and one matrix product."""
     A, S = expected_reward.shape
-    best_value, best_action = -np.inf, 0
-    chosen = np.zeros(Z, np.int64)
-    best_chosen = np.zeros(Z, np.int64)
+    reached_of, live_of, weights_of = [], [], []
+    group = np.empty(A, np.int64)  # the first action reaching the same next states
     for a in range(A):
-        # b·T_a from b's non-terminal states: a terminal state's vector entry is 0
-        reached = _step(b_states, b_probs, a, starts, states, probs, terminal, True, scratch, mark)
-        row = a * S
-        size = 0
-        for t in reached:
-            size += o_starts[row + t + 1] - o_starts[row + t]
-        e_state = np.empty(size, np.int64)  # the (s', o, P(s', o | b, a)) entries
-        e_obs = np.empty(size, np.int64)
-        e_weight = np.empty(size)
-        seen = np.zeros(Z, np.bool_)  # the observations possible from b under a
-        m = 0
-        for t in reached:
-            for j in range(o_starts[row + t], o_starts[row + t + 1]):
-                e_state[m], e_obs[m], e_weight[m] = t, o_obs[j], scratch[t] * o_probs[j]
-                seen[o_obs[j]] = True
-                m += 1
-        _clear(reached, scratch, mark)
-        acc = np.zeros((Z, n))  # α_i · P(s', o | b, a), by observation
-        for i in range(n):
-            vec_i = alphas[i]
-            for k in range(m):
-                acc[e_obs[k], i] += vec_i[e_state[k]] * e_weight[k]
-        chosen[:] = 0
-        future = 0.0
-        for z in range(Z):
-            if seen[z]:
-                best = -np.inf
+        reached, live, W = _next_weights(b_states, b_probs, a, starts, states, probs, o_starts, o_obs, o_probs, Z,
+                                         terminal, scratch, mark)
+        reached_of.append(reached)
+        live_of.append(live)
+        weights_of.append(W)
+        group[a] = a
+        for c in range(a):
+            if group[c] == c and reached_of[c].shape[0] == reached.shape[0] and np.all(reached_of[c] == reached):
+                group[a] = c
+                break
+    values = np.empty(A)
+    chosen = np.zeros((A, Z), np.int64)
+    for g in range(A):
+        if group[g] != g:
+            continue
+        reached = reached_of[g]
+        columns = 0
+        for a in range(g, A):
+            if group[a] == g:
+                columns += live_of[a].shape[0]
+        Wg = np.zeros((reached.shape[0], columns))
+        at = 0
+        for a in range(g, A):
+            if group[a] == g:
+                Wg[:, at:at + live_of[a].shape[0]] = weights_of[a]
+                at += live_of[a].shape[0]
+        acc = np.zeros((n, columns))  # α_i · P(s', o | b, a) for every (a, o) of the group
+        if columns > 0 and reached.shape[0] > 0:
+            G = np.empty((n, reached.shape[0]))  # the vectors' entries at the next states
+            for i in range(n):
+                for k in range(reached.shape[0]):
+                    G[i, k] = alphas[i, reached[k]]
+            acc = np.dot(G, Wg)
+        at = 0
+        for a in range(g, A):
+            if group[a] != g:
+                continue
+            future = 0.0
+            for q in range(live_of[a].shape[0]):
+                best, which = -np.inf, 0
                 for i in range(n):
-                    if acc[z, i] > best:  # the first maximum
-                        best, chosen[z] = acc[z, i], i
+                    if acc[i, at + q] > best:  # the first maximum
+                        best, which = acc[i, at + q], i
+                chosen[a, live_of[a][q]] = which
                 future += best
-        value = discount * future
-        for k in range(b_states.shape[0]):
-            if not terminal[b_states[k]]:
-                value += b_probs[k] * expected_reward[a, b_states[k]]
-        if value > best_value:
-            best_value, best_action = value, a
-            best_chosen[:] = chosen
+            at += live_of[a].shape[0]
+            value = discount * future
+            for k in range(b_states.shape[0]):
+                if not terminal[b_states[k]]:
+                    value += b_probs[k] * expected_reward[a, b_states[k]]
+            values[a] = value
+    best_action = 0
+    for a in range(1, A):
+        if values[a] > values[best_action]:  # the first maximum
+            best_action = a
     a = best_action
     vec = np.zeros(S)  # Σ_o O(o | s', a) α_o(s')
     for s in range(S):
         r = a * S + s
         for j in range(o_starts[r], o_starts[r + 1]):
-            vec[s] += o_probs[j] * alphas[best_chosen[o_obs[j]], s]
+            vec[s] += o_probs[j] * alphas[chosen[a, o_obs[j]], s]
     alpha = np.empty(S)
     row = a * S
     for s in range(S):
@@ -381,7 +392,6 @@ def warm_up() -> None:
     csr, obs = transitions_csr(T), observations_csr(O)
     alphas, keep = np.zeros((2, 2)), np.ones(1, dtype=np.bool_)
     scratch, mark = np.zeros(2), np.zeros(2, np.bool_)
-    undominated(alphas, 2, 1e-12, 0)
     successor_rows(b_states, b_probs, 0, *csr, *obs, 2, scratch, mark)
     best_rows(one, b_states, b_probs, alphas, 1)
     backup_lower(b_states, b_probs, alphas, 1, *csr, *obs, 2, R, 0.9, terminal, scratch, mark)

@@ -104,7 +104,8 @@ def test_compiled_sawtooth_is_the_dense_one():
         values = points @ corners - rng.random(25)
         beliefs = sparse_rows(30, 0.2, 0.5)
         keep = rng.random(25) < 0.7
-        support = kernel.supports(points)
+        starts, states, probs = kernel.csr_rows(points)
+        support = (starts, states, 1.0 / probs)  # the points' rows with 1 / p_i(s)
         got = kernel.sawtooth_rows(*kernel.csr_rows(beliefs), corners, *support, values - points @ corners, keep,
                                    *kernel.point_index(*support[:2]), np.zeros(S))
         want = _dense_sawtooth(beliefs, corners, points[keep], values[keep])
@@ -223,3 +224,42 @@ def test_a_solve_keeps_its_time_limit_inside_a_trial(monkeypatch):
     monkeypatch.setattr(offline._Bounds, "backup_lower", slow_backup)
     sol = solve(rock_sample(), time_limit=20.0, clock=lambda: now[0])
     assert sol.elapsed_s <= 21.0 and sol.lower_bound <= sol.upper_bound  # on the injected clock; 34 when only trials read it
+
+
+def test_the_compiled_backup_is_the_point_based_backup_by_its_formula():
+    """The backup on a sparse belief, the actions that reach the same next states sharing one
+    matrix product, is the textbook one: per action and observation the first vector best at
+    b·T_a·diag(O_a,o), α_a = R_a + γ T_a Σ_o O_a,o α_a,o (0 at a terminal state), and the first
+    action best at b."""
+    from cobot_drake.pomdp import _offline_kernel as kernel
+    from cobot_drake.pomdp.model import POMDP
+    from cobot_drake.pomdp.offline import _rows, sparse_belief
+    from cobot_drake.pomdp.random_models import sparse_rows
+    rng = np.random.default_rng(5)
+    S, A, Z, n = 12, 5, 3, 6
+    for trial in range(30):
+        T = sparse_rows(rng, (A, S, S), 0.6)
+        T[1] = T[2] = T[3] = np.eye(S)  # three sensing actions: the state stays, one gather for the three
+        m = POMDP.create(name="r", states=[f"s{i}" for i in range(S)], actions=[f"a{i}" for i in range(A)],
+                         observations=[f"o{i}" for i in range(Z)], T=T, O=sparse_rows(rng, (A, S, Z), 0.5),
+                         R=rng.normal(size=(A, S, S)), discount=0.9, initial_belief=sparse_rows(rng, (S,), 0.4),
+                         terminal_states=["s0"] if trial % 2 else [])
+        alphas = rng.normal(size=(n, S))
+        b = m.initial_belief
+        values, vectors = [], []
+        for a in range(A):
+            reach = (b * ~m.terminal) @ m.T[a]
+            chosen = [int(np.argmax(alphas @ (reach * m.O[a, :, o]))) for o in range(Z)]
+            vec = sum(m.O[a, :, o] * alphas[chosen[o]] for o in range(Z))
+            alpha = np.where(m.terminal, 0.0, m.expected_reward[a] + m.discount * m.T[a] @ vec)
+            values.append(alpha @ b)
+            vectors.append(alpha)
+        want = int(np.argmax(values))
+        scratch, mark = np.zeros(S), np.zeros(S, dtype=bool)
+        alpha, action, value = kernel.backup_lower(*sparse_belief(b), alphas, n, *_rows(m)[0], *_rows(m)[1], Z,
+                                                   np.array(m.expected_reward), m.discount, np.array(m.terminal),
+                                                   scratch, mark)
+        assert action == want
+        np.testing.assert_allclose(alpha, vectors[want], rtol=0, atol=1e-12)
+        assert value == pytest.approx(values[want], abs=1e-12)
+        assert not scratch.any() and not mark.any()  # the work arrays handed back as they came
