@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_run_record
 
-from cobot_drake.pomdp.compiled import prepare
+from cobot_drake.pomdp.compiled import for_planners, prepare
 from cobot_drake.pomdp.usage import Parser, UsageError
 
 from .cli_args import OVERVIEW, PROG, RUN_FIELDS, add_arguments
@@ -103,7 +103,7 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
         progress.update(1)
 
     if cfg.robot == "proactive":
-        prepare(("DESPOT",))  # its planner's kernels, before the clock (and any viewer's wait) starts
+        prepare(for_planners(cfg.planner.kind))  # its planner's kernels, before the clock (and any viewer's wait) starts
     station = build_station(cfg, meshcat=meshcat, on_task=on_task)  # a bad model file fails here, writing nothing
     # the tasks as they finish go to tasks.csv.partial, which replaces tasks.csv once the run has
     # ended: a run that fails or is interrupted leaves an earlier tasks.csv as it was

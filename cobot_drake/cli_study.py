@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from cobot_drake.pomdp.compiled import prepare
+from cobot_drake.pomdp.compiled import for_planners, prepare
 from cobot_drake.pomdp.usage import Parser, UsageError
 
 from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, add_executor_arguments,
@@ -85,7 +85,7 @@ def ablation(argv) -> int:
     settings = study_settings(base, conditions=list(conditions))
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "ablation.json", settings, provenance(base))
-        prepare(("DESPOT",))
+        prepare(for_planners(base.planner.kind, "despot"))
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                 conditions=conditions)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
@@ -131,7 +131,7 @@ def experiment(argv, brief: bool = False) -> int:
     record = provenance(base)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "experiment.json", settings, record)
-        prepare(("DESPOT",))
+        prepare(for_planners(base.planner.kind, "despot"))
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
                        cluster=args.cluster)
     elapsed = time.perf_counter() - start
@@ -181,7 +181,7 @@ def calibrate(argv) -> int:
     base = dataclasses.replace(scenario_config(args, prog, EXPERIMENT_FIELDS), seed=args.first_seed)
     from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    prepare(("DESPOT",))
+    prepare(for_planners(base.planner.kind, "despot"))
     try:
         report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                  redo_changed=args.redo_changed)

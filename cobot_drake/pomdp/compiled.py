@@ -29,7 +29,23 @@ def _despot() -> None:
         model.initial_belief)
 
 
-KERNELS = {"the offline solver": _offline, "DESPOT": _despot}  # what compiles them, by what uses them
+def _pomcp() -> None:
+    import numpy as np
+    from .pomcp import POMCP, POMCPConfig
+    from .problems import tiger
+    model = tiger()
+    for leaf in ("blind", "random"):
+        POMCP(model, np.random.default_rng(0), POMCPConfig(budget_s=None, max_simulations=4, leaf=leaf)).plan(
+            model.initial_belief)
+
+
+KERNELS = {"the offline solver": _offline, "DESPOT": _despot, "POMCP": _pomcp}  # what compiles them, by what uses them
+OF_PLANNER = {"despot": "DESPOT", "pomcp": "POMCP", "offline": "the offline solver"}  # a planner's kernels, by its kind
+
+
+def for_planners(*kinds: str) -> tuple[str, ...]:
+    """The kernels that planners of these kinds (:mod:`.planners`) run, each once, in order."""
+    return tuple(dict.fromkeys(OF_PLANNER[k] for k in kinds if k in OF_PLANNER))
 
 
 def warm_up(report=None, kernels=tuple(KERNELS), clock=time.perf_counter) -> float:

@@ -3,6 +3,10 @@
 The leaf value matters: random rollouts badly misjudge Tiger (opening a door looks no worse than
 listening) and grasp/cancel actions. The default leaf value is therefore the best blind policy's
 exact value at the sampled state; ``leaf="random"`` gives the textbook random rollout.
+
+The simulations run compiled (:mod:`._pomcp_kernel`) with the Python search's tree, draws and
+numbers (``compiled=False`` runs that one); under a wall-clock budget the compiled search checks
+the clock every few simulations instead of before each.
 """
 
 from __future__ import annotations
@@ -27,6 +31,49 @@ class POMCPConfig:
     budget_s: float | None = 1.0
     max_simulations: int | None = None
     batch: int = 64  # start states drawn per batch (one numpy call)
+    compiled: bool = True  # the compiled simulations (the same search); False: the Python ones
+
+
+_CLOCK_EVERY = 8  # compiled simulations between two readings of the clock, under a wall-clock budget
+
+
+class _Tree:
+    """The compiled search's tree as flat arrays (see :mod:`._pomcp_kernel`), grown by doubling."""
+
+    def __init__(self, n_actions: int, capacity: int):
+        from numba import types
+        from numba.typed import Dict
+        self.size = np.ones(1, np.int64)  # the root
+        self.children = Dict.empty(types.int64, types.int64)
+        self._allocate(n_actions, max(capacity, 16))
+
+    def _allocate(self, n_actions, capacity, old=None):
+        arrays = dict(n=np.zeros(capacity, np.int64), n_a=np.zeros((capacity, n_actions), np.int64),
+                      q=np.zeros((capacity, n_actions)), first=np.full(capacity, -1, np.int64),
+                      last=np.full(capacity, -1, np.int64), after=np.full(capacity, -1, np.int64),
+                      of_action=np.zeros(capacity, np.int64))
+        for name, array in arrays.items():
+            if old is not None:
+                array[:len(old[name])] = old[name]
+            setattr(self, name, array)
+
+    def reserve(self, more: int) -> None:
+        """Room for ``more`` nodes beyond those in use."""
+        need = int(self.size[0]) + more
+        if need > len(self.n):
+            old = {k: getattr(self, k) for k in ("n", "n_a", "q", "first", "last", "after", "of_action")}
+            self._allocate(self.n_a.shape[1], max(need, 2 * len(self.n)), old)
+
+    @property
+    def arrays(self):
+        return self.n, self.n_a, self.q, self.first, self.last, self.after, self.of_action, self.children, self.size
+
+    def kids(self, node: int):
+        """The node's children in the order they were made."""
+        child = self.first[node]
+        while child >= 0:
+            yield int(child)
+            child = self.after[child]
 
 
 class _Node:
@@ -62,6 +109,11 @@ class POMCP:
         self._R = model.R.tolist()
         self._terminal = model.terminal.tolist()
         self._leaf_value = blind_policy_values(model).max(axis=0).tolist()
+        if config.compiled:  # the compiled search's tables and draws (the same stream: see _take)
+            self._tables = (np.ascontiguousarray(np.cumsum(model.T, axis=2)),
+                            np.ascontiguousarray(np.cumsum(model.O, axis=2)), np.ascontiguousarray(model.R, float),
+                            np.array(model.terminal, dtype=bool), np.array(self._leaf_value))
+            self._draws, self._at = np.zeros(4096), np.array([4096], np.int64)
         # c = R_hi - R_lo; a value-range constant (about 220 on Tiger) over-explores so much that
         # the search keeps listening (measured: -8.1 against +10.4 mean return on Tiger).
         low, high = model.reward_range
@@ -125,6 +177,53 @@ class POMCP:
         return value
 
     def plan(self, belief) -> PlanResult:
+        return self._plan_compiled(belief) if self.config.compiled else self._plan_python(belief)
+
+    def _plan_compiled(self, belief) -> PlanResult:
+        from ._pomcp_kernel import simulate
+        start = self.clock()
+        cfg = self.config
+        deadline = None if cfg.budget_s is None else start + cfg.budget_s
+        tree = _Tree(self._A, (cfg.max_simulations or 1024) + 1)
+        sims, done = 0, False
+        while not done:
+            batch = sample_states(self.model, belief, self.rng, cfg.batch).astype(np.int64)
+            i = 0
+            while i < len(batch):
+                if (cfg.max_simulations is not None and sims >= cfg.max_simulations) or \
+                        (deadline is not None and self.clock() >= deadline):
+                    done = True
+                    break
+                m = len(batch) - i
+                if cfg.max_simulations is not None:
+                    m = min(m, cfg.max_simulations - sims)
+                if deadline is not None:
+                    m = min(m, _CLOCK_EVERY)
+                tree.reserve(m)
+                simulate(batch[i:i + m], *tree.arrays, *self._tables, cfg.leaf == "blind", self._discount, self.c,
+                         cfg.depth, self._draws, self._at, self.rng)
+                sims, i = sims + m, i + m
+        n, n_a, q = tree.n, tree.n_a, tree.q
+        A = self._A
+        tried = [a for a in range(A) if n_a[0, a] > 0]
+        action = max(tried, key=lambda a: q[0, a]) if tried else 0
+        planned, node, a = [action], 0, action
+        while True:  # most visited continuation
+            kids = [c for c in tree.kids(node) if tree.of_action[c] == a and n[c] > 1]
+            if not kids:
+                break
+            node = max(kids, key=lambda c: n[c])
+            visited = [b for b in range(A) if n_a[node, b] > 0]
+            if not visited:
+                break
+            a = max(visited, key=lambda b: n_a[node, b])
+            planned.append(a)
+        value = float(q[0, action]) if tried else None
+        stats = SearchStats(trials=sims, nodes=int(tree.size[0]), lower=value, upper=value,
+                            elapsed_s=self.clock() - start)
+        return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)
+
+    def _plan_python(self, belief) -> PlanResult:
         start = self.clock()
         cfg = self.config
         deadline = None if cfg.budget_s is None else start + cfg.budget_s

@@ -25,7 +25,7 @@ def test_despot_on_tiger_reaches_the_offline_bounds(tiger_bounds):
     assert ev.ci95 < 3.5
 
 
-@pytest.mark.slow  # about two minutes: make test runs it, make test-fast leaves it out
+@pytest.mark.slow  # 450 plans of 5,000 simulations (10 s compiled): make test runs it, make test-fast leaves it out
 def test_pomcp_on_tiger_reaches_the_offline_bounds(tiger_bounds):
     t = tiger()
     planner = POMCP(t, np.random.default_rng(1), POMCPConfig(budget_s=None, max_simulations=5000))
