@@ -57,11 +57,16 @@ def model_files(models_dir=None) -> dict[str, Path]:
     return files
 
 
+# libyaml's parser where PyYAML was built with it: the safe loader's data (the same constructors),
+# parsed about 8x faster (the shipped models: tests/collab/test_config_errors.py)
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def load_yaml(path, allow_empty: bool = False) -> tuple[Path, dict]:
     """Read a YAML mapping; ``allow_empty`` reads an empty file as an empty mapping."""
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=SAFE_LOADER)
     except OSError as exc:
         raise ConfigError(path, "<file>", str(path), f"cannot read: {exc.strerror}") from None
     except yaml.YAMLError as exc:

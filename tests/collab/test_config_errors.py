@@ -97,3 +97,13 @@ def test_a_reaction_delay_with_no_spread_is_refused(tmp_path):
     path = edited_model(tmp_path, "reactions_logged.yaml", "iqr: [4.3, 5.5]", "iqr: [5.5, 5.5]")
     with pytest.raises(ConfigError, match=r"field 'warning_delay_s.iqr'.*need 0 < q1 < q3"):
         load_reactions(path)
+
+
+def test_the_fast_loader_reads_every_shipped_model_as_the_safe_loader_does():
+    """load_yaml parses with libyaml where it is built in: the same data as yaml.safe_load, file by file."""
+    import yaml
+    from cobot_drake.collab.config import load_yaml, model_files
+    yaml_files = [p for p in model_files().values() if p.suffix == ".yaml"]
+    assert len(yaml_files) >= 10
+    for path in yaml_files:
+        assert load_yaml(path)[1] == yaml.safe_load(path.read_text()), path.name
