@@ -90,38 +90,66 @@ def _clear(reached, scratch, mark):
 
 
 @njit(cache=True)
+def _next_entries(b_states, b_probs, a, starts, states, probs, o_starts, o_obs, o_probs, Z, terminal, skip_terminal,
+                  scratch, mark):
+    """From b under action a (from b's non-terminal states only when ``skip_terminal``): the next
+    states reached (increasing), the observations possible there (increasing), and each one's
+    entries as CSR rows over them: (row starts, the next state's place in ``reached``,
+    P(s', o | b, a)), the next states increasing within each row."""
+    S = scratch.shape[0]
+    row = a * S
+    reached = _step(b_states, b_probs, a, starts, states, probs, terminal, skip_terminal, scratch, mark)
+    count = np.zeros(Z, np.int64)
+    for t in reached:
+        for j in range(o_starts[row + t], o_starts[row + t + 1]):
+            count[o_obs[j]] += 1
+    live = np.flatnonzero(count)
+    slot = np.full(Z, -1, np.int64)
+    o_rows = np.zeros(live.shape[0] + 1, np.int64)
+    for q in range(live.shape[0]):
+        slot[live[q]] = q
+        o_rows[q + 1] = o_rows[q] + count[live[q]]
+    fill = o_rows[:-1].copy()
+    place = np.empty(o_rows[-1], np.int64)
+    weight = np.empty(o_rows[-1])
+    for k in range(reached.shape[0]):
+        t = reached[k]
+        for j in range(o_starts[row + t], o_starts[row + t + 1]):
+            q = slot[o_obs[j]]
+            place[fill[q]], weight[fill[q]] = k, scratch[t] * o_probs[j]
+            fill[q] += 1
+    _clear(reached, scratch, mark)
+    return reached, live, o_rows, place, weight
+
+
+@njit(cache=True)
 def successor_rows(b_states, b_probs, a, starts, states, probs, o_starts, o_obs, o_probs, Z, scratch, mark):
     """(P(o | b, a) for every o, the observations with P > 1e-12, their next beliefs as CSR rows
     (starts, states, probabilities)), on the next states' observation rows (``o_*``:
     :func:`observations_csr`)."""
-    S = scratch.shape[0]
-    row = a * S
-    reached = _step(b_states, b_probs, a, starts, states, probs, mark, False, scratch, mark)  # (no terminal read)
+    # every state of b steps (terminal ones too), so no terminal mask is read: ``mark`` stands in
+    reached, possible, o_rows, place, weight = _next_entries(b_states, b_probs, a, starts, states, probs, o_starts,
+                                                             o_obs, o_probs, Z, mark, False, scratch, mark)
     p = np.zeros(Z)
-    count = np.zeros(Z, np.int64)
-    for t in reached:
-        w = scratch[t]
-        for k in range(o_starts[row + t], o_starts[row + t + 1]):
-            p[o_obs[k]] += w * o_probs[k]
-            count[o_obs[k]] += 1
+    for q in range(possible.shape[0]):
+        for k in range(o_rows[q], o_rows[q + 1]):
+            p[possible[q]] += weight[k]
     live = np.flatnonzero(p > 1e-12)
-    slot = np.full(Z, -1, np.int64)
     out_starts = np.zeros(live.shape[0] + 1, np.int64)
+    q = 0
+    rows = np.empty(live.shape[0], np.int64)  # each live observation's row among the possible ones
     for i in range(live.shape[0]):
-        slot[live[i]] = i
-        out_starts[i + 1] = out_starts[i] + count[live[i]]
-    fill = out_starts[:-1].copy()
+        while possible[q] != live[i]:
+            q += 1
+        rows[i] = q
+        out_starts[i + 1] = out_starts[i] + o_rows[q + 1] - o_rows[q]
     out_states = np.empty(out_starts[-1], np.int64)
     out_probs = np.empty(out_starts[-1])
-    for t in reached:  # increasing, so each row's states are too
-        w = scratch[t]
-        for k in range(o_starts[row + t], o_starts[row + t + 1]):
-            i = slot[o_obs[k]]
-            if i >= 0:
-                out_states[fill[i]] = t
-                out_probs[fill[i]] = w * o_probs[k] / p[o_obs[k]]
-                fill[i] += 1
-    _clear(reached, scratch, mark)
+    for i in range(live.shape[0]):
+        q, at = rows[i], out_starts[i]
+        for k in range(o_rows[q], o_rows[q + 1]):
+            out_states[at], out_probs[at] = reached[place[k]], weight[k] / p[live[i]]
+            at += 1
     return p, live, out_starts, out_states, out_probs
 
 
@@ -193,23 +221,12 @@ def _next_weights(b_states, b_probs, a, starts, states, probs, o_starts, o_obs, 
                   mark):
     """From b under action a: the next states reached from b's non-terminal states (increasing),
     the observations possible there (increasing), and W[k, q] = P(s' = reached[k], o = live[q] | b, a)."""
-    S = scratch.shape[0]
-    reached = _step(b_states, b_probs, a, starts, states, probs, terminal, True, scratch, mark)
-    row = a * S
-    possible = np.zeros(Z, np.bool_)
-    for t in reached:
-        for j in range(o_starts[row + t], o_starts[row + t + 1]):
-            possible[o_obs[j]] = True
-    live = np.flatnonzero(possible)
-    slot = np.full(Z, -1, np.int64)
-    for q in range(live.shape[0]):
-        slot[live[q]] = q
+    reached, live, o_rows, place, weight = _next_entries(b_states, b_probs, a, starts, states, probs, o_starts, o_obs,
+                                                         o_probs, Z, terminal, True, scratch, mark)
     W = np.zeros((reached.shape[0], live.shape[0]))
-    for k in range(reached.shape[0]):
-        t = reached[k]
-        for j in range(o_starts[row + t], o_starts[row + t + 1]):
-            W[k, slot[o_obs[j]]] += scratch[t] * o_probs[j]
-    _clear(reached, scratch, mark)
+    for q in range(live.shape[0]):
+        for k in range(o_rows[q], o_rows[q + 1]):
+            W[place[k], q] += weight[k]
     return reached, live, W
 
 

@@ -423,6 +423,7 @@ class AlphaVectorPolicy:
         self.model = solution.model
         self.plan_depth = plan_depth
         self._csr, self._obs_csr = _rows(self.model)
+        self._work = np.zeros(self.model.n_states), np.zeros(self.model.n_states, dtype=bool)  # the kernel's work arrays
 
     def plan(self, belief) -> PlanResult:
         t0 = time.perf_counter()
@@ -432,10 +433,9 @@ class AlphaVectorPolicy:
         action = int(sol.alpha_actions[int(np.argmax(values))])
         planned = [action]
         nb = sparse_belief(b)
-        scratch, mark = np.zeros(self.model.n_states), np.zeros(self.model.n_states, dtype=bool)
         for _ in range(self.plan_depth - 1):  # follow the most likely observation
             p, live, *rows = _kernel.successor_rows(*nb, planned[-1], *self._csr, *self._obs_csr,
-                                                    self.model.n_observations, scratch, mark)
+                                                    self.model.n_observations, *self._work)
             if not len(live):
                 break
             nb = _row(rows, int(np.argmax(p[live])))

@@ -48,6 +48,7 @@ class _Tree:
         self._allocate(n_actions, max(capacity, 16))
 
     def _allocate(self, n_actions, capacity, old=None):
+        """Arrays for ``capacity`` nodes, holding ``old``'s entries (a dict by name) where given."""
         arrays = dict(n=np.zeros(capacity, np.int64), n_a=np.zeros((capacity, n_actions), np.int64),
                       q=np.zeros((capacity, n_actions)), first=np.full(capacity, -1, np.int64),
                       last=np.full(capacity, -1, np.int64), after=np.full(capacity, -1, np.int64),
@@ -56,13 +57,13 @@ class _Tree:
             if old is not None:
                 array[:len(old[name])] = old[name]
             setattr(self, name, array)
+        self._names = tuple(arrays)
 
     def reserve(self, more: int) -> None:
         """Room for ``more`` nodes beyond those in use."""
         need = int(self.size[0]) + more
         if need > len(self.n):
-            old = {k: getattr(self, k) for k in ("n", "n_a", "q", "first", "last", "after", "of_action")}
-            self._allocate(self.n_a.shape[1], max(need, 2 * len(self.n)), old)
+            self._allocate(self.n_a.shape[1], max(need, 2 * len(self.n)), {k: getattr(self, k) for k in self._names})
 
     @property
     def arrays(self):
@@ -103,17 +104,16 @@ class POMCP:
             raise ValueError(f"POMCP leaf must be 'blind' or 'random', got {config.leaf!r}")
         self.model, self.rng, self.config = model, rng, config
         self._A, self._S, self._Z, self._discount = model.n_actions, model.n_states, model.n_observations, model.discount
-        self._uniforms, self._next = [], 0  # uniform draws, taken from the generator a block at a time
-        self._cum_T = np.cumsum(model.T, axis=2).tolist()
-        self._cum_O = np.cumsum(model.O, axis=2).tolist()
-        self._R = model.R.tolist()
-        self._terminal = model.terminal.tolist()
-        self._leaf_value = blind_policy_values(model).max(axis=0).tolist()
-        if config.compiled:  # the compiled search's tables and draws (the same stream: see _take)
-            self._tables = (np.ascontiguousarray(np.cumsum(model.T, axis=2)),
-                            np.ascontiguousarray(np.cumsum(model.O, axis=2)), np.ascontiguousarray(model.R, float),
-                            np.array(model.terminal, dtype=bool), np.array(self._leaf_value))
+        cum_T, cum_O = np.cumsum(model.T, axis=2), np.cumsum(model.O, axis=2)
+        leaf_value = blind_policy_values(model).max(axis=0)
+        if config.compiled:  # the compiled search's tables, and its draws (the same stream: see _take)
+            self._tables = (np.ascontiguousarray(cum_T), np.ascontiguousarray(cum_O), np.ascontiguousarray(model.R, float),
+                            np.array(model.terminal, dtype=bool), np.ascontiguousarray(leaf_value))
             self._draws, self._at = np.zeros(4096), np.array([4096], np.int64)
+        else:  # the Python search's, as lists
+            self._uniforms, self._next = [], 0  # uniform draws, taken from the generator a block at a time
+            self._cum_T, self._cum_O, self._R = cum_T.tolist(), cum_O.tolist(), model.R.tolist()
+            self._terminal, self._leaf_value = model.terminal.tolist(), leaf_value.tolist()
         # c = R_hi - R_lo; a value-range constant (about 220 on Tiger) over-explores so much that
         # the search keeps listening (measured: -8.1 against +10.4 mean return on Tiger).
         low, high = model.reward_range
@@ -203,25 +203,9 @@ class POMCP:
                 simulate(batch[i:i + m], *tree.arrays, *self._tables, cfg.leaf == "blind", self._discount, self.c,
                          cfg.depth, self._draws, self._at, self.rng)
                 sims, i = sims + m, i + m
-        n, n_a, q = tree.n, tree.n_a, tree.q
-        A = self._A
-        tried = [a for a in range(A) if n_a[0, a] > 0]
-        action = max(tried, key=lambda a: q[0, a]) if tried else 0
-        planned, node, a = [action], 0, action
-        while True:  # most visited continuation
-            kids = [c for c in tree.kids(node) if tree.of_action[c] == a and n[c] > 1]
-            if not kids:
-                break
-            node = max(kids, key=lambda c: n[c])
-            visited = [b for b in range(A) if n_a[node, b] > 0]
-            if not visited:
-                break
-            a = max(visited, key=lambda b: n_a[node, b])
-            planned.append(a)
-        value = float(q[0, action]) if tried else None
-        stats = SearchStats(trials=sims, nodes=int(tree.size[0]), lower=value, upper=value,
-                            elapsed_s=self.clock() - start)
-        return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)
+        return _plan_result(self._A, 0, lambda nd, a: tree.q[nd, a], lambda nd, a: tree.n_a[nd, a],
+                            lambda nd, a: [(c, tree.n[c]) for c in tree.kids(nd) if tree.of_action[c] == a],
+                            sims, int(tree.size[0]), self.clock() - start)
 
     def _plan_python(self, belief) -> PlanResult:
         start = self.clock()
@@ -242,20 +226,29 @@ class POMCP:
             else:
                 continue
             break
-        tried = [a for a in range(self.model.n_actions) if root.n_a[a] > 0]
-        action = max(tried, key=lambda a: root.q[a]) if tried else 0
-        planned, node, a = [action], root, action
-        while True:  # most visited continuation
-            kids = [(k, c) for k, c in node.children.items() if k[0] == a and c.n > 1]
-            if not kids:
-                break
-            node = max(kids, key=lambda kc: kc[1].n)[1]
-            visited = [b for b in range(self.model.n_actions) if node.n_a[b] > 0]
-            if not visited:
-                break
-            a = max(visited, key=lambda b: node.n_a[b])
-            planned.append(a)
-        value = root.q[action] if tried else None
-        stats = SearchStats(trials=sims, nodes=self._nodes, lower=value, upper=value,
-                            elapsed_s=self.clock() - start)
-        return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)
+        return _plan_result(self._A, root, lambda nd, a: nd.q[a], lambda nd, a: nd.n_a[a],
+                            lambda nd, a: [(c, c.n) for k, c in nd.children.items() if k[0] == a],
+                            sims, self._nodes, self.clock() - start)
+
+
+def _plan_result(n_actions, root, q, n_a, kids, sims, nodes, elapsed_s) -> PlanResult:
+    """The search's result from its tree, however it is held: the action of the best mean value at
+    the ``root``, then the most visited continuation. ``q(node, a)`` and ``n_a(node, a)``: the mean
+    value and the visits of a; ``kids(node, a)``: the children under a in the order they were made,
+    each with its visits."""
+    tried = [a for a in range(n_actions) if n_a(root, a) > 0]
+    action = max(tried, key=lambda a: q(root, a)) if tried else 0
+    planned, node, a = [action], root, action
+    while True:  # most visited continuation
+        seen = [(c, n) for c, n in kids(node, a) if n > 1]
+        if not seen:
+            break
+        node = max(seen, key=lambda cn: cn[1])[0]
+        visited = [b for b in range(n_actions) if n_a(node, b) > 0]
+        if not visited:
+            break
+        a = max(visited, key=lambda b: n_a(node, b))
+        planned.append(a)
+    value = float(q(root, action)) if tried else None
+    stats = SearchStats(trials=sims, nodes=nodes, lower=value, upper=value, elapsed_s=elapsed_s)
+    return PlanResult(action=action, planned_actions=tuple(planned), stats=stats)
