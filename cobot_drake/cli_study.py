@@ -16,6 +16,11 @@ from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, 
                        scenario_config)
 
 
+def _add_engine_argument(p) -> None:
+    p.add_argument("--engine", choices=["diagram", "runner"], default="diagram",
+                   help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
+
+
 def _experiment_parser():
     from cobot_drake.study import CONDITIONS, DEFAULT_CONDITIONS
     p = Parser(prog=f"{PROG} experiment", description="Table 1 and Figures 6-7 of the paper")
@@ -30,8 +35,7 @@ def _experiment_parser():
                         f"{','.join(DEFAULT_CONDITIONS)})")
     p.add_argument("--offline-robot", action="store_true",
                    help="add the proactive robot acting on its offline policy (the proactive_offline condition)")
-    p.add_argument("--engine", choices=["diagram", "runner"], default="diagram",
-                   help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
+    _add_engine_argument(p)
     add_arguments(p, EXPERIMENT_FIELDS)
     return p
 
@@ -45,6 +49,7 @@ def _ablation_parser():
     add_redo_argument(p)
     p.add_argument("--scenario", type=Path, metavar="FILE.yaml", help="scenario YAML with the shared settings "
                    "(flags override it)")
+    _add_engine_argument(p)
     add_arguments(p, ABLATION_FIELDS)
     from cobot_drake.study import DEFAULT_CONDITIONS
     p.add_argument("--conditions", default=",".join(DEFAULT_CONDITIONS), metavar="C,C,...",
@@ -82,12 +87,12 @@ def ablation(argv) -> int:
             axes[name] = values
     from cobot_drake.study import output_folder
     from cobot_drake.provenance import provenance, study_settings
-    settings = study_settings(base, conditions=list(conditions))
+    settings = study_settings(base, conditions=list(conditions), engine=args.engine)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "ablation.json", settings, provenance(base))
         prepare(for_planners(base.planner.kind, "despot"))
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
-                                conditions=conditions)
+                                conditions=conditions, engine=args.engine)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
     return 0
 

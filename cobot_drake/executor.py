@@ -1,6 +1,7 @@
 """Where the runs of an experiment, an ablation or a calibration execute, behind one interface.
 
     with make_executor(jobs=2) as ex:                      # a local pool of 2 spawned processes
+    with make_executor(jobs=1) as ex:                      # one job: the runs execute in this process
         for item, result in ex.imap_unordered(fn, items, desc="experiment"):
             ...
     with make_executor(cluster="tcp://host:8786") as ex:   # a running Dask scheduler
@@ -16,6 +17,11 @@ it started in 0.3 s against the ``LocalCluster``'s 0.9 s, its worker holding 34 
 pool by restarting itself (``BrokenProcessPool``) up to ``retries`` times, Dask through its
 scheduler (``distributed.scheduler.allowed-failures``). An exception raised by ``fn`` itself is
 not retried: it is re-raised here, as from a plain call.
+
+With one job and no cluster the runs execute in the calling process, one after the other: a worker
+would only add its start-up (a fresh interpreter importing the package and loading the compiled
+kernels the command has loaded already; about 2 CPU s a command here). A run killed there takes the
+command with it; its folder stays ``.partial``, and the rerun resumes from the finished runs.
 
 Workers are spawned, never forked: a parent that already runs pydrake's threads can deadlock a fork.
 """
@@ -113,6 +119,27 @@ class LocalPool:
                     raise
 
 
+class InProcess:
+    """The runs executed in this process, in order (one job, no cluster)."""
+
+    name = "this process"
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        pass
+
+    def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,
+                       initial: int = 0, total: int | None = None) -> Iterator:
+        items = list(items)
+        with progress_bar(initial + len(items) if total is None else total, initial, desc, enabled=progress) as bar:
+            for item in items:
+                result = fn(*item)
+                bar.update(1)
+                yield item, result
+
+
 class DaskExecutor:
     """A Dask cluster: a running scheduler at ``address`` (``tcp://host:8786``), or, with
     ``address=None``, a ``LocalCluster`` of ``jobs`` single-threaded worker processes."""
@@ -172,10 +199,10 @@ class DaskExecutor:
 
 def make_executor(jobs: int = 1, cluster: str | None = None):
     """The executor for ``--jobs``/``--cluster``: ``cluster=None`` a local process pool of
-    ``jobs``; ``"local"`` or ``"local:N"`` a Dask LocalCluster (of N, default ``jobs``);
-    anything else the address of a running Dask scheduler."""
+    ``jobs``, or this process for one job; ``"local"`` or ``"local:N"`` a Dask LocalCluster (of
+    N, default ``jobs``); anything else the address of a running Dask scheduler."""
     if cluster is None:
-        return LocalPool(jobs)
+        return InProcess() if int(jobs) <= 1 else LocalPool(jobs)
     if cluster == "local" or cluster.startswith("local:"):
         n = cluster.partition(":")[2]
         if n and not (n.isdigit() and int(n) >= 1):

@@ -13,8 +13,9 @@ import numpy as np
 
 
 def _scipy_stats():
-    """``scipy.stats``, imported on first use: it takes most of a second and ~50 MiB, which a
-    worker process that only simulates should not pay."""
+    """``scipy.stats``, imported on first use: it takes over a second and ~50 MiB, which a
+    process that only simulates, or reports one scenario, should not pay. The quantiles come
+    from ``scipy.special``, which ``scipy.stats`` itself calls (a fifth of the import)."""
     from scipy import stats
     return stats
 
@@ -29,7 +30,8 @@ def mean_ci95(values) -> tuple[float, float]:
         raise ValueError("no values to summarise")
     if x.size == 1:
         return float(x[0]), math.inf
-    q = float(_scipy_stats().t.ppf(0.975, x.size - 1))
+    from scipy.special import stdtrit  # the Student-t quantile that scipy.stats.t.ppf returns
+    q = float(stdtrit(x.size - 1, 0.975))
     return float(x.mean()), q * float(x.std(ddof=1)) / math.sqrt(x.size)
 
 
@@ -55,8 +57,14 @@ def smallest_p(n: int) -> float:
 
 
 def wilson_interval(k: int, n: int) -> tuple[float, float]:
-    """The 95 % Wilson score interval of ``k`` successes in ``n`` (``(0, 1)`` when n is 0)."""
+    """The 95 % Wilson score interval of ``k`` successes in ``n`` (``(0, 1)`` when n is 0): the
+    formula of ``scipy.stats.binomtest(k, n).proportion_ci(method="wilson")`` (Newcombe 1998),
+    with its normal quantile from ``scipy.special``."""
     if n == 0:
         return 0.0, 1.0
-    ci = _scipy_stats().binomtest(int(k), int(n)).proportion_ci(confidence_level=0.95, method="wilson")
-    return float(ci.low), float(ci.high)
+    from scipy.special import ndtri
+    k, n = int(k), int(n)
+    p, z = k / n, ndtri(0.5 + 0.5 * 0.95)
+    denom = 2 * (n + z ** 2)
+    center, delta = (2 * n * p + z ** 2) / denom, z / denom * math.sqrt(4 * n * p * (1 - p) + z ** 2)
+    return (0.0 if k == 0 else float(center - delta)), (1.0 if k == n else float(center + delta))

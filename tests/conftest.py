@@ -20,6 +20,41 @@ def edited_model(tmp_path: Path, name: str, old: str, new: str) -> Path:
     return path
 
 
+class CliResult:
+    """What a command left: its exit code and its stdout and stderr, as ``subprocess.run`` gives them."""
+
+    def __init__(self, returncode: int, stdout: str, stderr: str):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+def run_cli(args, cwd: Path | None = None) -> CliResult:
+    """``run_scenario.py ARGS`` run in this process (``cobot_drake.cli.main``), its streams captured
+    and its exit code returned as a subprocess's would be. A command's own start (a fresh
+    interpreter, its imports, the compiled kernels loaded) costs about 2 CPU s, so only the tests of
+    the entry point itself, of a kill or of what a fresh process sees start one. An exception that
+    escapes the command fails the test, as its traceback on a subprocess's stderr would."""
+    import contextlib
+    import io
+    import os
+    import warnings
+    from cobot_drake.cli import main
+    out, err, shown, here = io.StringIO(), io.StringIO(), warnings.showwarning, os.getcwd()
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main([str(a) for a in args])
+            except SystemExit as stop:  # argparse's usage errors, as the command's exit
+                code = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
+                if isinstance(stop.code, str):
+                    print(stop.code, file=err)
+    finally:
+        warnings.showwarning = shown
+        os.chdir(here)
+    return CliResult(int(code or 0), out.getvalue(), err.getvalue())
+
+
 def reference_file(name: str) -> Path:
     path = HRI2018 / name
     if not path.is_file():

@@ -17,6 +17,7 @@ from cobot_drake.pomdp.problems import tiger
 from cobot_drake.scenario import ScenarioConfig
 
 from .conftest import reference_file
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -32,9 +33,7 @@ def test_the_authors_proactive_model_is_the_robot_of_the_diagram(tmp_path):
     cell = make_cell(ScenarioConfig(robot="proactive", tasks=1, robot_model=str(model)))
     assert cell.robot.observation_code is reference_code and cell.robot.model.n_states == 11
     assert not cell.robot.model.terminal.any()  # as the file defines it: nothing is terminal for DESPOT
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "proactive", "--robot-model",
-                           str(model), "--tasks", "2", "--seed", "1", "--out", str(tmp_path)],
-                          capture_output=True, text=True, timeout=300)
+    proc = run_cli(["--robot", "proactive", "--robot-model", model, "--tasks", "2", "--seed", "1", "--out", tmp_path])
     assert proc.returncode == 0, proc.stderr
     steps = (tmp_path / "steps.csv").read_text().splitlines()
     assert len(steps) > 2 and {line.split(",")[6] for line in steps[1:]} <= {"idle", "grasp", "cancel", "point",
@@ -47,16 +46,14 @@ def test_a_model_the_adapter_cannot_serve_is_refused_naming_file_and_count(tmp_p
     with pytest.raises(ConfigError) as exc:
         make_cell(ScenarioConfig(robot="proactive", tasks=1, robot_model=str(path)))
     assert exc.value.file == str(path) and exc.value.field == "observations" and exc.value.value == 2
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "proactive", "--robot-model",
-                           str(path), "--tasks", "1", "--out", str(tmp_path / "o")], capture_output=True, text=True,
-                          timeout=300)
+    proc = run_cli(["--robot", "proactive", "--robot-model", path, "--tasks", "1", "--out", tmp_path / "o"])
     assert proc.returncode == 2 and "tiger.pomdpx" in proc.stderr and "(value: 2)" in proc.stderr
 
 
 def test_the_experiment_takes_the_authors_proactive_condition(tmp_path):
     reference_file("proactive_robot_pomdp.pomdpx")
     from cobot_drake.study import run_experiment
-    table = run_experiment(ScenarioConfig(tasks=2), 1, tmp_path, jobs=2, conditions=("reactive", "authors_proactive"))
+    table = run_experiment(ScenarioConfig(tasks=2), 1, tmp_path, jobs=1, conditions=("reactive", "authors_proactive"))
     assert 0.0 <= table["authors_proactive"]["success_rate"] <= 1.0
     md = (tmp_path / "table1.md").read_text()
     header = md.splitlines()[2]

@@ -104,6 +104,7 @@ def test_the_main_job_prints_no_line_over_100_columns(tmp_path, monkeypatch, cap
     monkeypatch.chdir(tmp_path)
     monkeypatch.setitem(cli_study.MAIN_JOB, "scenarios", 1)
     monkeypatch.setitem(cli_study.MAIN_JOB, "tasks", 3)
+    monkeypatch.setattr(os, "cpu_count", lambda: 1)  # its default --jobs: the runs in this process
     assert cli.main([]) == 0
     out = capsys.readouterr().out
     assert max(map(len, out.splitlines())) <= 100, out

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from cobot_drake.executor import DaskExecutor, ExecutorError, LocalPool, make_executor
+from cobot_drake.executor import DaskExecutor, ExecutorError, InProcess, LocalPool, make_executor
 from cobot_drake.study import run_experiment
 from cobot_drake.scenario import ScenarioConfig
 
@@ -46,6 +46,26 @@ def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
         got = dict(ex.imap_unordered(die_once, [(i, str(tmp_path)) for i in range(4)], progress=False))
     assert {k[0]: v for k, v in got.items()} == {0: 100, 1: 101, 2: 102, 3: 103}
     assert (tmp_path / "died-1").exists()
+
+
+def pid(_):
+    return os.getpid()
+
+
+def test_one_job_runs_in_this_process_in_order(tmp_path):
+    """One job and no cluster: no worker to start, the runs execute here, one after the other, and
+    the folders are the pool's."""
+    with make_executor(1) as ex:
+        assert isinstance(ex, InProcess)
+        assert list(ex.imap_unordered(pid, [(i,) for i in range(3)], progress=False)) == [((i,), os.getpid())
+                                                                                          for i in range(3)]
+        with pytest.raises(ValueError, match="bad item 3"):
+            list(ex.imap_unordered(fail, [(3,)], progress=False))
+    assert isinstance(make_executor(2), LocalPool)
+    cfg = ScenarioConfig(tasks=2)
+    run_experiment(cfg, 1, tmp_path / "here", jobs=1, engine="runner", progress=False, conditions=("reactive",))
+    run_experiment(cfg, 1, tmp_path / "pool", jobs=2, engine="runner", progress=False, conditions=("reactive",))
+    assert _files(tmp_path / "here") == _files(tmp_path / "pool")
 
 
 def test_a_runs_own_error_is_raised_not_retried():

@@ -41,6 +41,20 @@ def test_wilson_interval():
     assert wilson_interval(0, 0) == (0.0, 1.0)
 
 
+def test_the_intervals_are_scipy_stats_own_numbers():
+    """The t quantile and the Wilson formula come from scipy.special without importing
+    scipy.stats: the same numbers as scipy.stats, bit for bit."""
+    from scipy import stats
+    for n in (*range(1, 21), 37, 64, 155):
+        for k in range(n + 1):
+            ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+            assert wilson_interval(k, n) == (float(ci.low), float(ci.high)), (k, n)
+    x = np.random.default_rng(3).random(45)
+    for m in range(2, 45):
+        q = float(stats.t.ppf(0.975, m - 1))
+        assert mean_ci95(x[:m]) == (float(x[:m].mean()), q * float(x[:m].std(ddof=1)) / math.sqrt(m))
+
+
 def test_a_share_interval_stays_inside_0_and_100_percent():
     from cobot_drake.study.report import _cell
     assert _cell(0.8, 2.541, pct=True) == "80.0 % [0.0–100.0]"

@@ -131,14 +131,17 @@ def _clean_window(gesture: str, person: Person, rep: Repetition, start_s: float,
 
 
 def features(joints: np.ndarray) -> np.ndarray:
-    """Window features: mean and spread of each joint relative to the torso, and torso motion."""
+    """Window features: mean and spread of each joint relative to the torso, and torso motion.
+    ``joints`` is one window (frames, 15, 3) or a stack of them (n, frames, 15, 3): one row each."""
     joints = np.asarray(joints, dtype=float)
-    if joints.ndim != 3 or joints.shape[1:] != (len(JOINTS), 3):
+    if joints.ndim not in (3, 4) or joints.shape[-2:] != (len(JOINTS), 3):
         raise ValueError(f"expected joints shaped (frames, {len(JOINTS)}, 3), got {joints.shape}")
-    torso = joints[:, _J["torso"], :]
-    rel = joints - torso[:, None, :]
-    motion = torso[-1] - torso[0]
-    return np.concatenate([rel.mean(axis=0).ravel(), rel.std(axis=0).ravel(), motion, [torso[:, 2].mean()]])
+    torso = joints[..., _J["torso"], :]
+    rel = joints - torso[..., None, :]
+    lead = joints.shape[:-3]
+    motion = torso[..., -1, :] - torso[..., 0, :]
+    return np.concatenate([rel.mean(axis=-3).reshape(*lead, -1), rel.std(axis=-3).reshape(*lead, -1), motion,
+                           torso[..., 2].mean(axis=-1)[..., None]], axis=-1)
 
 
 def onset_phase(rng: np.random.Generator, config: HARConfig) -> float:
@@ -172,11 +175,14 @@ def _windows(config: HARConfig, per_class: int, seed: int) -> tuple[tuple[int, n
     return tuple((k, *_sample_parts(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(per_class))
 
 
-def _noisy_windows(config: HARConfig, per_class: int, seed: int):
-    """(gesture index, window) of :func:`_windows` at ``config``'s sensor noise: the windows
-    ``sample_window`` gives from one generator of ``seed``, drawn ``per_class`` per gesture in turn."""
+def _noisy_windows(config: HARConfig, per_class: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(gesture indices, windows stacked (n, frames, 15, 3)) of :func:`_windows` at ``config``'s
+    sensor noise: the windows ``sample_window`` gives from one generator of ``seed``, drawn
+    ``per_class`` per gesture in turn."""
     quiet, sigma = dataclasses.replace(config, sensor_noise_m=0.0), config.sensor_noise_m
-    return ((k, clean + sigma * unit) for k, clean, unit in _windows(quiet, per_class, seed))
+    drawn = _windows(quiet, per_class, seed)
+    return (np.array([k for k, _, _ in drawn]),
+            np.stack([clean for _, clean, _ in drawn]) + sigma * np.stack([unit for _, _, unit in drawn]))
 
 
 @dataclass(frozen=True)
@@ -198,26 +204,30 @@ class GestureClassifier:
             if true_gesture not in GESTURES:
                 raise ValueError("the oracle recognizer needs the true gesture")
             return Recognition(true_gesture, 1.0)
-        x = features(joints)
-        d = x[None, :] - self.means
-        log_like = -0.5 * np.einsum("ki,ij,kj->k", d, self.precision, d) + self.log_prior
-        p = np.exp(log_like - log_like.max())
-        p /= p.sum()
+        p = self._posteriors(features(joints)[None, :])[0]
         k = int(np.argmax(p))
         return Recognition(GESTURES[k], float(p[k]))
 
+    def _posteriors(self, X: np.ndarray) -> np.ndarray:
+        """P(gesture | features), a row per row of ``X``."""
+        d = X[:, None, :] - self.means[None, :, :]
+        log_like = -0.5 * np.einsum("nkj,nkj->nk", d @ self.precision, d) + self.log_prior
+        p = np.exp(log_like - log_like.max(axis=1, keepdims=True))
+        return p / p.sum(axis=1, keepdims=True)
+
     def confusion(self, per_class: int = 300, seed: int = 1) -> np.ndarray:
         """Row-normalised confusion matrix (true × predicted) on fresh synthetic windows."""
+        truth, windows = _noisy_windows(self.config, per_class, seed)
+        predicted = truth if self.oracle else np.argmax(self._posteriors(features(windows)), axis=1)
         m = np.zeros((len(GESTURES), len(GESTURES)))
-        for i, joints in _noisy_windows(self.config, per_class, seed):
-            m[i, GESTURES.index(self.classify(joints, GESTURES[i]).gesture)] += 1
+        np.add.at(m, (truth, predicted), 1.0)
         return m / per_class
 
 
 @functools.lru_cache(maxsize=8)
 def _train(config: HARConfig):
-    pairs = [(k, features(joints)) for k, joints in _noisy_windows(config, config.train_per_class, config.train_seed)]
-    X, y = np.array([x for _, x in pairs]), np.array([k for k, _ in pairs])
+    y, windows = _noisy_windows(config, config.train_per_class, config.train_seed)
+    X = features(windows)
     means = np.stack([X[y == k].mean(axis=0) for k in range(len(GESTURES))])
     centred = X - means[y]
     cov = centred.T @ centred / (len(X) - len(GESTURES))

@@ -9,6 +9,7 @@ from typing import Callable
 import numpy as np
 
 from .belief import Recovery, update
+from .draws import categorical, cumulative, from_cumulative
 from .model import POMDP
 from .planning import Planner
 from ..stats import mean_ci95
@@ -52,8 +53,11 @@ def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.
     if episodes < 1 or steps < 1:
         raise ValueError(f"episodes and steps must be >= 1, got {episodes} and {steps}")
     returns, times = [], []
+    dense = isinstance(model, POMDP)
+    if dense:  # the world's draws search these (choice's tables, computed once)
+        next_cdf, observation_cdf = cumulative(model.T), cumulative(model.O)
     for ep in range(episodes):
-        s = int(rng.choice(model.n_states, p=model.initial_belief))
+        s = categorical(rng, model.initial_belief)
         b = model.initial_belief.copy()
         total, g = 0.0, 1.0
         for _ in range(steps):
@@ -62,12 +66,12 @@ def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.
             t0 = time.perf_counter()
             a = planner.plan(b).action
             times.append(time.perf_counter() - t0)
-            if not isinstance(model, POMDP):  # a SparsePOMDP
-                nxt, o, reward = model.sample(s, a, rng)
-            else:
-                nxt = int(rng.choice(model.n_states, p=model.T[a, s]))
-                o = int(rng.choice(model.n_observations, p=model.O[a, nxt]))
+            if dense:
+                nxt = from_cumulative(rng, next_cdf[a, s])
+                o = from_cumulative(rng, observation_cdf[a, nxt])
                 reward = float(model.R[a, s, nxt])
+            else:  # a SparsePOMDP
+                nxt, o, reward = model.sample(s, a, rng)
             total += g * reward
             g *= model.discount
             b = update(model, b, a, o, recovery)

@@ -24,6 +24,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from .draws import categorical
 from ._offline_kernel import qmdp, row_starts, step_distribution
 from .model import (ROW_TOLERANCE, ModelError, ModelSizes, _as_names, _check_discount, _check_distribution, _table,
                     _terminal_mask, max_model_bytes)
@@ -153,10 +154,10 @@ class SparsePOMDP(ModelSizes):
         """One step of the world from state ``s``: (s', o, R(s, a)) drawn from the rows."""
         r = a * self.n_states + s
         lo, hi = self.starts[r], self.starts[r + 1]
-        nxt = int(self.next_states[lo + rng.choice(hi - lo, p=self.probabilities[lo:hi])])
+        nxt = int(self.next_states[lo + categorical(rng, self.probabilities[lo:hi])])
         r = a * self.n_states + nxt
         lo, hi = self.o_starts[r], self.o_starts[r + 1]
-        o = int(self.o_observations[lo + rng.choice(hi - lo, p=self.o_probabilities[lo:hi])])
+        o = int(self.o_observations[lo + categorical(rng, self.o_probabilities[lo:hi])])
         return nxt, o, float(self.expected_reward[a, s])
 
 

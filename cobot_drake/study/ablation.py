@@ -13,7 +13,7 @@ from ..scenario import FIELDS, ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, DEFAULT_CONDITIONS
 from .folders import output_folder, replacing, save_figure
-from .runs import load_runs, run_all
+from .runs import ENGINES, load_runs, run_all
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
@@ -77,18 +77,21 @@ ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
 
 
 def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=True,
-                 cluster: str | None = None, conditions=DEFAULT_CONDITIONS) -> Path:
+                 cluster: str | None = None, conditions=DEFAULT_CONDITIONS, engine: str = "diagram") -> Path:
     """Vary one setting at a time (the others at their defaults) for those of ``conditions`` each
     axis touches (:data:`ABLATION_AXES`). Every point's runs go to one executor at once (``jobs``
-    local processes or the Dask ``cluster``), each point in its folder ``out/AXIS=VALUE``.
-    Writes one tidy CSV, ``ablation.csv``, and a plot per axis."""
+    local processes or the Dask ``cluster``), each point in its folder ``out/AXIS=VALUE``, on
+    ``engine`` (:data:`.runs.ENGINES`: the same task logs). Writes one tidy CSV, ``ablation.csv``,
+    and a plot per axis."""
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
     import csv
     points = [(axis, v, out / f"{axis}={v:g}", ABLATION_AXES[axis].apply(base_cfg, v))
               for axis, values in axes.items() for v in values]
     touched = {axis: ABLATION_AXES[axis].conditions(conditions, base_cfg) for axis in axes}
     with output_folder(out):
         run_all([(c, k, CONDITIONS[c].config(cfg, k), folder) for axis, _, folder, cfg in points
-                 for c in touched[axis] for k in range(scenarios)], jobs, progress, cluster=cluster,
+                 for c in touched[axis] for k in range(scenarios)], jobs, progress, engine, cluster=cluster,
                 desc="ablation")
         rows = []
         for axis, value, folder, cfg in points:

@@ -81,10 +81,25 @@ def test_every_noise_level_scales_the_same_draws():
     config = HARConfig(sensor_noise_m=0.03)
     rng = np.random.default_rng(9)
     expected = [(k, sample_window(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(2)]
-    got = list(_noisy_windows(config, 2, 9))
+    got = list(zip(*_noisy_windows(config, 2, 9)))
     assert [k for k, _ in got] == [k for k, _ in expected]
     assert all(np.array_equal(a, b) for (_, a), (_, b) in zip(got, expected))
-    louder = list(_noisy_windows(HARConfig(sensor_noise_m=0.06), 2, 9))
-    quiet = list(_noisy_windows(HARConfig(sensor_noise_m=0.0), 2, 9))
+    louder = list(zip(*_noisy_windows(HARConfig(sensor_noise_m=0.06), 2, 9)))
+    quiet = list(zip(*_noisy_windows(HARConfig(sensor_noise_m=0.0), 2, 9)))
     for (_, a), (_, b), (_, c) in zip(got, louder, quiet):
         np.testing.assert_allclose(b - c, 2 * (a - c), atol=1e-12)
+
+
+def test_the_stacked_windows_are_classified_as_each_window_alone():
+    """The confusion matrix and the training read a stack of windows at once: each row of the
+    stack's features, and each prediction, is the one window's, bit for bit."""
+    from cobot_drake.collab.har import GESTURES, _noisy_windows, features
+    for sigma in (0.0, 0.022, 0.2):
+        recognizer = GestureClassifier(HARConfig(sensor_noise_m=sigma))
+        truth, windows = _noisy_windows(recognizer.config, 40, 5)
+        stacked = features(windows)
+        assert all(np.array_equal(stacked[n], features(w)) for n, w in enumerate(windows))
+        expected = np.zeros((len(GESTURES), len(GESTURES)))
+        for k, w in zip(truth, windows):
+            expected[k, GESTURES.index(recognizer.classify(w).gesture)] += 1
+        assert np.array_equal(recognizer.confusion(40, 5), expected / 40)

@@ -81,7 +81,9 @@ def test_intervention_gives_takeover_or_warning(types):
 
 @pytest.mark.slow
 def test_trust_drawn_per_scenario_with_two_thirds(types):
-    trust = [Human.create(np.random.default_rng(s), types=types).trust for s in range(900)]
+    reactions, schedule = load_reactions(), load_schedule()  # read once: 900 people, the same files
+    trust = [Human.create(np.random.default_rng(s), types=types, reactions=reactions, schedule=schedule).trust
+             for s in range(900)]
     assert abs(np.mean(trust) - 2 / 3) < 0.05
 
 

@@ -1,7 +1,5 @@
 """A human MDP loaded from POMDPX keeps the behaviour its file defines."""
 
-import subprocess
-import sys
 import warnings
 from pathlib import Path
 
@@ -13,6 +11,7 @@ from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.human_types import (HUMAN_ACTIONS, HUMAN_STATES, WORKING_STATES, default_human_types, despot_style, load_human_type_pomdpx)
 from cobot_drake.pomdp import read_pomdpx, value_iteration, write_pomdpx
 from cobot_drake.scenario import ScenarioConfig
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 HAND = REPO / "tests" / "data" / "human_despot_style.pomdpx"  # written by hand, DESPOT style
@@ -109,16 +108,13 @@ def test_a_pomdpx_type_picks_its_actions_as_the_type_it_replaces(tmp_path):
 
 @pytest.mark.slow
 def test_the_cli_takes_terminal_states_and_warns_on_stderr(tmp_path):
-    base = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(tmp_path),
-            "--overwrite"]  # three runs into one folder
-    ok = subprocess.run(base + ["--human-model", f"normal={HAND}"], capture_output=True, text=True, timeout=300)
+    base = ["--robot", "none", "--tasks", "1", "--out", tmp_path, "--overwrite"]  # three runs into one folder
+    ok = run_cli(base + ["--human-model", f"normal={HAND}"])
     assert ok.returncode == 0 and "warning" not in ok.stderr, ok.stderr
     costly = _costly_grasp(tmp_path)
-    warned = subprocess.run(base + ["--human-model", f"normal={costly}:terminal=GS,GF"],
-                            capture_output=True, text=True, timeout=300)
+    warned = run_cli(base + ["--human-model", f"normal={costly}:terminal=GS,GF"])
     assert warned.returncode == 0 and "warning: human type 'normal'" in warned.stderr and "Traceback" not in warned.stderr
-    strict = subprocess.run(base + ["--human-model", f"normal={costly}:terminal=GS,GF", "--strict"],
-                            capture_output=True, text=True, timeout=300)
+    strict = run_cli(base + ["--human-model", f"normal={costly}:terminal=GS,GF", "--strict"])
     assert strict.returncode == 2 and "never chooses graspAttempt" in strict.stderr
 
 

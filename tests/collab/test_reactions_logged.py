@@ -1,8 +1,6 @@
 """The human of the authors' logs (models/reactions_logged.yaml), rule by rule on hand-made
 situations, and the --reactions plumbing."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +17,7 @@ from cobot_drake.collab.timing import load_timing
 from cobot_drake.collab.processes import HumanProcess, HumanState
 from cobot_drake.collab.har import Person
 from cobot_drake.scenario import ScenarioConfig, load_scenario
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 LOGGED = load_reactions(reactions_file("logged"))
@@ -161,12 +160,9 @@ def test_the_reactions_plumbing(tmp_path):
     assert exc.value.file == str(f) and exc.value.field == "reactions"
     for argv in (["--robot", "none", "--tasks", "1"], ["experiment", "--scenarios", "1", "--tasks", "1"],
                  ["ablation", "--scenarios", "1"], ["calibrate", "--scenarios", "1"]):
-        proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), *argv, "--reactions", "grumpy",
-                               "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+        proc = run_cli([*argv, "--reactions", "grumpy", "--out", tmp_path / "o"])
         assert proc.returncode == 2 and "'grumpy'" in proc.stderr and "available: logged, paper" in proc.stderr, argv
         assert "Traceback" not in proc.stderr
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "reactive", "--tasks", "2",
-                           "--reactions", "logged", "--out", str(tmp_path / "ok")], capture_output=True, text=True,
-                          timeout=300)
+    proc = run_cli(["--robot", "reactive", "--tasks", "2", "--reactions", "logged", "--out", tmp_path / "ok"])
     assert proc.returncode == 0, proc.stderr
     assert ScenarioConfig(reactions="logged").reactions == "logged"

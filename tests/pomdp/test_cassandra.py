@@ -1,8 +1,6 @@
 """Cassandra's .pomdp format: what we write reads back, the classic files' forms read as they mean,
 and a broken file is one line naming the file and the line."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +8,7 @@ import pytest
 
 from cobot_drake.pomdp import CassandraError, read_cassandra, read_model, write_cassandra, write_pomdpx
 from cobot_drake.pomdp.problems import hallway, rock_sample, tiger
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -132,9 +131,8 @@ def test_the_pomdp_command_solves_a_pomdp_file_it_wrote(tmp_path):
     write_pomdpx(tiger(), tmp_path / "tiger.pomdpx")
     values = []
     for name in ("tiger.pomdp", "tiger.pomdpx"):
-        proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", str(tmp_path / name),
-                               "--time-limit", "5", "--json", "-o", str(tmp_path / f"{name}.policy")],
-                              capture_output=True, text=True, timeout=300)
+        proc = run_cli(["pomdp", "solve", tmp_path / name, "--time-limit", "5", "--json", "-o",
+                        tmp_path / f"{name}.policy"])
         assert proc.returncode == 0, proc.stderr
         values.append(proc.stdout.strip().splitlines()[-1])
     import json

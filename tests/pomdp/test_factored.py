@@ -1,8 +1,6 @@
 """A factored POMDPX file in the sparse model: the same model as the dense reader gives, chosen
 by itself when the dense tables would not fit, and solved by the pomdp command."""
 
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -11,6 +9,7 @@ from cobot_drake.pomdp import read_model, read_pomdpx
 from cobot_drake.pomdp.factored import read_pomdpx_sparse
 from cobot_drake.pomdp.problems import rock_sample_pomdpx
 from cobot_drake.pomdp.sparse import SparsePOMDP
+from tests.conftest import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -39,29 +38,24 @@ def test_a_model_whose_dense_tables_do_not_fit_is_read_sparse(rocksample, monkey
     assert isinstance(read_model(rocksample), SparsePOMDP)
 
 
-def test_the_pomdp_command_solves_it_and_says_what_needs_dense_tables(rocksample, tmp_path):
-    env = {**__import__("os").environ, "COBOT_DRAKE_MAX_MODEL_MIB": "1"}
-    solve = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", str(rocksample), "--timeout", "3",
-                            "-o", str(tmp_path / "rs.policy")], capture_output=True, text=True, timeout=300, env=env)
+def test_the_pomdp_command_solves_it_and_says_what_needs_dense_tables(rocksample, tmp_path, monkeypatch):
+    monkeypatch.setenv("COBOT_DRAKE_MAX_MODEL_MIB", "1")
+    solve = run_cli(["pomdp", "solve", rocksample, "--timeout", "3", "-o", tmp_path / "rs.policy"])
     assert solve.returncode == 0, solve.stderr
     assert "policy written" in solve.stdout and (tmp_path / "rs.policy").read_text().count("<Vector") >= 1
-    simulate = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "simulate", str(rocksample),
-                               "--policy-file", str(tmp_path / "rs.policy")], capture_output=True, text=True,
-                              timeout=300, env=env)
+    simulate = run_cli(["pomdp", "simulate", rocksample, "--policy-file", tmp_path / "rs.policy"])
     assert simulate.returncode == 2 and "needs dense tables" in simulate.stderr
 
 
-def test_the_pomdp_command_evaluates_despot_on_the_sparse_model(rocksample):
-    env = {**__import__("os").environ, "COBOT_DRAKE_MAX_MODEL_MIB": "1"}
-    run = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "evaluate", str(rocksample), "--planner", "despot",
-                          "--episodes", "2", "--steps", "5", "--trials", "5", "--json"], capture_output=True, text=True,
-                         timeout=300, env=env)
+def test_the_pomdp_command_evaluates_despot_on_the_sparse_model(rocksample, monkeypatch):
+    monkeypatch.setenv("COBOT_DRAKE_MAX_MODEL_MIB", "1")
+    run = run_cli(["pomdp", "evaluate", rocksample, "--planner", "despot", "--episodes", "2", "--steps", "5",
+                   "--trials", "5", "--json"])
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("SparsePOMDP('rs44', 272 states") and len(run.stdout.splitlines()[0]) < 200, run.stdout
     import json
     assert json.loads(run.stdout.strip().splitlines()[-1])["episodes"] == 2
-    pomcp = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "evaluate", str(rocksample), "--planner",
-                            "pomcp", "--episodes", "1"], capture_output=True, text=True, timeout=300, env=env)
+    pomcp = run_cli(["pomdp", "evaluate", rocksample, "--planner", "pomcp", "--episodes", "1"])
     assert pomcp.returncode == 2 and "needs dense tables with --planner pomcp" in pomcp.stderr, pomcp.stderr
 
 

@@ -49,7 +49,7 @@ def test_reference_proactive_bounds_within_5_percent(proactive_reference):
 
 def test_rocksample_bounds_are_consistent():
     m = rock_sample()
-    s = solve(m, time_limit=5)
+    s = solve(m, time_limit=60, max_trials=50)  # a cap of trials: the same bounds on any machine
     assert s.lower_bound <= s.upper_bound <= value_iteration(m).values @ m.initial_belief + 1e-9
     assert s.lower_bound > 10.0  # better than exiting at once (10·γ^3 ≈ 8.6)
 
@@ -119,7 +119,7 @@ def test_hallway_is_a_navigation_pomdp_the_solver_bounds():
     m = hallway()
     assert (m.n_states, m.n_actions) == (60, 5) and m.n_observations == 22
     assert np.allclose(m.T.sum(axis=2), 1.0) and np.allclose(m.O.sum(axis=2), 1.0)
-    s = solve(m, time_limit=3)
+    s = solve(m, time_limit=60, max_trials=20)
     assert 0.0 < s.lower_bound <= s.upper_bound <= value_iteration(m).values @ m.initial_belief + 1e-9
     with pytest.raises(ValueError, match="not a free cell"):
         hallway(goal=(0, 0))

@@ -3,7 +3,6 @@ pomdpsim (when the anchors are built), and a wrong file refused naming it."""
 
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +11,7 @@ import pytest
 from cobot_drake.pomdp import solve, write_cassandra
 from cobot_drake.pomdp.policy import PolicyError, PolicyFile, read_policy, write_policy
 from cobot_drake.pomdp.problems import tiger
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 POMDPSIM = REPO / ".anchors" / "pomdpsim"  # benchmarks/anchors.py builds it from ../shared/anchors
@@ -72,9 +72,8 @@ def test_pomdpsim_reads_our_policy_and_gets_our_value(tmp_path, tiger_solution):
                          timeout=300, cwd=tmp_path)
     assert sim.returncode == 0, sim.stdout + sim.stderr
     theirs, low, high = map(float, re.search(r"2000\s+([-\d.]+)\s+\(([-\d.]+),\s*([-\d.]+)\)", sim.stdout).groups())
-    ours = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "simulate", str(tmp_path / "tiger.pomdp"),
-                           "--policy-file", str(tmp_path / "t.policy"), "--simNum", "2000", "--json"],
-                          capture_output=True, text=True, timeout=300)
+    ours = run_cli(["pomdp", "simulate", tmp_path / "tiger.pomdp", "--policy-file", tmp_path / "t.policy", "--simNum",
+                    "2000", "--json"])
     import json
     mine = json.loads(ours.stdout.strip().splitlines()[-1])
     # the two means differ by less than their two 95 % half-widths combined (both are simulations,

@@ -10,6 +10,7 @@ import pytest
 from cobot_drake.study.calibration import calibrate
 from cobot_drake.stats import wilson_interval as wilson
 from cobot_drake.scenario import ScenarioConfig
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -47,9 +48,7 @@ def test_a_tiny_calibration_report(tmp_path):
 
 
 def test_the_calibrate_command(tmp_path):
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "1",
-                           "--reactions", "paper", "--jobs", "1", "--out", str(tmp_path)], capture_output=True,
-                          text=True, timeout=600)
+    proc = run_cli(["calibrate", "--scenarios", "1", "--reactions", "paper", "--jobs", "1", "--out", tmp_path])
     assert proc.returncode == 0, proc.stderr
     assert "rows pass" in proc.stdout and (tmp_path / "calibration.md").is_file()
     bad = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "0"],
@@ -65,11 +64,11 @@ def _calibrate_cli(out: Path, *extra) -> list[str]:
 def test_a_killed_calibration_resumes_to_the_files_of_an_uninterrupted_one(tmp_path):
     from tests.study.killing import files as _files, kill_after_the_first_run
     whole = tmp_path / "whole"
-    subprocess.run(_calibrate_cli(whole), check=True, capture_output=True, timeout=600)
+    assert run_cli(_calibrate_cli(whole)[2:]).returncode == 0
     out = tmp_path / "killed"
     assert 1 <= kill_after_the_first_run(_calibrate_cli(out), out) < 6 and not (out / "calibration.json").exists()
-    resumed = subprocess.run(_calibrate_cli(out), capture_output=True, text=True, timeout=600)
+    resumed = run_cli(_calibrate_cli(out)[2:])
     assert resumed.returncode == 0, resumed.stderr
     assert _files(out) == _files(whole)
-    other = subprocess.run(_calibrate_cli(out, "--reactions", "logged"), capture_output=True, text=True, timeout=120)
+    other = run_cli(_calibrate_cli(out, "--reactions", "logged")[2:])
     assert other.returncode == 2 and "other settings" in other.stderr  # a folder is claimed for its settings

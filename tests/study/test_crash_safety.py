@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from cobot_drake.study import OutputError, output_folder, run_dir
+from tests.conftest import run_cli
 from tests.study.killing import files as _files, kill_after_the_first_run
 
 REPO = Path(__file__).resolve().parents[2]
@@ -30,7 +31,7 @@ def _env():
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
     out = tmp_path_factory.mktemp("whole") / "exp"
-    subprocess.run(_cli(out), check=True, env=_env(), capture_output=True, timeout=600)
+    assert run_cli([*ARGS, "--out", out]).returncode == 0
     return _files(out)
 
 
@@ -41,7 +42,7 @@ def test_sigkill_after_the_first_run_then_resume_gives_identical_files(tmp_path,
     # every folder under its final name is whole: its task logs beside its summary
     for folder in out.glob("runs/*/scenario_???"):
         assert {p.name for p in folder.iterdir()} == {"tasks.json", "summary.json"}, folder
-    resumed = subprocess.run(_cli(out), env=_env(), capture_output=True, text=True, timeout=600)
+    resumed = run_cli([*ARGS, "--out", out])
     assert resumed.returncode == 0, resumed.stderr
     assert _files(out) == uninterrupted
 
@@ -55,7 +56,7 @@ def test_a_half_written_run_folder_is_never_taken_as_complete(tmp_path, uninterr
     torn = run_dir(out, "proactive", 1)
     torn.mkdir(parents=True)
     (torn / "tasks.json").write_text("[]")
-    done = subprocess.run(_cli(out), env=_env(), capture_output=True, text=True, timeout=600)
+    done = run_cli([*ARGS, "--out", out])
     assert done.returncode == 0, done.stderr
     assert _files(out) == uninterrupted  # both redone, and the .partial folder is gone
 

@@ -11,6 +11,7 @@ from cobot_drake.collab.metrics import METRICS, DecisionRecord, Metric, TaskLog
 from cobot_drake.study import aggregate, run_experiment
 from cobot_drake.stats import paired_permutation_p as permutation_test, smallest_p
 from cobot_drake.scenario import ScenarioConfig
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
@@ -44,7 +45,7 @@ def test_breakdown_by_human_type_and_true_situation():
 @pytest.fixture(scope="module")
 def small_experiment(tmp_path_factory):
     out = tmp_path_factory.mktemp("exp")
-    table = run_experiment(ScenarioConfig(tasks=3), 2, out, jobs=2)
+    table = run_experiment(ScenarioConfig(tasks=3), 2, out, jobs=1)
     return out, table
 
 
@@ -90,15 +91,14 @@ def test_rerun_resumes_without_recomputing(small_experiment):
 
 
 def test_experiment_cli_and_settings_guard(tmp_path):
-    cmd = [sys.executable, str(REPO / "run_scenario.py"), "experiment", "--scenarios", "1", "--tasks", "2",
-           "--out", str(tmp_path / "e"), "--jobs", "1"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    args = ["experiment", "--scenarios", "1", "--tasks", "2", "--out", tmp_path / "e", "--jobs", "1"]
+    proc = run_cli(args)
     assert proc.returncode == 0, proc.stderr
     assert "| Success rate |" in proc.stdout
-    other = subprocess.run(cmd[:-4] + ["--tasks", "3", "--out", str(tmp_path / "e")], capture_output=True,
-                           text=True, timeout=600)
+    other = run_cli([*args[:3], "--tasks", "3", *args[5:]])
     assert other.returncode == 2 and "other settings" in other.stderr
-    bad = subprocess.run(cmd[:3] + ["--scenarios", "0"], capture_output=True, text=True, timeout=120)
+    bad = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "experiment", "--scenarios", "0"],
+                         capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
 
 
@@ -116,7 +116,7 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     import csv
     from cobot_drake.study import run_ablation
     axes = {"har_error": (0.0, 0.2), "trust": (1.0,), "t_max_s": (20.0,), "despot_trials": (5.0,)}
-    path = run_ablation(ScenarioConfig(tasks=2), axes, 1, tmp_path, jobs=2)
+    path = run_ablation(ScenarioConfig(tasks=2), axes, 1, tmp_path, jobs=1, engine="runner")
     rows = list(csv.DictReader(path.open()))
     assert {r["axis"] for r in rows} == set(axes)
     assert {r["condition"] for r in rows if r["axis"] == "t_max_s"} == {"proactive", "reactive", "human_alone"}
@@ -139,7 +139,7 @@ def test_offline_robot_row(tmp_path):
     base = ScenarioConfig(tasks=2, planner="offline:solve_time_s=2")
     assert CONDITIONS["proactive_offline"].config(base, 0).planner.get("solve_time_s") == 2.0
     assert CONDITIONS["proactive_offline"].config(ScenarioConfig(), 0).planner.get("solve_time_s") == 30.0
-    table = run_experiment(base, 1, tmp_path, jobs=2, offline_robot=True, conditions=("reactive",))
+    table = run_experiment(base, 1, tmp_path, jobs=1, offline_robot=True, conditions=("reactive",))
     assert "proactive_offline" in table
     assert "offline policy" in (tmp_path / "table1.md").read_text()
 
@@ -199,8 +199,8 @@ def test_the_type_sequence_does_not_depend_on_the_robot():
 
 def test_the_runner_engine_gives_the_diagrams_results(tmp_path):
     cfg = ScenarioConfig(tasks=3)
-    run_experiment(cfg, 1, tmp_path / "d", jobs=2, conditions=("reactive", "human_alone"))
-    run_experiment(cfg, 1, tmp_path / "r", jobs=2, conditions=("reactive", "human_alone"), engine="runner")
+    run_experiment(cfg, 1, tmp_path / "d", jobs=1, conditions=("reactive", "human_alone"))
+    run_experiment(cfg, 1, tmp_path / "r", jobs=1, conditions=("reactive", "human_alone"), engine="runner")
     for c in ("reactive", "human_alone"):
         a = json.loads((tmp_path / "d" / "runs" / c / "scenario_000" / "tasks.json").read_text())
         b = json.loads((tmp_path / "r" / "runs" / c / "scenario_000" / "tasks.json").read_text())
@@ -212,24 +212,21 @@ def test_a_changed_model_file_is_never_reused_silently(tmp_path):
     """A reward changed in a copy of models/: the rerun on the same --out is refused with one line
     naming the file, and redone with --redo-changed; each run folder records what produced it."""
     import shutil
-    import subprocess
-    import sys
     repo = Path(__file__).resolve().parents[2]
     models = tmp_path / "models"
     shutil.copytree(repo / "models", models)
     out = tmp_path / "exp"
-    cmd = [sys.executable, str(repo / "run_scenario.py"), "experiment", "--scenarios", "1", "--tasks", "2",
-           "--engine", "runner", "--jobs", "1", "--conditions", "reactive", "--models-dir", str(models),
-           "--out", str(out)]
-    first = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    args = ["experiment", "--scenarios", "1", "--tasks", "2", "--engine", "runner", "--jobs", "1", "--conditions",
+            "reactive", "--models-dir", models, "--out", out]
+    first = run_cli(args)
     assert first.returncode == 0, first.stderr
     summary = json.loads((out / "runs" / "reactive" / "scenario_000" / "summary.json").read_text())
     assert summary["provenance"]["inputs"]["models/robot_rewards.yaml"]
     rewards = models / "robot_rewards.yaml"
     rewards.write_text(rewards.read_text().replace('idle: [6.0, "the product was inspected', 'idle: [60.0, "the product was inspected', 1))
-    refused = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    refused = run_cli(args)
     assert refused.returncode == 2 and "robot_rewards.yaml changed" in refused.stderr and "Traceback" not in refused.stderr
-    redone = subprocess.run(cmd + ["--redo-changed"], capture_output=True, text=True, timeout=300)
+    redone = run_cli(args + ["--redo-changed"])
     assert redone.returncode == 0, redone.stderr
     again = json.loads((out / "runs" / "reactive" / "scenario_000" / "summary.json").read_text())
     assert again["provenance"] != summary["provenance"] and again["mean_reward"] != summary["mean_reward"]
@@ -242,20 +239,22 @@ def test_an_ablation_folder_records_its_inputs_and_refuses_a_changed_one(tmp_pat
     models = tmp_path / "models"
     shutil.copytree(repo / "models", models)
     out = tmp_path / "abl"
-    cmd = [sys.executable, str(repo / "run_scenario.py"), "ablation", "--scenarios", "1", "--tasks", "1", "--jobs", "1",
-           "--har-error", "0.1", "--trust-probability", "", "--t-max-s", "", "--despot-trials", "", "--models-dir", str(models),
-           "--out", str(out)]
-    first = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    args = ["ablation", "--scenarios", "1", "--tasks", "1", "--jobs", "1", "--har-error", "0.1", "--trust-probability",
+            "", "--t-max-s", "", "--despot-trials", "", "--models-dir", models, "--engine", "runner", "--out", out]
+    first = run_cli(args)
     assert first.returncode == 0, first.stderr
     record = json.loads((out / "ablation.json").read_text())
     assert record["provenance"]["inputs"]["models/robot_rewards.yaml"] and record["tasks"] == 1
+    assert record["engine"] == "runner"
+    runs = json.loads((out / "har_error=0.1" / "runs" / "reactive" / "scenario_000" / "summary.json").read_text())
+    assert runs["engine"] == "runner"
     rewards = models / "robot_rewards.yaml"
     rewards.write_text(rewards.read_text().replace('idle: [6.0, "the product was inspected', 'idle: [60.0, "the product was inspected', 1))
-    refused = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    refused = run_cli(args)
     assert refused.returncode == 2 and "robot_rewards.yaml changed" in refused.stderr and "Traceback" not in refused.stderr
-    redone = subprocess.run(cmd + ["--redo-changed"], capture_output=True, text=True, timeout=300)
+    redone = run_cli(args + ["--redo-changed"])
     assert redone.returncode == 0 and "its runs are redone" in redone.stderr, redone.stderr
-    other = subprocess.run([*cmd[:6], "2", *cmd[7:]], capture_output=True, text=True, timeout=300)  # --tasks 2
+    other = run_cli([*args[:4], "2", *args[5:]])  # --tasks 2
     assert other.returncode == 2 and "other settings" in other.stderr
 
 

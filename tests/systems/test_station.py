@@ -12,6 +12,7 @@ from cobot_drake.collab.arm_motion import inverse_kinematics
 from cobot_drake.collab.layout import load_layout
 from cobot_drake.scenario import ScenarioConfig
 from cobot_drake.station import build_station, simulate
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -104,20 +105,21 @@ def test_a_task_nobody_completes_fails_at_t_max(monkeypatch):
     assert abs(log.duration_s - timing_drop) <= 0.05 + 1e-9
 
 
-def _run_cli(out, *extra):
-    return subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "proactive", "--tasks", "2",
-                           "--seed", "5", "--out", str(out), *extra], capture_output=True, text=True, timeout=600)
+RUN = ["--robot", "proactive", "--tasks", "2", "--seed", "5"]
 
 
 def test_same_seed_gives_byte_identical_tasks_csv(tmp_path):
-    a, b = _run_cli(tmp_path / "a"), _run_cli(tmp_path / "b")
+    """A fresh process (its own hash seed) and this one write the same bytes."""
+    a = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), *RUN, "--out", str(tmp_path / "a")],
+                       capture_output=True, text=True, timeout=600)
+    b = run_cli([*RUN, "--out", tmp_path / "b"])
     assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
     for name in ("tasks.csv", "steps.csv", "summary.json"):
         assert filecmp.cmp(tmp_path / "a" / name, tmp_path / "b" / name, shallow=False), name
 
 
 def test_recording_is_self_contained(tmp_path):
-    proc = _run_cli(tmp_path / "r", "--record", str(tmp_path / "r" / "replay.html"))
+    proc = run_cli([*RUN, "--out", tmp_path / "r", "--record", tmp_path / "r" / "replay.html"])
     assert proc.returncode == 0, proc.stderr
     html = (tmp_path / "r" / "replay.html").read_text()
     assert "<script src" not in html and len(html) > 100_000
@@ -209,9 +211,7 @@ def test_cli_human_model_from_pomdpx(tmp_path):
     from cobot_drake.pomdp import write_pomdpx
     path = tmp_path / "normal.pomdpx"
     write_pomdpx(default_human_types()["normal"].mdp, path)
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1",
-                           "--out", str(tmp_path / "o"), "--human-model", f"normal={path}"],
-                          capture_output=True, text=True, timeout=300)
+    proc = run_cli(["--robot", "none", "--tasks", "1", "--out", tmp_path / "o", "--human-model", f"normal={path}"])
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "o" / "tasks.csv").read_text().count("\n") == 2
 
@@ -219,8 +219,7 @@ def test_cli_human_model_from_pomdpx(tmp_path):
 def test_a_scenario_yaml_chooses_pomcp(tmp_path):
     yaml_file = tmp_path / "pomcp.yaml"
     yaml_file.write_text("robot: proactive\ntasks: 2\nseed: 3\nplanner: {kind: pomcp, trials: 100}\n")
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--scenario", str(yaml_file),
-                           "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
+    proc = run_cli(["--scenario", yaml_file, "--out", tmp_path / "o"])
     assert proc.returncode == 0, proc.stderr
     import json
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
@@ -283,13 +282,13 @@ def test_a_single_run_never_replaces_an_earlier_run_unless_asked(tmp_path):
     out = tmp_path / "o"
     out.mkdir()
     (out / "tasks.csv.partial").write_text("an interrupted run's tasks\n")
-    cli = [sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1", "--out", str(out)]
-    refused = subprocess.run(cli, capture_output=True, text=True, timeout=120)
+    cli = ["--robot", "none", "--tasks", "1", "--out", out]
+    refused = run_cli(cli)
     assert refused.returncode == 2 and "holds an earlier run (tasks.csv.partial)" in refused.stderr, refused.stderr
     assert "--overwrite" in refused.stderr and "Traceback" not in refused.stderr
     assert (out / "tasks.csv.partial").read_text() == "an interrupted run's tasks\n"
     assert not (out / "tasks.csv").exists()
-    replaced = subprocess.run(cli + ["--overwrite"], capture_output=True, text=True, timeout=120)
+    replaced = run_cli(cli + ["--overwrite"])
     assert replaced.returncode == 0, replaced.stderr
     assert (out / "tasks.csv").read_text().count("\n") == 2 and not (out / "tasks.csv.partial").exists()
 
