@@ -134,9 +134,10 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
 
 
 def test_offline_robot_row(tmp_path):
-    """The offline condition's row; it takes the study's offline settings (a 2 s solve here, not 30 s)."""
+    """The offline condition's row; it takes the study's offline settings (here a solve to a gap of
+    0.2, of at most 2 s, not 30 s)."""
     from cobot_drake.study.conditions import CONDITIONS
-    base = ScenarioConfig(tasks=2, planner="offline:solve_time_s=2")
+    base = ScenarioConfig(tasks=2, planner="offline:solve_time_s=2,target_gap=0.2")
     assert CONDITIONS["proactive_offline"].config(base, 0).planner.get("solve_time_s") == 2.0
     assert CONDITIONS["proactive_offline"].config(ScenarioConfig(), 0).planner.get("solve_time_s") == 30.0
     table = run_experiment(base, 1, tmp_path, jobs=1, offline_robot=True, conditions=("reactive",))
