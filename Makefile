@@ -17,12 +17,14 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(PY) run_scenario.py $(ARGS)
 
+# The tests start about a hundred Python processes: each reads the package's bytecode from
+# __pycache__ instead of compiling it again, even where the environment sets PYTHONDONTWRITEBYTECODE.
 test: $(STAMP)
-	$(PY) -m pytest -q -n 2 $(ARGS)
+	PYTHONDONTWRITEBYTECODE= $(PY) -m pytest -q -n 2 $(ARGS)
 
 # the edit-test loop: the pure core's unit tests, without the slow ones (make test runs everything)
 test-fast: $(STAMP)
-	$(PY) -m pytest -q -n 2 -m "not slow" tests/collab tests/pomdp tests/test_stats.py tests/test_scenario.py $(ARGS)
+	PYTHONDONTWRITEBYTECODE= $(PY) -m pytest -q -n 2 -m "not slow" tests/collab tests/pomdp tests/test_stats.py tests/test_scenario.py $(ARGS)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_planners.py $(ARGS)

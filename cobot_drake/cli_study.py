@@ -16,6 +16,16 @@ from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, 
                        scenario_config)
 
 
+def _kernels(base, conditions) -> tuple[str, ...]:
+    """The compiled kernels that the runs of ``conditions`` plan with: each condition's planner,
+    where its robot is the one that takes a planner (:data:`cobot_drake.scenario.FIELDS`)."""
+    from cobot_drake.scenario import FIELDS
+    from cobot_drake.study import CONDITIONS
+    planning = FIELDS["planner"].robot
+    return for_planners(*(cfg.planner.kind for cfg in (CONDITIONS[c].config(base, 0) for c in conditions)
+                          if cfg.robot == planning))
+
+
 def _add_engine_argument(p) -> None:
     p.add_argument("--engine", choices=["diagram", "runner"], default="diagram",
                    help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
@@ -90,7 +100,7 @@ def ablation(argv) -> int:
     settings = study_settings(base, conditions=list(conditions), engine=args.engine)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "ablation.json", settings, provenance(base))
-        prepare(for_planners(base.planner.kind, "despot"))
+        prepare(_kernels(base, conditions))
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                 conditions=conditions, engine=args.engine)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
@@ -136,7 +146,7 @@ def experiment(argv, brief: bool = False) -> int:
     record = provenance(base)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "experiment.json", settings, record)
-        prepare(for_planners(base.planner.kind, "despot"))
+        prepare(_kernels(base, conditions))
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
                        cluster=args.cluster)
     elapsed = time.perf_counter() - start
@@ -186,7 +196,7 @@ def calibrate(argv) -> int:
     base = dataclasses.replace(scenario_config(args, prog, EXPERIMENT_FIELDS), seed=args.first_seed)
     from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    prepare(for_planners(base.planner.kind, "despot"))
+    prepare(for_planners(base.planner.kind))  # the calibration runs the proactive robot on this planner
     try:
         report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                  redo_changed=args.redo_changed)

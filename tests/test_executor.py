@@ -9,25 +9,9 @@ import pytest
 from cobot_drake.executor import DaskExecutor, ExecutorError, InProcess, LocalPool, make_executor
 from cobot_drake.study import run_experiment
 from cobot_drake.scenario import ScenarioConfig
+from tests.executor_jobs import die_once, fail, pid, square
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
-
-
-def square(x):
-    return x * x
-
-
-def die_once(x, marker_dir):
-    """Kill this worker process the first time it sees ``x == 1`` (as the OOM killer would)."""
-    marker = Path(marker_dir) / f"died-{x}"
-    if x == 1 and not marker.exists():
-        marker.write_text("")
-        os._exit(9)
-    return x + 100
-
-
-def fail(x):
-    raise ValueError(f"bad item {x}")
 
 
 def _files(root: Path) -> dict[str, bytes]:
@@ -48,13 +32,9 @@ def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
     assert (tmp_path / "died-1").exists()
 
 
-def pid(_):
-    return os.getpid()
-
-
-def test_one_job_runs_in_this_process_in_order(tmp_path):
-    """One job and no cluster: no worker to start, the runs execute here, one after the other, and
-    the folders are the pool's."""
+def test_one_job_runs_in_this_process_in_order():
+    """One job and no cluster: no worker to start, the runs execute here, one after the other (the
+    files are a cluster's: the two-worker test below)."""
     with make_executor(1) as ex:
         assert isinstance(ex, InProcess)
         assert list(ex.imap_unordered(pid, [(i,) for i in range(3)], progress=False)) == [((i,), os.getpid())
@@ -62,10 +42,6 @@ def test_one_job_runs_in_this_process_in_order(tmp_path):
         with pytest.raises(ValueError, match="bad item 3"):
             list(ex.imap_unordered(fail, [(3,)], progress=False))
     assert isinstance(make_executor(2), LocalPool)
-    cfg = ScenarioConfig(tasks=2)
-    run_experiment(cfg, 1, tmp_path / "here", jobs=1, engine="runner", progress=False, conditions=("reactive",))
-    run_experiment(cfg, 1, tmp_path / "pool", jobs=2, engine="runner", progress=False, conditions=("reactive",))
-    assert _files(tmp_path / "here") == _files(tmp_path / "pool")
 
 
 def test_a_runs_own_error_is_raised_not_retried():
@@ -93,6 +69,7 @@ def test_dask_cluster_retries_a_lost_worker(local_cluster, tmp_path):
 
 
 def test_a_two_worker_local_cluster_writes_the_same_files_as_one_job(tmp_path, local_cluster):
+    """The files of a Dask cluster's two workers are those of one job (run in this process)."""
     cfg = ScenarioConfig(tasks=3)
     run_experiment(cfg, 2, tmp_path / "one", jobs=1, engine="runner", progress=False)
     address = local_cluster.client.scheduler.address  # an already running scheduler, as with --cluster

@@ -63,7 +63,9 @@ def warm_up(report=None, kernels=tuple(KERNELS), clock=time.perf_counter) -> flo
 def prepare(kernels: tuple[str, ...], err=None, clock=time.perf_counter) -> None:
     """Compile (or load from numba's cache) the ``kernels`` (names of :data:`KERNELS`) before a
     command's work and clock start, saying so on ``err``, with the seconds it took on ``clock``: an
-    install's first use compiles them, later uses load them."""
+    install's first use compiles them, later uses load them. No kernels: nothing to say."""
+    if not kernels:
+        return
     err = err or sys.stderr
     print(f"preparing the compiled kernels of {' and '.join(kernels)} (compiled on first use, then cached) ...",
           end="", file=err, flush=True)

@@ -42,3 +42,17 @@ def test_the_warm_up_runs_only_the_kernels_named(monkeypatch):
     assert ran == ["DESPOT"]
     compiled.warm_up()
     assert ran == ["DESPOT", *compiled.KERNELS]
+
+
+def test_a_study_prepares_the_kernels_of_its_conditions_planners_only():
+    """An experiment of robots that do not plan prepares nothing (and says nothing); one with the
+    proactive robots prepares each planner they run, once."""
+    from cobot_drake.cli_study import _kernels
+    from cobot_drake.scenario import ScenarioConfig
+    base = ScenarioConfig()
+    assert _kernels(base, ("reactive", "human_alone")) == ()
+    assert _kernels(base, ("proactive", "reactive", "authors_proactive")) == ("DESPOT",)
+    assert _kernels(base, ("proactive", "proactive_offline")) == ("DESPOT", "the offline solver")
+    err = io.StringIO()
+    compiled.prepare((), err=err)
+    assert err.getvalue() == ""

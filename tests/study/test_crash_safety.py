@@ -121,8 +121,8 @@ def test_a_disk_that_fills_during_the_runs_is_one_line_and_exit_2(tmp_path):
     if not _mount_tiny_tmpfs(disk):
         pytest.skip("cannot mount a small tmpfs here (needs root)")
     try:
-        # 48 KiB take the probe and the settings but not the runs' task logs: a worker's write fails
-        full = subprocess.run(_cli(disk / "exp"), env=_env(), capture_output=True, text=True, timeout=600)
+        # 48 KiB take the probe and the settings but not the runs' task logs: a run's write fails
+        full = run_cli([*ARGS, "--out", disk / "exp"])
     finally:
         subprocess.run(["umount", str(disk)], check=True)
     assert full.returncode == 2, full.stderr

@@ -198,15 +198,16 @@ def test_the_type_sequence_does_not_depend_on_the_robot():
     assert types["none"] == types["reactive"] and len(set(types["none"])) > 1
 
 
-def test_the_runner_engine_gives_the_diagrams_results(tmp_path):
-    cfg = ScenarioConfig(tasks=3)
-    run_experiment(cfg, 1, tmp_path / "d", jobs=1, conditions=("reactive", "human_alone"))
-    run_experiment(cfg, 1, tmp_path / "r", jobs=1, conditions=("reactive", "human_alone"), engine="runner")
-    for c in ("reactive", "human_alone"):
-        a = json.loads((tmp_path / "d" / "runs" / c / "scenario_000" / "tasks.json").read_text())
-        b = json.loads((tmp_path / "r" / "runs" / c / "scenario_000" / "tasks.json").read_text())
-        assert a == b
-    assert (tmp_path / "d" / "table1.md").read_text() == (tmp_path / "r" / "table1.md").read_text()
+def test_the_runner_engine_gives_the_diagrams_results(small_experiment, tmp_path):
+    """The shared small experiment ran on the diagram; the runner gives its task logs and Table 1."""
+    diagram, _ = small_experiment
+    run_experiment(ScenarioConfig(tasks=3), 2, tmp_path / "r", jobs=1, engine="runner")
+    for c in ("proactive", "reactive", "human_alone"):
+        for k in range(2):
+            a = json.loads((diagram / "runs" / c / f"scenario_{k:03d}" / "tasks.json").read_text())
+            b = json.loads((tmp_path / "r" / "runs" / c / f"scenario_{k:03d}" / "tasks.json").read_text())
+            assert a == b, (c, k)
+    assert (diagram / "table1.md").read_text() == (tmp_path / "r" / "table1.md").read_text()
 
 
 def test_a_changed_model_file_is_never_reused_silently(tmp_path):
