@@ -40,7 +40,8 @@ def test_a_model_whose_dense_tables_do_not_fit_is_read_sparse(rocksample, monkey
 
 def test_the_pomdp_command_solves_it_and_says_what_needs_dense_tables(rocksample, tmp_path, monkeypatch):
     monkeypatch.setenv("COBOT_DRAKE_MAX_MODEL_MIB", "1")
-    solve = run_cli(["pomdp", "solve", rocksample, "--timeout", "3", "-o", tmp_path / "rs.policy"])
+    solve = run_cli(["pomdp", "solve", rocksample, "--timeout", "3", "--target-gap", "0.2", "-o",
+                     tmp_path / "rs.policy"])
     assert solve.returncode == 0, solve.stderr
     assert "policy written" in solve.stdout and (tmp_path / "rs.policy").read_text().count("<Vector") >= 1
     simulate = run_cli(["pomdp", "simulate", rocksample, "--policy-file", tmp_path / "rs.policy"])
