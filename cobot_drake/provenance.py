@@ -81,6 +81,16 @@ class FolderError(ValueError):
     """An output folder holds runs made with other settings, or from changed inputs."""
 
 
+def _setting_differences(old: dict, new: dict, shown: int = 3) -> str:
+    """Which settings differ, each as 'name there -> here' (unset where one lacks it), the first
+    ``shown`` of them, each value cut to 40 characters."""
+    def value(d, k):
+        return "unset" if k not in d else (repr(d[k]) if len(repr(d[k])) <= 40 else repr(d[k])[:37] + "...")
+    keys = sorted(k for k in old.keys() | new.keys() if old.get(k, ()) != new.get(k, ()) or (k in old) != (k in new))
+    more = f" and {len(keys) - shown} more" if len(keys) > shown else ""
+    return ", ".join(f"{k} {value(old, k)} there, {value(new, k)} here" for k in keys[:shown]) + more
+
+
 def claim_folder(meta: Path, settings: dict, record: dict, redo_changed: bool) -> str | None:
     """Check the record file ``meta`` of an output folder against this call's ``settings`` and
     provenance ``record``, then write them to it. Other settings are refused (:class:`FolderError`
@@ -90,8 +100,10 @@ def claim_folder(meta: Path, settings: dict, record: dict, redo_changed: bool) -
     if meta.is_file():
         import json
         old = json.loads(meta.read_text())
-        if {k: v for k, v in old.items() if k != "provenance"} != settings:
-            raise FolderError(f"{meta.parent} holds runs with other settings ({meta}); choose another --out")
+        old_settings = {k: v for k, v in old.items() if k != "provenance"}
+        if old_settings != settings:
+            raise FolderError(f"{meta.parent} holds runs with other settings ({meta}: "
+                              f"{_setting_differences(old_settings, settings)}); choose another --out")
         changed = differences(old.get("provenance", {}), record)
         if changed and not redo_changed:
             raise FolderError(f"{meta.parent}: {changed}; rerun with --redo-changed to redo its runs, "

@@ -72,3 +72,4 @@ def test_a_killed_calibration_resumes_to_the_files_of_an_uninterrupted_one(tmp_p
     assert _files(out) == _files(whole)
     other = run_cli(_calibrate_cli(out, "--reactions", "logged")[2:])
     assert other.returncode == 2 and "other settings" in other.stderr  # a folder is claimed for its settings
+    assert "reactions 'paper' there, 'logged' here" in other.stderr, other.stderr  # and says which differ

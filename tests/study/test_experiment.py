@@ -96,7 +96,7 @@ def test_experiment_cli_and_settings_guard(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "| Success rate |" in proc.stdout
     other = run_cli([*args[:3], "--tasks", "3", *args[5:]])
-    assert other.returncode == 2 and "other settings" in other.stderr
+    assert other.returncode == 2 and "other settings" in other.stderr and "tasks 2 there, 3 here" in other.stderr
     bad = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "experiment", "--scenarios", "0"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
@@ -257,7 +257,7 @@ def test_an_ablation_folder_records_its_inputs_and_refuses_a_changed_one(tmp_pat
     redone = run_cli(args + ["--redo-changed"])
     assert redone.returncode == 0 and "its runs are redone" in redone.stderr, redone.stderr
     other = run_cli([*args[:4], "2", *args[5:]])  # --tasks 2
-    assert other.returncode == 2 and "other settings" in other.stderr
+    assert other.returncode == 2 and "other settings" in other.stderr and "tasks 1 there, 2 here" in other.stderr
 
 
 def test_a_condition_added_in_one_place_appears_in_every_table_and_figure(tmp_path, monkeypatch):
