@@ -61,51 +61,60 @@ class Repetition:
 
 
 def _arm_to(joints, side, hand, shoulder_scale=1.0):
+    """Put the hand of ``side`` at ``hand`` (n, 3), the elbow halfway from the shoulder, a little low."""
     s, e, h = (_J[f"{side}_shoulder"], _J[f"{side}_elbow"], _J[f"{side}_hand"])
-    joints[h] = hand
-    joints[e] = joints[s] + 0.5 * (hand - joints[s]) + np.array([0.0, 0.0, -0.05 * shoulder_scale])
+    joints[:, h] = hand
+    joints[:, e] = joints[:, s] + 0.5 * (hand - joints[:, s]) + np.array([0.0, 0.0, -0.05 * shoulder_scale])
+
+
+def poses(gesture: str, times, person: Person = Person(), rep: Repetition = Repetition()) -> np.ndarray:
+    """Joint positions (n, 15, 3) at each of the n ``times`` (seconds into ``gesture``), without
+    sensor noise: each time's pose is computed alone, element by element."""
+    if gesture not in GESTURES:
+        raise ValueError(f"unknown gesture {gesture!r}; known: {GESTURES}")
+    t = np.asarray(times, dtype=float).reshape(-1)
+    j = np.repeat(_BASE[None], len(t), axis=0)
+    j[:, :, 2] *= person.height
+    j[:, :, 1] *= 0.9 + 0.1 * person.height
+    w = 2 * np.pi * person.pace
+    a = rep.amplitude
+    if gesture == "idle":
+        j[:, :, 1] += (0.01 * a * np.sin(0.3 * w * t + rep.phase))[:, None]
+    elif gesture == "lookAround":
+        yaw = 0.9 * a * np.sin(0.5 * w * t + rep.phase)  # head and shoulders turn side to side
+        j[:, _J["head"], 1] += 0.3 * np.sin(yaw)
+        j[:, _J["head"], 0] += 0.05 * (np.cos(yaw) - 1.0)
+        for name in ("l_shoulder", "r_shoulder"):
+            i = _J[name]
+            x, y = j[:, i, 0].copy(), j[:, i, 1].copy()
+            c, s_ = np.cos(0.25 * yaw), np.sin(0.25 * yaw)
+            j[:, i, 0], j[:, i, 1] = c * x - s_ * y, s_ * x + c * y
+    elif gesture in ("graspAttempt", "warnRobot"):
+        reach_in = np.minimum(1.0, t * person.pace / 1.2)  # reach out over ~1.2 s, then hold
+        if gesture == "graspAttempt":  # toward the product on the belt, bending slightly
+            target = np.array([0.50 * person.reach, -0.18, 1.02 * person.height]) + np.array(rep.target)
+            j[:, [_J["head"], _J["neck"]], 0] += (0.02 * reach_in)[:, None]
+            lift = 0.04 * np.sin(2.0 * w * t) * (t * person.pace > 1.2)  # tries to lift
+            zero = np.zeros_like(lift)
+            target = target + np.stack([zero, zero, lift], axis=1)
+        else:  # stop gesture: arm up and forward, palm to the robot
+            target = np.array([0.48 * person.reach, -0.20, 1.065 * person.height]) + np.array(rep.target)
+        start = j[:, _J["r_hand"]]
+        _arm_to(j, "r", start + (reach_in * a)[:, None] * (target - start))
+    elif gesture == "walkAway":
+        d = 0.9 * person.pace * t  # backs away from the belt
+        j[:, :, 0] -= d[:, None]
+        swing = 0.12 * np.sin(2.0 * w * t + rep.phase)
+        j[:, _J["l_foot"], 0] += swing
+        j[:, _J["r_foot"], 0] -= swing
+        j[:, _J["l_knee"], 0] += 0.5 * swing
+        j[:, _J["r_knee"], 0] -= 0.5 * swing
+    return j
 
 
 def pose(gesture: str, t: float, person: Person = Person(), rep: Repetition = Repetition()) -> np.ndarray:
     """Joint positions (15, 3) at ``t`` seconds into ``gesture``, without sensor noise."""
-    if gesture not in GESTURES:
-        raise ValueError(f"unknown gesture {gesture!r}; known: {GESTURES}")
-    j = _BASE.copy()
-    j[:, 2] *= person.height
-    j[:, 1] *= 0.9 + 0.1 * person.height
-    w = 2 * np.pi * person.pace
-    a = rep.amplitude
-    if gesture == "idle":
-        j[:, 1] += 0.01 * a * np.sin(0.3 * w * t + rep.phase)
-    elif gesture == "lookAround":
-        yaw = 0.9 * a * np.sin(0.5 * w * t + rep.phase)  # head and shoulders turn side to side
-        j[_J["head"], 1] += 0.3 * np.sin(yaw)
-        j[_J["head"], 0] += 0.05 * (np.cos(yaw) - 1.0)
-        for name in ("l_shoulder", "r_shoulder"):
-            i = _J[name]
-            x, y = j[i, 0], j[i, 1]
-            c, s_ = np.cos(0.25 * yaw), np.sin(0.25 * yaw)
-            j[i, 0], j[i, 1] = c * x - s_ * y, s_ * x + c * y
-    elif gesture in ("graspAttempt", "warnRobot"):
-        reach_in = min(1.0, t * person.pace / 1.2)  # reach out over ~1.2 s, then hold
-        if gesture == "graspAttempt":  # toward the product on the belt, bending slightly
-            target = np.array([0.50 * person.reach, -0.18, 1.02 * person.height]) + np.array(rep.target)
-            j[[_J["head"], _J["neck"]], 0] += 0.02 * reach_in
-            lift = 0.04 * np.sin(2.0 * w * t) * (t * person.pace > 1.2)  # tries to lift
-            target = target + np.array([0.0, 0.0, lift])
-        else:  # stop gesture: arm up and forward, palm to the robot
-            target = np.array([0.48 * person.reach, -0.20, 1.065 * person.height]) + np.array(rep.target)
-        start = j[_J["r_hand"]]
-        _arm_to(j, "r", start + reach_in * a * (target - start))
-    elif gesture == "walkAway":
-        d = 0.9 * person.pace * t  # backs away from the belt
-        j[:, 0] -= d
-        swing = 0.12 * np.sin(2.0 * w * t + rep.phase)
-        j[_J["l_foot"], 0] += swing
-        j[_J["r_foot"], 0] -= swing
-        j[_J["l_knee"], 0] += 0.5 * swing
-        j[_J["r_knee"], 0] -= 0.5 * swing
-    return j
+    return poses(gesture, (t,), person, rep)[0]
 
 
 @dataclass(frozen=True)
@@ -126,8 +135,7 @@ class HARConfig:
 
 def _clean_window(gesture: str, person: Person, rep: Repetition, start_s: float, config: HARConfig) -> np.ndarray:
     """Joints (frames, 15, 3) seen from ``start_s`` seconds into the gesture, without sensor noise."""
-    times = start_s + np.arange(config.frames) / config.rate_hz
-    return np.stack([pose(gesture, t, person, rep) for t in times])
+    return poses(gesture, start_s + np.arange(config.frames) / config.rate_hz, person, rep)
 
 
 def features(joints: np.ndarray) -> np.ndarray:

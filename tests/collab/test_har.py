@@ -103,3 +103,15 @@ def test_the_stacked_windows_are_classified_as_each_window_alone():
         for k, w in zip(truth, windows):
             expected[k, GESTURES.index(recognizer.classify(w).gesture)] += 1
         assert np.array_equal(recognizer.confusion(40, 5), expected / 40)
+
+
+def test_the_poses_of_a_window_are_each_times_pose_alone():
+    """A window's frames are computed at once: each frame is the pose of its time alone, bit for bit."""
+    from cobot_drake.collab.har import Person, Repetition, poses
+    rng = np.random.default_rng(4)
+    for k in range(60):
+        gesture = GESTURES[k % len(GESTURES)]
+        person, rep = Person.sample(rng), Repetition.sample(rng)
+        times = [0.0, 1.2 / person.pace, *rng.uniform(0.0, 4.0, 6)]
+        window = poses(gesture, times, person, rep)
+        assert all(np.array_equal(window[i], pose(gesture, t, person, rep)) for i, t in enumerate(times))
