@@ -47,6 +47,28 @@ def test_sigkill_after_the_first_run_then_resume_gives_identical_files(tmp_path,
     assert _files(out) == uninterrupted
 
 
+def test_ctrl_c_in_a_one_job_experiment_keeps_its_finished_runs(tmp_path, uninterrupted, monkeypatch):
+    """One job runs its runs in the command's process: Ctrl-C there ends the command with 130 and
+    the finished runs kept, and the rerun resumes to the files of an uninterrupted experiment."""
+    from cobot_drake.study import runs
+    real, started = runs.run_folder, []
+
+    def interrupted_at_the_second(*args, **kwargs):
+        started.append(args[:2])
+        if len(started) == 2:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+    monkeypatch.setattr(runs, "run_folder", interrupted_at_the_second)
+    out = tmp_path / "exp"
+    stopped = run_cli([*ARGS, "--out", out])
+    assert stopped.returncode == 130 and "rerun the same command to resume" in stopped.stderr, stopped.stderr
+    assert len(list(out.glob("runs/*/scenario_*/summary.json"))) == 1 and not (out / "table1.json").exists()
+    monkeypatch.setattr(runs, "run_folder", real)
+    resumed = run_cli([*ARGS, "--out", out])
+    assert resumed.returncode == 0, resumed.stderr
+    assert _files(out) == uninterrupted
+
+
 def test_a_half_written_run_folder_is_never_taken_as_complete(tmp_path, uninterrupted):
     out = tmp_path / "exp"
     # a run killed while writing (its .partial folder), and a final folder without its summary
