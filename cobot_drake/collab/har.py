@@ -143,7 +143,8 @@ def features(joints: np.ndarray) -> np.ndarray:
     ``joints`` is one window (frames, 15, 3) or a stack of them (n, frames, 15, 3): one row each."""
     joints = np.asarray(joints, dtype=float)
     if joints.ndim not in (3, 4) or joints.shape[-2:] != (len(JOINTS), 3):
-        raise ValueError(f"expected joints shaped (frames, {len(JOINTS)}, 3), got {joints.shape}")
+        raise ValueError(f"expected joints shaped (frames, {len(JOINTS)}, 3) or a stack of them (n, frames, "
+                         f"{len(JOINTS)}, 3), got {joints.shape}")
     torso = joints[..., _J["torso"], :]
     rel = joints - torso[..., None, :]
     lead = joints.shape[:-3]

@@ -103,6 +103,8 @@ def test_the_stacked_windows_are_classified_as_each_window_alone():
         for k, w in zip(truth, windows):
             expected[k, GESTURES.index(recognizer.classify(w).gesture)] += 1
         assert np.array_equal(recognizer.confusion(40, 5), expected / 40)
+    with pytest.raises(ValueError, match=r"\(frames, 15, 3\) or a stack of them .* got \(10, 15\)"):
+        features(np.zeros((10, 15)))
 
 
 def test_the_poses_of_a_window_are_each_times_pose_alone():
