@@ -175,13 +175,19 @@ def _sample_parts(gesture: str, rng: np.random.Generator, config: HARConfig) -> 
 
 
 @functools.lru_cache(maxsize=4)
-def _windows(config: HARConfig, per_class: int, seed: int) -> tuple[tuple[int, np.ndarray, np.ndarray], ...]:
+def _windows(config: HARConfig, per_class: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``per_class`` sampled windows of each gesture in turn, from one generator of ``seed``, as
-    (gesture index, clean window, unit noise). ``config`` has no sensor noise: the draws do not
-    depend on it, so every noise level scales the same ones (common random numbers, e.g. for
+    (gesture indices, clean windows, unit noises), the windows stacked (n, frames, 15, 3) and
+    read-only (they are cached). ``config`` has no sensor noise: the draws do not depend on it, so
+    every noise level scales the same ones (common random numbers, e.g. for
     :func:`noise_for_error`'s bisection)."""
     rng = np.random.default_rng(seed)
-    return tuple((k, *_sample_parts(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(per_class))
+    drawn = [(k, *_sample_parts(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(per_class)]
+    stacks = (np.array([k for k, _, _ in drawn]), np.stack([clean for _, clean, _ in drawn]),
+              np.stack([unit for _, _, unit in drawn]))
+    for a in stacks:
+        a.flags.writeable = False
+    return stacks
 
 
 def _noisy_windows(config: HARConfig, per_class: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -189,9 +195,8 @@ def _noisy_windows(config: HARConfig, per_class: int, seed: int) -> tuple[np.nda
     sensor noise: the windows ``sample_window`` gives from one generator of ``seed``, drawn
     ``per_class`` per gesture in turn."""
     quiet, sigma = dataclasses.replace(config, sensor_noise_m=0.0), config.sensor_noise_m
-    drawn = _windows(quiet, per_class, seed)
-    return (np.array([k for k, _, _ in drawn]),
-            np.stack([clean for _, clean, _ in drawn]) + sigma * np.stack([unit for _, _, unit in drawn]))
+    truth, clean, unit = _windows(quiet, per_class, seed)
+    return truth, clean + sigma * unit
 
 
 @dataclass(frozen=True)
