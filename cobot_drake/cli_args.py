@@ -74,7 +74,8 @@ def add_seed_argument(p) -> None:
 
 
 def add_executor_arguments(p) -> None:
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="local worker processes (default: one a core; 1 runs them in this process)")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                   help="local worker processes (default: one a core; 1 runs them in this process)")
     p.add_argument("--cluster", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (tcp://host:8786), "
                    "or on a Dask LocalCluster with 'local' or 'local:N'; the files are the same as with --jobs")
 

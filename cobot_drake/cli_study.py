@@ -27,7 +27,8 @@ def _kernels(base, conditions) -> tuple[str, ...]:
 
 
 def _add_engine_argument(p) -> None:
-    p.add_argument("--engine", choices=["diagram", "runner"], default="diagram",
+    from cobot_drake.study import ENGINES
+    p.add_argument("--engine", choices=ENGINES, default="diagram",
                    help="the Drake diagram (default) or the plant-free runner: the same task logs, faster")
 
 

@@ -64,6 +64,11 @@ def progress_bar(total: int, initial: int = 0, desc: str = "", unit: str = "run"
                 disable=not enabled, dynamic_ncols=tty, mininterval=0.5 if tty else 10.0, ascii=not tty, leave=True)
 
 
+def _bar(n_items: int, desc: str, progress: bool, initial: int, total: int | None):
+    """An executor's bar over its ``n_items`` runs, after ``initial`` done (of ``total``, default all)."""
+    return progress_bar(initial + n_items if total is None else total, initial, desc, enabled=progress)
+
+
 class LocalPool:
     """``jobs`` spawned worker processes on this machine (``concurrent.futures``)."""
 
@@ -92,7 +97,7 @@ class LocalPool:
     def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,
                        initial: int = 0, total: int | None = None) -> Iterator:
         items = list(items)
-        with progress_bar(initial + len(items) if total is None else total, initial, desc, enabled=progress) as bar:
+        with _bar(len(items), desc, progress, initial, total) as bar:
             todo, attempts = list(items), 0
             while todo:
                 pool = self._new_pool()
@@ -133,7 +138,7 @@ class InProcess:
     def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,
                        initial: int = 0, total: int | None = None) -> Iterator:
         items = list(items)
-        with progress_bar(initial + len(items) if total is None else total, initial, desc, enabled=progress) as bar:
+        with _bar(len(items), desc, progress, initial, total) as bar:
             for item in items:
                 result = fn(*item)
                 bar.update(1)
@@ -183,7 +188,7 @@ class DaskExecutor:
                        initial: int = 0, total: int | None = None) -> Iterator:
         from distributed import as_completed
         items = list(items)
-        with progress_bar(initial + len(items) if total is None else total, initial, desc, enabled=progress) as bar:
+        with _bar(len(items), desc, progress, initial, total) as bar:
             futures = {}
             for item in items:
                 futures[self.client.submit(fn, *item, pure=False)] = item

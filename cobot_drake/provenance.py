@@ -84,9 +84,11 @@ class FolderError(ValueError):
 def _setting_differences(old: dict, new: dict, shown: int = 3) -> str:
     """Which settings differ, each as 'name there -> here' (unset where one lacks it), the first
     ``shown`` of them, each value cut to 40 characters."""
+    unset = object()
+
     def value(d, k):
         return "unset" if k not in d else (repr(d[k]) if len(repr(d[k])) <= 40 else repr(d[k])[:37] + "...")
-    keys = sorted(k for k in old.keys() | new.keys() if old.get(k, ()) != new.get(k, ()) or (k in old) != (k in new))
+    keys = sorted(k for k in old.keys() | new.keys() if old.get(k, unset) != new.get(k, unset))
     more = f" and {len(keys) - shown} more" if len(keys) > shown else ""
     return ", ".join(f"{k} {value(old, k)} there, {value(new, k)} here" for k in keys[:shown]) + more
 

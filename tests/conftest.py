@@ -20,22 +20,17 @@ def edited_model(tmp_path: Path, name: str, old: str, new: str) -> Path:
     return path
 
 
-class CliResult:
-    """What a command left: its exit code and its stdout and stderr, as ``subprocess.run`` gives them."""
-
-    def __init__(self, returncode: int, stdout: str, stderr: str):
-        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
-
-
-def run_cli(args, cwd: Path | None = None) -> CliResult:
-    """``run_scenario.py ARGS`` run in this process (``cobot_drake.cli.main``), its streams captured
-    and its exit code returned as a subprocess's would be. A command's own start (a fresh
-    interpreter, its imports, the compiled kernels loaded) costs about 2 CPU s, so only the tests of
-    the entry point itself, of a kill or of what a fresh process sees start one. An exception that
+def run_cli(args, cwd: Path | None = None):
+    """``run_scenario.py ARGS`` run in this process (``cobot_drake.cli.main``): its exit code and
+    captured streams in a ``subprocess.CompletedProcess``, as ``subprocess.run`` gives a
+    subprocess's. A command's own start (a fresh interpreter, its imports, the compiled kernels
+    loaded) costs about 2 CPU s, so only the tests of the entry point itself, of a kill or of what a
+    fresh process sees start one. An exception that
     escapes the command fails the test, as its traceback on a subprocess's stderr would."""
     import contextlib
     import io
     import os
+    import subprocess
     import warnings
     from cobot_drake.cli import main
     out, err, shown, here = io.StringIO(), io.StringIO(), warnings.showwarning, os.getcwd()
@@ -52,7 +47,7 @@ def run_cli(args, cwd: Path | None = None) -> CliResult:
     finally:
         warnings.showwarning = shown
         os.chdir(here)
-    return CliResult(int(code or 0), out.getvalue(), err.getvalue())
+    return subprocess.CompletedProcess(args, int(code or 0), out.getvalue(), err.getvalue())
 
 
 def reference_file(name: str) -> Path:

@@ -13,7 +13,7 @@ from ..scenario import FIELDS, ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, DEFAULT_CONDITIONS
 from .folders import output_folder, replacing, save_figure
-from .runs import ENGINES, load_runs, run_all
+from .runs import check_engine, load_runs, run_all
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
@@ -83,8 +83,7 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
     local processes or the Dask ``cluster``), each point in its folder ``out/AXIS=VALUE``, on
     ``engine`` (:data:`.runs.ENGINES`: the same task logs). Writes one tidy CSV, ``ablation.csv``,
     and a plot per axis."""
-    if engine not in ENGINES:
-        raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
+    check_engine(engine)
     import csv
     points = [(axis, v, out / f"{axis}={v:g}", ABLATION_AXES[axis].apply(base_cfg, v))
               for axis, values in axes.items() for v in values]

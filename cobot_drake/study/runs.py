@@ -42,6 +42,12 @@ def run_dir(out: Path, condition: str, k: int) -> Path:
 ENGINES = ("diagram", "runner")  # the Drake diagram, or the plant-free runner (the same task logs)
 
 
+def check_engine(engine: str) -> None:
+    """A ValueError naming the engines unless ``engine`` is one of :data:`ENGINES`."""
+    if engine not in ENGINES:
+        raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
+
+
 def run_folder(condition: str, k: int, cfg: ScenarioConfig, out: Path, engine: str = "diagram") -> str:
     """Run scenario ``k`` of ``condition`` (its config ``cfg``) on ``engine`` and write its folder,
     ``run_dir(out, condition, k)``, atomically: the one record of a run for every study."""
@@ -82,8 +88,7 @@ def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: in
     several times faster. ``jobs`` local worker processes, or the Dask ``cluster``
     (:func:`cobot_drake.executor.make_executor`); the files do not depend on either. ``progress``:
     show a progress bar on stderr. Holds ``out``'s lock (:func:`output_folder`) throughout."""
-    if engine not in ENGINES:
-        raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")
+    check_engine(engine)
     conditions = conditions_from(tuple(conditions) + (("proactive_offline",) if offline_robot else ()))
     for c in conditions:  # a condition that cannot be configured fails here, before any run
         CONDITIONS[c].config(base_cfg, 0)
