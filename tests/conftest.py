@@ -109,3 +109,16 @@ def pytest_sessionfinish(session, exitstatus):
     if before is not None and after != before:
         print(f"\nthe tests changed tracked files of the checkout:\n{after}", flush=True)
         session.exitstatus = 1
+
+
+def pytest_collection_modifyitems(config, items):
+    """The tests that share a module- or session-scoped fixture of this suite run on one xdist
+    worker (``--dist loadgroup``, set in pyproject.toml), so the fixture is built once, not once a
+    worker. A test that shares none is dealt out as before."""
+    for item in items:
+        info = getattr(item, "_fixtureinfo", None)
+        shared = sorted(f"{defs[-1].baseid}::{name}" for name, defs in (info.name2fixturedefs if info else {}).items()
+                        if defs and defs[-1].scope in ("module", "package", "session")
+                        and defs[-1].baseid.startswith("tests"))
+        if shared:
+            item.add_marker(pytest.mark.xdist_group(shared[0]))

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 from cobot_drake.live import CONNECTED, ENTER, TIMEOUT, serve_until_interrupted, wait_for_viewer
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -86,8 +87,7 @@ def _cli(tmp_path, *extra):
 
 
 def test_no_wait_runs_unattended(tmp_path):
-    proc = subprocess.run(_cli(tmp_path, "--no-wait"), capture_output=True, text=True, timeout=300,
-                          stdin=subprocess.DEVNULL)
+    proc = run_cli(_cli(tmp_path, "--no-wait")[2:])
     assert proc.returncode == 0, proc.stderr
     assert "Meshcat: http://localhost" in proc.stderr and "waiting for a browser" not in proc.stderr
     assert (tmp_path / "summary.json").is_file()
@@ -120,8 +120,7 @@ def test_a_live_run_waits_then_serves_its_replay_until_ctrl_c(tmp_path):
 
 
 def test_meshcat_host_beyond_localhost_warns(tmp_path):
-    proc = subprocess.run(_cli(tmp_path, "--no-wait", "--meshcat-host", "0.0.0.0"), capture_output=True, text=True,
-                          timeout=300, stdin=subprocess.DEVNULL)
+    proc = run_cli(_cli(tmp_path, "--no-wait", "--meshcat-host", "0.0.0.0")[2:])
     assert proc.returncode == 0, proc.stderr
     assert "warning: Meshcat listens on 0.0.0.0, not only on localhost" in proc.stderr
     assert "Meshcat: http://" in proc.stderr

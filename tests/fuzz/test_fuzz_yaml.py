@@ -2,6 +2,7 @@
 the world runs) or raises a typed error naming the file (ConfigError, ModelError), never another
 exception."""
 
+import functools
 import shutil
 import warnings
 from pathlib import Path
@@ -11,7 +12,7 @@ import yaml
 from hypothesis import given, settings, strategies as st
 
 from cobot_drake.cell import make_cell
-from cobot_drake.collab.config import ConfigError
+from cobot_drake.collab.config import SAFE_LOADER, ConfigError
 from cobot_drake.collab.episode import ScenarioRunner
 from cobot_drake.collab.robot_models import load_proactive_clock, load_proactive_model
 from cobot_drake.pomdp.model import ModelError
@@ -21,6 +22,14 @@ from tests.conftest import FUZZ_EXAMPLES
 from tests.fuzz.mutate import mutated_data
 
 TYPED = (ConfigError, ModelError)
+SAFE_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)  # libyaml where it is built in: the same YAML
+
+
+@functools.cache
+def _shipped(name: str) -> tuple[str, object]:
+    """A shipped model file's text and its data, read once (every example mutates a deep copy)."""
+    text = (shipped_models_dir() / name).read_text()
+    return text, yaml.load(text, Loader=SAFE_LOADER)
 
 
 def _world(robot):
@@ -63,9 +72,9 @@ def models_copy(tmp_path_factory):
 @settings(max_examples=max(10, FUZZ_EXAMPLES // 3))  # each example loads a whole world: a third of the budget
 @given(data=st.data())
 def test_mutated_model_yaml_loads_or_is_a_typed_error(models_copy, name, data):
-    original = (shipped_models_dir() / name).read_text()
-    mutated = data.draw(mutated_data(yaml.safe_load(original)))
-    text = yaml.safe_dump(mutated, sort_keys=False) if data.draw(st.integers(0, 9)) else \
+    original, parsed = _shipped(name)
+    mutated = data.draw(mutated_data(parsed))
+    text = yaml.dump(mutated, Dumper=SAFE_DUMPER, sort_keys=False) if data.draw(st.integers(0, 9)) else \
         original[:data.draw(st.integers(0, len(original)))]  # or the file cut short
     path = models_copy / name
     path.write_text(text)

@@ -47,26 +47,35 @@ def test_a_tiny_calibration_report(tmp_path):
     assert "| row | ours | authors | accepted range | tolerance | n (ours) | pass |" in md
 
 
-def test_the_calibrate_command(tmp_path):
-    proc = run_cli(["calibrate", "--scenarios", "1", "--reactions", "paper", "--jobs", "1", "--out", tmp_path])
+def test_the_calibrate_command(calibrated):
+    out, proc = calibrated
     assert proc.returncode == 0, proc.stderr
-    assert "rows pass" in proc.stdout and (tmp_path / "calibration.md").is_file()
+    assert "rows pass" in proc.stdout and (out / "calibration.md").is_file()
+    assert json.loads((out / "calibration.json").read_text())["reactions"] == "paper"  # the default human
     bad = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "0"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "--scenarios" in bad.stderr
 
 
 def _calibrate_cli(out: Path, *extra) -> list[str]:
-    return [sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "2", "--jobs", "1",
+    """A calibration of one scenario: three runs (the human alone, the proactive and the reactive robot)."""
+    return [sys.executable, str(REPO / "run_scenario.py"), "calibrate", "--scenarios", "1", "--jobs", "1",
             "--out", str(out), *extra]
 
 
-def test_a_killed_calibration_resumes_to_the_files_of_an_uninterrupted_one(tmp_path):
+@pytest.fixture(scope="module")
+def calibrated(tmp_path_factory):
+    """One uninterrupted calibration (its folder and the command's result), read by several tests."""
+    out = tmp_path_factory.mktemp("calibration") / "whole"
+    return out, run_cli(_calibrate_cli(out)[2:])
+
+
+def test_a_killed_calibration_resumes_to_the_files_of_an_uninterrupted_one(tmp_path, calibrated):
     from tests.study.killing import files as _files, kill_after_the_first_run
-    whole = tmp_path / "whole"
-    assert run_cli(_calibrate_cli(whole)[2:]).returncode == 0
+    whole, proc = calibrated
+    assert proc.returncode == 0, proc.stderr
     out = tmp_path / "killed"
-    assert 1 <= kill_after_the_first_run(_calibrate_cli(out), out) < 6 and not (out / "calibration.json").exists()
+    assert 1 <= kill_after_the_first_run(_calibrate_cli(out), out) < 3 and not (out / "calibration.json").exists()
     resumed = run_cli(_calibrate_cli(out)[2:])
     assert resumed.returncode == 0, resumed.stderr
     assert _files(out) == _files(whole)

@@ -108,20 +108,26 @@ def test_a_task_nobody_completes_fails_at_t_max(monkeypatch):
 RUN = ["--robot", "proactive", "--tasks", "2", "--seed", "5"]
 
 
-def test_same_seed_gives_byte_identical_tasks_csv(tmp_path):
-    """A fresh process (its own hash seed) and this one write the same bytes."""
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """One run of ``RUN`` in this process, recorded: its folder (with ``replay.html``)."""
+    out = tmp_path_factory.mktemp("recorded") / "r"
+    proc = run_cli([*RUN, "--out", out, "--record", out / "replay.html"])
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def test_same_seed_gives_byte_identical_tasks_csv(tmp_path, recorded):
+    """A fresh process (its own hash seed) and this one write the same bytes, recorded or not."""
     a = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), *RUN, "--out", str(tmp_path / "a")],
                        capture_output=True, text=True, timeout=600)
-    b = run_cli([*RUN, "--out", tmp_path / "b"])
-    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    assert a.returncode == 0, a.stderr
     for name in ("tasks.csv", "steps.csv", "summary.json"):
-        assert filecmp.cmp(tmp_path / "a" / name, tmp_path / "b" / name, shallow=False), name
+        assert filecmp.cmp(tmp_path / "a" / name, recorded / name, shallow=False), name
 
 
-def test_recording_is_self_contained(tmp_path):
-    proc = run_cli([*RUN, "--out", tmp_path / "r", "--record", tmp_path / "r" / "replay.html"])
-    assert proc.returncode == 0, proc.stderr
-    html = (tmp_path / "r" / "replay.html").read_text()
+def test_recording_is_self_contained(recorded):
+    html = (recorded / "replay.html").read_text()
     assert "<script src" not in html and len(html) > 100_000
     assert _recorded_paths_contain(html, b"/cobot/belief")  # the belief bars are in the recording
     assert _recorded_paths_contain(html, b"mannequin")
