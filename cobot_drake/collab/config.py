@@ -8,6 +8,8 @@ the outcomes not listed. Rows must sum to 1 (±1e-6).
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -62,11 +64,20 @@ def model_files(models_dir=None) -> dict[str, Path]:
 SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
-def load_yaml(path, allow_empty: bool = False) -> tuple[Path, dict]:
-    """Read a YAML mapping; ``allow_empty`` reads an empty file as an empty mapping."""
+@functools.lru_cache(maxsize=128)
+def _parsed(text: str):
+    """A YAML text's data, parsed once a process: every run of a study reads the same files, and a
+    copy of the data costs a tenth of parsing it again (the constructors are Python)."""
+    return yaml.load(text, Loader=SAFE_LOADER)
+
+
+def load_yaml(path, allow_empty: bool = False, text: str | None = None) -> tuple[Path, dict]:
+    """Read a YAML mapping; ``allow_empty`` reads an empty file as an empty mapping; ``text``, the
+    file's text already read, is parsed instead of reading it again. The data is the caller's own
+    (a copy of the parse of that text)."""
     path = Path(path)
     try:
-        data = yaml.load(path.read_text(), Loader=SAFE_LOADER)
+        data = copy.deepcopy(_parsed(path.read_text() if text is None else text))
     except OSError as exc:
         raise ConfigError(path, "<file>", str(path), f"cannot read: {exc.strerror}") from None
     except yaml.YAMLError as exc:

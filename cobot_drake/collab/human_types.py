@@ -8,6 +8,7 @@ not registered is an error, never "normal"."""
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -92,13 +93,27 @@ def _policy_from(mdp: POMDP, kind: str, temperature: float) -> np.ndarray:
     if kind == "greedy":
         p = np.zeros((mdp.n_states, mdp.n_actions))
         p[np.arange(mdp.n_states), sol.policy] = 1.0
-        return p
-    return sol.softmax_policy(temperature)
+    else:
+        p = sol.softmax_policy(temperature)
+    p.setflags(write=False)  # shared by every cell that loads the same file (as the MDP's tables are)
+    return p
 
 
 def load_human_type(path) -> HumanType:
-    """A human type from its YAML file (see ``models/human_normal.yaml`` for the format)."""
-    path, data = load_yaml(path)
+    """A human type from its YAML file (see ``models/human_normal.yaml`` for the format). A file
+    read before with the same text gives the same (immutable) type without solving its MDP again:
+    every run of a study loads the same four files."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError:  # load_yaml names the file and why it cannot be read
+        return _load_human_type.__wrapped__(path, None)
+    return _load_human_type(path, text)
+
+
+@functools.lru_cache(maxsize=64)  # keyed by the path and the whole text: an edited file is read afresh
+def _load_human_type(path: Path, text: str | None) -> HumanType:
+    path, data = load_yaml(path, text=text)
     f = Fields(path, "", data, ["type", "description", "discount", "policy", "grasp_failure_scale",
                                 "rewards", "action_costs", "transitions", "ground_truth", "colour", "onset"])
     name = f.string("type")

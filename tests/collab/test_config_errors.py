@@ -107,3 +107,17 @@ def test_the_fast_loader_reads_every_shipped_model_as_the_safe_loader_does():
     assert len(yaml_files) >= 10
     for path in yaml_files:
         assert load_yaml(path)[1] == yaml.safe_load(path.read_text()), path.name
+
+
+def test_a_file_read_again_gives_its_data_afresh_each_a_copy_of_its_own(tmp_path):
+    """load_yaml parses a text once a process: the data of a file read again is equal and never the
+    same object (a caller may change it), and a file edited on the same path reads as edited."""
+    from cobot_drake.collab.config import load_yaml
+    path = tmp_path / "m.yaml"
+    path.write_text("a: [1, 2]\nb: {c: x}\n")
+    first = load_yaml(path)[1]
+    first["a"].append(3)
+    first["b"]["c"] = "changed"
+    assert load_yaml(path)[1] == {"a": [1, 2], "b": {"c": "x"}}
+    path.write_text("a: [1]\n")
+    assert load_yaml(path)[1] == {"a": [1]}

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from cobot_drake.collab.human_types import HUMAN_ACTIONS, HUMAN_STATES, default_human_types
+from cobot_drake.collab.config import ConfigError
 from cobot_drake.collab.human import Human
 from cobot_drake.collab.human_types import Counters
 from cobot_drake.collab.reactions import Reactions, load_reactions
@@ -31,6 +32,25 @@ def test_every_type_loads_with_reasoned_numbers(types):
 # --- reaction rules, one by one ------------------------------------------------------------
 R = Reactions(warn_when_not_needed=0.9, approve_when_tired=0.95, distraction_steps_for_full_approval=4,
               approve_after_failure=0.8, trust_probability=2 / 3, distrust_approval_scale=0.5)
+
+
+def test_a_type_file_read_again_is_the_same_type_and_an_edited_one_is_read_afresh(tmp_path):
+    """Loading is cached by the file's path and whole text: the same text gives the same immutable
+    type, an edit on the same path gives the edit (its MDP solved again)."""
+    import shutil
+    from cobot_drake.collab.config import shipped_models_dir
+    from cobot_drake.collab.human_types import load_human_type
+    path = tmp_path / "human_normal.yaml"
+    shutil.copy(shipped_models_dir() / "human_normal.yaml", path)
+    first = load_human_type(path)
+    assert load_human_type(path) is first
+    assert not first.policy.flags.writeable and not first.mdp.T.flags.writeable  # nothing can change a shared one
+    path.write_text(path.read_text().replace("type: normal", "type: careful", 1))
+    edited = load_human_type(path)
+    assert edited.name == "careful" and first.name == "normal"
+    path.unlink()
+    with pytest.raises(ConfigError, match="cannot read"):
+        load_human_type(path)  # a file gone is an error, never the type it held
 
 
 def test_rule_warns_when_help_is_not_needed():
