@@ -3,9 +3,6 @@ as the robot of the diagram and as a Table 1 condition. Tests that read the auth
 model skip when ../shared is absent."""
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
@@ -16,10 +13,7 @@ from cobot_drake.pomdp import write_pomdpx
 from cobot_drake.pomdp.problems import tiger
 from cobot_drake.scenario import ScenarioConfig
 
-from .conftest import reference_file
-from tests.conftest import run_cli
-
-REPO = Path(__file__).resolve().parents[1]
+from .conftest import reference_file, run_cli
 
 
 def test_the_default_reactive_robot_follows_the_authors_rules():
@@ -67,7 +61,6 @@ def test_the_experiment_takes_the_authors_proactive_condition(tmp_path):
 
 
 def test_the_authors_condition_without_its_model_is_a_usage_error(tmp_path):
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "experiment", "--scenarios", "1", "--tasks",
-                           "1", "--conditions", "authors_proactive", "--robot-model", str(tmp_path / "none.pomdpx"),
-                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=120)
+    proc = run_cli(["experiment", "--scenarios", "1", "--tasks", "1", "--conditions", "authors_proactive",
+                    "--robot-model", tmp_path / "none.pomdpx", "--out", tmp_path])
     assert proc.returncode == 2 and "robot-model" in proc.stderr and "Traceback" not in proc.stderr

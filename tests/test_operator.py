@@ -2,9 +2,6 @@
 
 import csv
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
@@ -12,8 +9,7 @@ from cobot_drake.cell import make_cell
 from cobot_drake.collab.episode import ScenarioRunner
 from cobot_drake.collab.operator import BUTTONS, OperatorChoices
 from cobot_drake.scenario import ScenarioConfig
-
-REPO = Path(__file__).resolve().parents[1]
+from tests.conftest import run_cli
 
 
 def _msgpack_map(d: dict) -> bytes:
@@ -66,10 +62,8 @@ def test_a_meshcat_button_press_is_performed(tmp_path):
 
 
 def test_the_operator_run_writes_its_choices(tmp_path):
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1",
-                           "--human", "operator", "--meshcat", "--no-wait", "--realtime-rate", "0",
-                           "--out", str(tmp_path)], capture_output=True, text=True, timeout=300,
-                          stdin=subprocess.DEVNULL)
+    proc = run_cli(["--robot", "none", "--tasks", "1", "--human", "operator", "--meshcat", "--no-wait",
+                    "--realtime-rate", "0", "--out", tmp_path])
     assert proc.returncode == 0, proc.stderr
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["human"] == "operator" and summary["choices"] == 0

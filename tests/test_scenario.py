@@ -10,6 +10,7 @@ import pytest
 from cobot_drake.collab.config import ConfigError
 from cobot_drake.pomdp.planners import PLANNERS, make_planner
 from cobot_drake.scenario import FIELDS, PlannerConfig, ScenarioConfig, load_scenario
+from tests.conftest import run_cli
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -129,8 +130,7 @@ def test_the_schema_is_light():
 
 
 def test_the_flags_come_from_the_schema():
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--help"], capture_output=True, text=True,
-                          timeout=120)
+    proc = run_cli(["--help"])
     for spec in FIELDS.values():
         if spec.cli:
             assert spec.cli in proc.stdout, spec.cli
@@ -150,7 +150,6 @@ def test_each_robot_has_its_builder_and_its_own_settings():
     assert settings_of_other_robots(ScenarioConfig(robot="reactive", learning="off", hazards="late")) == \
         ("learning", "hazards")
     assert settings_of_other_robots(ScenarioConfig(robot="proactive", reactive_rules="ours")) == ("reactive_rules",)
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "reactive", "--learning", "off",
-                           "--tasks", "1"], capture_output=True, text=True, timeout=120)
+    proc = run_cli(["--robot", "reactive", "--learning", "off", "--tasks", "1"])
     assert proc.returncode == 2 and "--learning configures the proactive robot" in proc.stderr
     assert "Traceback" not in proc.stderr

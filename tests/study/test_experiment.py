@@ -125,11 +125,9 @@ def test_ablation_writes_a_tidy_csv_and_a_plot_per_axis(tmp_path):
     assert len(rows) == 2 * 2 + 2 + 3 + 1
     for axis in axes:
         assert (tmp_path / f"ablation_{axis}.png").read_bytes()[:4] == b"\x89PNG"
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--trust-probability",
-                           "2"], capture_output=True, text=True, timeout=120)
+    proc = run_cli(["ablation", "--trust-probability", "2"])
     assert proc.returncode == 2 and "--trust-probability values must lie in [0, 1]" in proc.stderr
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "ablation", "--despot-trials", "2.5"],
-                          capture_output=True, text=True, timeout=120)
+    proc = run_cli(["ablation", "--despot-trials", "2.5"])
     assert proc.returncode == 2 and "--despot-trials values must lie in [1, 1e+07]" in proc.stderr
 
 

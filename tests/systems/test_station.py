@@ -199,8 +199,7 @@ def _recorded_paths_contain(html: str, needle: bytes) -> bool:
     (["--robot", "none", "--planner", "sarsop"], "unknown planner"),
 ])
 def test_cli_misuse_exit_2(argv, message):
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), *argv], capture_output=True, text=True,
-                          timeout=120)
+    proc = run_cli(argv)  # a real process's misuse: test_bad_scenario_file_names_file_key_and_value
     assert proc.returncode == 2 and message in proc.stderr and "Traceback" not in proc.stderr
 
 
@@ -274,9 +273,7 @@ def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_pa
     models = tmp_path / "models"
     shutil.copytree(REPO / "models", models)
     (models / "timing.yaml").write_text((models / "timing.yaml").read_text().replace("t_max: [30.0,", "t_max: [-1,"))
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "1",
-                           "--out", str(out), "--models-dir", str(models), "--overwrite"], capture_output=True, text=True,
-                          timeout=120)
+    proc = run_cli(["--robot", "none", "--tasks", "1", "--out", out, "--models-dir", models, "--overwrite"])
     assert proc.returncode == 2 and "timing.yaml" in proc.stderr and "t_max" in proc.stderr
     assert sorted(p.name for p in out.iterdir()) == ["tasks.csv"]
     assert (out / "tasks.csv").read_text() == "the earlier run's tasks\n"
@@ -312,9 +309,7 @@ def test_an_interrupted_single_run_does_not_promise_a_resume(monkeypatch, tmp_pa
 
 def test_a_record_path_that_cannot_be_written_is_refused_before_simulating(tmp_path):
     record = Path("/proc/no-such-folder/replay.html")
-    proc = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "--robot", "none", "--tasks", "40",
-                           "--out", str(tmp_path / "o"), "--record", str(record)], capture_output=True, text=True,
-                          timeout=120)
+    proc = run_cli(["--robot", "none", "--tasks", "40", "--out", tmp_path / "o", "--record", record])
     assert proc.returncode == 2 and "/proc/no-such-folder" in proc.stderr, proc.stderr
     out = tmp_path / "o"
     assert not (out / "tasks.csv.partial").exists() and not (out / "tasks.csv").exists()  # before the first task
