@@ -156,7 +156,12 @@ class ArrayTree:
             if len(arrays[0]) - used >= free:
                 return arrays
             size = max(2 * len(arrays[0]), used + free)
-            return [np.concatenate([a[:used], np.empty((size - used, a.shape[1]), a.dtype)]) for a in arrays]
+            out = []
+            for a in arrays:  # only the rows in use are copied: the rest stay untouched (no page is written)
+                b = np.empty((size, a.shape[1]), a.dtype)
+                b[:used] = a[:used]
+                out.append(b)
+            return out
 
         self.vint, self.vflt = grow([self.vint, self.vflt], used_v, nodes)
         self.qint, self.qflt = grow([self.qint, self.qflt], used_q, action_nodes)
