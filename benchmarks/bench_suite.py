@@ -1,14 +1,18 @@
 """The test suite's CPU time beside a baseline commit's suite, run one after the other.
 
     git worktree add /tmp/base ffa3fdc
-    python benchmarks/bench_suite.py --baseline-src /tmp/base [--rounds 1]
+    python benchmarks/bench_suite.py --baseline-src /tmp/base [--rounds 1] [--one-mode]
 
-Each round runs our suite as ``make test`` runs it (two xdist workers, bytecode kept), then the
-baseline's as its ``make test`` ran it (``python -m pytest -q`` in its checkout, one process), then
-ours again, so a drift of the machine between the runs shows as the spread of our two figures. A
-suite's CPU time is its processes' user time (``RUSAGE_CHILDREN``: every process it started and
-waited for). Warm both checkouts' numba caches first (a ``make test`` here, one run of the
-baseline's suite there): a first run also compiles the kernels.
+Each round runs our suite as ``make test`` runs it (two xdist workers, bytecode kept) and in one
+process, then the baseline's as its ``make test`` ran it (``python -m pytest -q`` in its checkout,
+one process), then ours again in one process and on two workers, so a drift of the machine between
+the runs shows as the spread of our figures. ``--one-mode`` runs ours on two workers only (ours,
+baseline, ours). A suite's CPU time is its processes' user time (``RUSAGE_CHILDREN``: every
+process it started and waited for). Two workers cost more CPU than one process for the same tests
+(each worker imports and collects everything, and the two contend for the machine), so both are
+reported: one process is the suite's own cost, like for like with the baseline's one process; two
+workers are what a developer runs. Warm both checkouts' numba caches first (a ``make test`` here,
+one run of the baseline's suite there): a first run also compiles the kernels.
 
 An older checkout whose package reads ``cobot_drake/systems`` and ``cobot_drake/models`` (the
 layout an install made) gets those two links to its top-level folders, and the benchmark says so.
@@ -48,7 +52,8 @@ def suite_cpu(cmd: list[str], cwd: Path, env: dict) -> tuple[float, float, str]:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--baseline-src", type=Path, required=True, help="a checkout of the baseline commit")
-    p.add_argument("--rounds", type=int, default=1, help="ours, baseline, ours: this many times (default 1)")
+    p.add_argument("--rounds", type=int, default=1, help="the runs of a round, this many times (default 1)")
+    p.add_argument("--one-mode", action="store_true", help="ours on two workers only, not in one process too")
     args = p.parse_args(argv)
     base = args.baseline_src.resolve()
     if not (base / "tests").is_dir():
@@ -62,25 +67,30 @@ def main(argv=None) -> int:
             print(f"linked {link} -> ../{name} (the layout its package reads)")
     ours_env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "", "DRAKE_ALLOW_NETWORK": "meshcat"}
     base_env = {**os.environ, "PYTHONPATH": str(base), "DRAKE_ALLOW_NETWORK": "meshcat"}
-    ours_cmd = [sys.executable, "-m", "pytest", "-q", "-n", "2", "-p", "no:cacheprovider"]
-    base_cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+    two = ("ours, two workers", [sys.executable, "-m", "pytest", "-q", "-n", "2", "-p", "no:cacheprovider"])
+    one = ("ours, one process", [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"])
+    baseline = ("baseline", [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"])
+    order = [two, baseline, two] if args.one_mode else [two, one, baseline, one, two]
     rows = []
     for r in range(args.rounds):
-        for who, cmd, cwd, env in (("ours", ours_cmd, REPO, ours_env), ("baseline", base_cmd, base, base_env),
-                                   ("ours", ours_cmd, REPO, ours_env)):
+        for who, cmd in order:
+            cwd, env = (base, base_env) if who == "baseline" else (REPO, ours_env)
             user, wall, last = suite_cpu(cmd, cwd, env)
-            rows.append((who, user, wall, last))
-            print(f"round {r + 1}, {who:8s}: {user / 60:5.2f} CPU min, {wall:6.1f} s wall  ({last})", flush=True)
-    ours = [u for w, u, _, _ in rows if w == "ours"]
-    theirs = [u for w, u, _, _ in rows if w == "baseline"]
-    print("\n| suite | CPU min, each run | median |\n|---|---|---|")
-    print(f"| ours | {', '.join(f'{u / 60:.2f}' for u in ours)} | {statistics.median(ours) / 60:.2f} |")
-    print(f"| baseline ({base.name}) | {', '.join(f'{u / 60:.2f}' for u in theirs)} | "
-          f"{statistics.median(theirs) / 60:.2f} |")
-    ratio = statistics.median(ours) / statistics.median(theirs)
-    spread = (min(ours) / max(theirs), max(ours) / min(theirs))
-    print(f"\nours / baseline: {ratio:.2f} (from {spread[0]:.2f} to {spread[1]:.2f} across the runs); "
-          f"target <= 0.33: {'met' if ratio <= 1 / 3 else 'missed'}")
+            rows.append((who, user))
+            print(f"round {r + 1}, {who:17s}: {user / 60:5.2f} CPU min, {wall:6.1f} s wall  ({last})", flush=True)
+    runs = {who: [u for w, u in rows if w == who] for who in dict.fromkeys(w for w, _ in order)}
+    theirs = statistics.median(runs["baseline"])
+    print("\n| suite | CPU min, each run | median | / baseline |\n|---|---|---|---|")
+    for who, users in runs.items():
+        print(f"| {who if who != 'baseline' else f'baseline ({base.name})'} | {', '.join(f'{u / 60:.2f}' for u in users)} | "
+              f"{statistics.median(users) / 60:.2f} | {statistics.median(users) / theirs:.2f} |")
+    print()
+    for who, users in runs.items():
+        if who != "baseline":
+            ratio = statistics.median(users) / theirs
+            low, high = min(users) / max(runs["baseline"]), max(users) / min(runs["baseline"])
+            print(f"{who} / baseline: {ratio:.2f} (from {low:.2f} to {high:.2f} across the runs); "
+                  f"target <= 0.33: {'met' if ratio <= 1 / 3 else 'missed'}")
     return 0
 
 
