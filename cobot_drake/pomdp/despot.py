@@ -85,6 +85,31 @@ class MDPUpperBound:
         return float(self.values[states].sum())
 
 
+class _SupportDraws:
+    """Draws from the rows of a dense cumulative table as ``min((cum[a, s] < u).sum(), n - 1)``
+    counts them, read from each row's support (its entries of positive probability) instead of
+    the whole row. In a non-decreasing row the entries below u are those before the first entry
+    that reaches u, and that entry is where the running total rises past u, so a support entry
+    (or the row's end): the same index, number for number, at the cost of the longest support
+    instead of the row's length. Used where that support is short (RockSample's moves: 2 of 257)."""
+
+    def __init__(self, probabilities: np.ndarray, cumulative: np.ndarray):
+        A, S, n = probabilities.shape
+        support = probabilities > 0.0
+        m = max(1, int(support.sum(axis=2).max()))
+        order = np.argsort(~support, axis=2, kind="stable")[:, :, :m]  # each row's support first, in order
+        self.positions = np.where(np.take_along_axis(support, order, axis=2), order, n)
+        self.totals = np.where(self.positions < n, np.take_along_axis(cumulative, np.minimum(order, n - 1), axis=2),
+                               np.inf)  # past the support: a total every u reaches, at the row's end
+        self.n, self.short = n, m <= n // 4
+
+    def __call__(self, a: int, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
+        k = (self.totals[a, rows] >= u[:, None]).argmax(axis=1)
+        count = self.positions[a, rows, k]
+        count[u <= 0.0] = 0  # nothing lies below 0 (random() can return 0.0)
+        return np.minimum(count, self.n - 1)
+
+
 # Nodes hold no parent pointers: backups follow the path a trial recorded, so a search tree has
 # no reference cycles and is freed at once by reference counting (the cyclic collector is kept
 # off during a search; its pauses made single decisions overrun their budget).
@@ -236,10 +261,17 @@ class DESPOT:
         u_o = self._streams[v.scenarios, v.depth, 1][:, None]
         scale = self._discounts[v.depth] / self.K
         v.children = []
+        draw_next, draw_obs = self._support_draws()
         for a in range(m.n_actions):
             q = _QNode(a)
-            nxt = np.minimum((self._cum_T[a, v.states] < u_t).sum(axis=1), m.n_states - 1)
-            obs = np.minimum((self._cum_O[a, nxt] < u_o).sum(axis=1), m.n_observations - 1)
+            if draw_next is not None:
+                nxt = draw_next(a, v.states, u_t[:, 0])
+            else:
+                nxt = np.minimum((self._cum_T[a, v.states] < u_t).sum(axis=1), m.n_states - 1)
+            if draw_obs is not None:
+                obs = draw_obs(a, nxt, u_o[:, 0])
+            else:
+                obs = np.minimum((self._cum_O[a, nxt] < u_o).sum(axis=1), m.n_observations - 1)
             q.step_reward = float(m.R[a, v.states, nxt].sum()) * scale - self.config.regularization
             order = np.argsort(obs, kind="stable")
             sorted_obs = obs[order]
@@ -249,6 +281,15 @@ class DESPOT:
                 q.children[o] = self._new_vnode(v.depth + 1, nxt[idx], v.scenarios[idx])
             self._q_bounds(q)
             v.children.append(q)
+
+    def _support_draws(self):
+        """The Python search's draws from the rows' supports (:class:`_SupportDraws`), next state
+        and observation, each where its supports are short (else None: the whole rows), made once."""
+        if getattr(self, "_draws", None) is None:
+            m = self.model
+            draws = (_SupportDraws(np.asarray(m.T), self._cum_T), _SupportDraws(np.asarray(m.O), self._cum_O))
+            self._draws = tuple(d if d.short else None for d in draws)
+        return self._draws
 
     @staticmethod
     def _backup(path):

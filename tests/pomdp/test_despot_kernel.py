@@ -167,3 +167,28 @@ def test_a_sparse_model_is_searched_only_by_the_compiled_search():
     with pytest.raises(ValueError, match="sparse"):
         DESPOT(sparse, np.random.default_rng(0), DESPOTConfig(budget_s=None, max_trials=1), compiled=False)
     np.testing.assert_allclose(MDPUpperBound(sparse).values, MDPUpperBound(rock_sample(4, 4)).values, atol=1e-6)
+
+
+def test_the_python_searchs_support_draws_are_the_whole_rows_count():
+    """Drawing from a row's support gives the index the whole row's count gives, for short and
+    long supports, a u of exactly 0, a u past the row's last total (rounding), and ties at a total."""
+    from cobot_drake.pomdp.despot import _SupportDraws
+    rng = np.random.default_rng(4)
+    A, S, n = 3, 40, 37
+    p = np.zeros((A, S, n))
+    for a in range(A):
+        for s in range(S):
+            k = rng.integers(1, 6) if s % 7 else n  # mostly short supports, some whole rows
+            p[a, s, rng.choice(n, size=k, replace=False)] = rng.dirichlet(np.ones(k))
+    p[0, 0] = 0.0
+    p[0, 0, [3, 4]] = [1e-300, 1.0]  # a positive entry too small to move the running total
+    cum = np.cumsum(p, axis=2)
+    draws = _SupportDraws(p, cum)
+    rows = rng.integers(0, S, size=5000)
+    u = rng.random(5000)
+    u[:10] = 0.0
+    u[10:20] = 1.0 + 1e-12  # past every last total
+    u[20:40] = cum[1, rows[20:40], rng.integers(0, n, size=20)]  # exactly at a running total
+    for a in range(A):
+        expected = np.minimum((cum[a, rows] < u[:, None]).sum(axis=1), n - 1)
+        assert np.array_equal(draws(a, rows, u), expected), a
