@@ -64,10 +64,10 @@ class RolloutLowerBound:
     def __call__(self, states, scenarios, depth):
         p = self.planner
         total, s = 0.0, states.copy()
+        draw_next = p._draws()[0]
         for d in range(depth, p.depth):
             a = self.policy[s]
-            u = p._streams[scenarios, d, 0]
-            nxt = np.minimum((p._cum_T[a, s] < u[:, None]).sum(axis=1), self.model.n_states - 1)
+            nxt = draw_next(a, s, p._streams[scenarios, d, 0])
             total += self.model.discount ** (d - depth) * float(self.model.R[a, s, nxt].sum())
             s = nxt
             if self.model.terminal[s].all():
@@ -85,10 +85,21 @@ class MDPUpperBound:
         return float(self.values[states].sum())
 
 
+class _RowDraws:
+    """The Python search's draws from the rows of a dense cumulative table: for each u, the index
+    ``min((cum[a, s] < u).sum(), n - 1)`` (``a`` one action or one per row), which the compiled
+    search takes too."""
+
+    def __init__(self, cumulative: np.ndarray):
+        self.cumulative, self.n = cumulative, cumulative.shape[2]
+
+    def __call__(self, a, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
+        return np.minimum((self.cumulative[a, rows] < u[:, None]).sum(axis=1), self.n - 1)
+
+
 class _SupportDraws:
-    """Draws from the rows of a dense cumulative table as ``min((cum[a, s] < u).sum(), n - 1)``
-    counts them, read from each row's support (its entries of positive probability) instead of
-    the whole row. In a non-decreasing row the entries below u are those before the first entry
+    """:class:`_RowDraws`'s index read from each row's support (its entries of positive
+    probability) instead of the whole row. In a non-decreasing row the entries below u are those before the first entry
     that reaches u, and that entry is where the running total rises past u, so a support entry
     (or the row's end): the same index, number for number, at the cost of the longest support
     instead of the row's length. Used where that support is short (RockSample's moves: 2 of 257)."""
@@ -103,7 +114,7 @@ class _SupportDraws:
                                np.inf)  # past the support: a total every u reaches, at the row's end
         self.n, self.short = n, m <= n // 4
 
-    def __call__(self, a: int, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
+    def __call__(self, a, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
         k = (self.totals[a, rows] >= u[:, None]).argmax(axis=1)
         count = self.positions[a, rows, k]
         count[u <= 0.0] = 0  # nothing lies below 0 (random() can return 0.0)
@@ -257,21 +268,15 @@ class DESPOT:
 
     def _expand_numpy(self, v):
         m = self.model
-        u_t = self._streams[v.scenarios, v.depth, 0][:, None]
-        u_o = self._streams[v.scenarios, v.depth, 1][:, None]
+        u_t = self._streams[v.scenarios, v.depth, 0]
+        u_o = self._streams[v.scenarios, v.depth, 1]
         scale = self._discounts[v.depth] / self.K
         v.children = []
-        draw_next, draw_obs = self._support_draws()
+        draw_next, draw_obs = self._draws()
         for a in range(m.n_actions):
             q = _QNode(a)
-            if draw_next is not None:
-                nxt = draw_next(a, v.states, u_t[:, 0])
-            else:
-                nxt = np.minimum((self._cum_T[a, v.states] < u_t).sum(axis=1), m.n_states - 1)
-            if draw_obs is not None:
-                obs = draw_obs(a, nxt, u_o[:, 0])
-            else:
-                obs = np.minimum((self._cum_O[a, nxt] < u_o).sum(axis=1), m.n_observations - 1)
+            nxt = draw_next(a, v.states, u_t)
+            obs = draw_obs(a, nxt, u_o)
             q.step_reward = float(m.R[a, v.states, nxt].sum()) * scale - self.config.regularization
             order = np.argsort(obs, kind="stable")
             sorted_obs = obs[order]
@@ -282,14 +287,15 @@ class DESPOT:
             self._q_bounds(q)
             v.children.append(q)
 
-    def _support_draws(self):
-        """The Python search's draws from the rows' supports (:class:`_SupportDraws`), next state
-        and observation, each where its supports are short (else None: the whole rows), made once."""
-        if getattr(self, "_draws", None) is None:
+    def _draws(self):
+        """The Python search's draws of the next state and of the observation, made once: from the
+        rows' supports where those are short (:class:`_SupportDraws`), else from the whole rows."""
+        if getattr(self, "_row_draws", None) is None:
             m = self.model
-            draws = (_SupportDraws(np.asarray(m.T), self._cum_T), _SupportDraws(np.asarray(m.O), self._cum_O))
-            self._draws = tuple(d if d.short else None for d in draws)
-        return self._draws
+            self._row_draws = tuple(d if d.short else _RowDraws(cum) for d, cum in (
+                (_SupportDraws(np.asarray(m.T), self._cum_T), self._cum_T),
+                (_SupportDraws(np.asarray(m.O), self._cum_O), self._cum_O)))
+        return self._row_draws
 
     @staticmethod
     def _backup(path):

@@ -170,9 +170,9 @@ def test_a_sparse_model_is_searched_only_by_the_compiled_search():
 
 
 def test_the_python_searchs_support_draws_are_the_whole_rows_count():
-    """Drawing from a row's support gives the index the whole row's count gives, for short and
-    long supports, a u of exactly 0, a u past the row's last total (rounding), and ties at a total."""
-    from cobot_drake.pomdp.despot import _SupportDraws
+    """Drawing from a row's support gives the index the whole row's count gives, for one action or
+    one per row, for short and long supports, a u of exactly 0, a u past the row's last total (rounding), and ties at a total."""
+    from cobot_drake.pomdp.despot import _RowDraws, _SupportDraws
     rng = np.random.default_rng(4)
     A, S, n = 3, 40, 37
     p = np.zeros((A, S, n))
@@ -192,3 +192,7 @@ def test_the_python_searchs_support_draws_are_the_whole_rows_count():
     for a in range(A):
         expected = np.minimum((cum[a, rows] < u[:, None]).sum(axis=1), n - 1)
         assert np.array_equal(draws(a, rows, u), expected), a
+        assert np.array_equal(_RowDraws(cum)(a, rows, u), expected), a
+    actions = rng.integers(0, A, size=len(rows))  # an action of each row (a rollout's policy)
+    expected = np.minimum((cum[actions, rows] < u[:, None]).sum(axis=1), n - 1)
+    assert np.array_equal(draws(actions, rows, u), expected)
