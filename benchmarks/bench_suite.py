@@ -67,9 +67,9 @@ def main(argv=None) -> int:
             print(f"linked {link} -> ../{name} (the layout its package reads)")
     ours_env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "", "DRAKE_ALLOW_NETWORK": "meshcat"}
     base_env = {**os.environ, "PYTHONPATH": str(base), "DRAKE_ALLOW_NETWORK": "meshcat"}
-    two = ("ours, two workers", [sys.executable, "-m", "pytest", "-q", "-n", "2", "-p", "no:cacheprovider"])
-    one = ("ours, one process", [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"])
-    baseline = ("baseline", [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"])
+    one_process = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+    two = ("ours, two workers", one_process[:4] + ["-n", "2"] + one_process[4:])
+    one, baseline = ("ours, one process", one_process), ("baseline", one_process)
     order = [two, baseline, two] if args.one_mode else [two, one, baseline, one, two]
     rows = []
     for r in range(args.rounds):
