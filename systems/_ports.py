@@ -38,9 +38,11 @@ def state_vector_output(system, name: str, size: int, calc):
 
 
 def process_update(system, period: float, index: int, step) -> None:
-    """Every ``period`` seconds: let ``step(context, s)`` change ``s``, the copy of abstract state
-    ``index`` that Drake hands an unrestricted update to write (a copy of the context's, so the
-    context is unchanged until Drake stores it; the processes change their state in place)."""
+    """Every ``period`` seconds: let ``step(context, s)`` change ``s``, a thaw of abstract state
+    ``index`` (:meth:`cobot_drake.collab.task.CheapCopy.thaw`: the processes change their state in
+    place, and a stored state never changes), and store it as the update's result."""
     def update(context, state):
-        step(context, state.get_mutable_abstract_state(index).get_mutable_value())
+        s = context.get_abstract_state(index).get_value().thaw()
+        step(context, s)
+        state.get_mutable_abstract_state(index).set_value(s)
     system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)

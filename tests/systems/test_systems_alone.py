@@ -166,3 +166,25 @@ def test_the_model_recognizer_reads_no_ground_truth():
     sim, ctx = _advance(model, 1.05, body=BodyView(1, 1, 0.0, True), joints=pose(gesture, 0.5).ravel())
     out = model.GetOutputPort("recognized").Eval(ctx)
     assert (out.task, out.step) == (1, 1) and out.gesture in GESTURES
+
+
+def test_a_stored_state_never_changes_and_a_cloned_context_runs_on_its_own():
+    """Drake's copies of abstract state share the stored object (CheapCopy): each update stores
+    a changed thaw of it, so a state read from a Context, or a clone of the Context, is never
+    changed by the ticks that follow."""
+    sched = TaskScheduler(TaskRules(2, Timing()), period=P)
+    sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
+    k = sched.state_index
+    before = ctx.get_abstract_state(k).get_value()
+    seen = (before.info, before.ended_at)
+    twin = ctx.Clone()
+    sched.GetInputPort("product_status").FixValue(ctx, ProductStatus(1, "green_robot", "success", 0.25))
+    sim.AdvanceTo(0.4)
+    after = ctx.get_abstract_state(k).get_value()
+    assert after is not before and after.info.outcome == "success"
+    assert (before.info, before.ended_at) == seen and before.info.outcome is None  # the read one, unchanged
+    assert twin.get_abstract_state(k).get_value() is before  # the clone kept what it had
+    other = Simulator(sched, twin)
+    other.AdvanceTo(0.4)  # its own input (no product placed) and its own ticks
+    assert twin.get_abstract_state(k).get_value().info.outcome is None
+    assert ctx.get_abstract_state(k).get_value() is after
