@@ -3,7 +3,10 @@ workers, on the Drake diagram (the plant in the loop), on the plant-free runner 
 logs: tests/test_parity.py) and, as today's baseline in the same run, on the diagram at the
 former 10 ms plant step; each Table 1 must be the first one's.
 
-Targets: 5 x 40 x 3 in <= 60 s wall and 30 x 40 x 3 in <= 5 min on 2 cores.
+Targets: 5 x 40 x 3 in <= 60 s wall and 30 x 40 x 3 in <= 5 min on 2 cores; the diagram's
+evaluation at most 2x its plant-alone bound: the wall time the station's plant alone takes for
+every diagram run's simulated seconds (read from the runs' summaries), shared over the jobs,
+measured in the same run (``bench_diagram.plant_alone``).
 
     python benchmarks/bench_experiment.py [--scenarios 5] [--tasks 40] [--jobs 2] [--no-baseline]
         [--out out/bench_experiment]
@@ -21,8 +24,16 @@ from pathlib import Path
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
+from bench_diagram import plant_alone  # noqa: E402
 from cobot_drake.study import run_experiment  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
+
+
+def plant_bound(cfg: ScenarioConfig, out: Path, jobs: int) -> tuple[float, float]:
+    """(simulated s of every diagram run in ``out``, the plant alone's wall s for them over ``jobs``)."""
+    simulated = [json.loads(f.read_text())["simulated_s"] for f in sorted(out.glob("**/summary.json"))]
+    total = sum(simulated)
+    return total, plant_alone(cfg, total) / min(jobs, len(simulated))
 
 
 def main(argv=None) -> int:
@@ -41,7 +52,7 @@ def main(argv=None) -> int:
     print(f"{args.scenarios} scenarios x {args.tasks} tasks x 3 conditions, {args.jobs} jobs\n")
     print("| engine | wall s | runs per minute | Table 1 as the first row's | target |")
     print("|---|---|---|---|---|")
-    first = None
+    first, bound = None, None
     for k, (label, engine, cfg) in enumerate(runs):
         out = args.out / f"run{k}"
         shutil.rmtree(out, ignore_errors=True)  # time it from scratch
@@ -53,7 +64,13 @@ def main(argv=None) -> int:
         verdict = ("met" if wall <= target else "MISSED") + f" (<= {target:.0f} s)"
         print(f"| {label} | {wall:.0f} | {3 * args.scenarios / (wall / 60):.1f} | {table == first} | {verdict} |",
               flush=True)
-    print(f"\noutputs in {args.out}/")
+        if k == 0:
+            bound = (wall, *plant_bound(cfg, out, args.jobs))
+    wall, simulated, alone = bound
+    print(f"\nthe diagram's evaluation: {simulated:.0f} simulated s; the plant alone for them {alone:.1f} s wall over "
+          f"{args.jobs} jobs; the evaluation {wall:.0f} s = {wall / alone:.1f}x that bound; target <= 2x: "
+          f"{'met' if wall <= 2 * alone else 'MISSED'}")
+    print(f"outputs in {args.out}/")
     return 0
 
 

@@ -3,16 +3,16 @@
     git worktree add /tmp/base ffa3fdc
     python benchmarks/bench_suite.py --baseline-src /tmp/base [--rounds 1] [--one-mode]
 
-Each round runs our suite as ``make test`` runs it (two xdist workers, bytecode kept) and in one
-process, then the baseline's as its ``make test`` ran it (``python -m pytest -q`` in its checkout,
-one process), then ours again in one process and on two workers, so a drift of the machine between
-the runs shows as the spread of our figures. ``--one-mode`` runs ours on two workers only (ours,
-baseline, ours). A suite's CPU time is its processes' user time (``RUSAGE_CHILDREN``: every
-process it started and waited for). Two workers cost more CPU than one process for the same tests
-(each worker imports and collects everything, and the two contend for the machine), so both are
-reported: one process is the suite's own cost, like for like with the baseline's one process; two
-workers are what a developer runs. Warm both checkouts' numba caches first (a ``make test`` here,
-one run of the baseline's suite there): a first run also compiles the kernels.
+Each round runs our suite as ``make test`` runs it (one process, bytecode kept) and as ``make
+test JOBS=2`` runs it (two xdist workers), then the baseline's as its ``make test`` ran it
+(``python -m pytest -q`` in its checkout, one process), then ours again both ways, so a drift of
+the machine between the runs shows as the spread of our figures. ``--one-mode`` runs ours in one
+process only (ours, baseline, ours). A suite's CPU time is its processes' user time
+(``RUSAGE_CHILDREN``: every process it started and waited for). Two workers cost more CPU than
+one process for the same tests (each worker imports, collects and loads the kernels, and the two
+share the machine) for less wall time, so both are reported. Warm both checkouts' numba caches
+first (a ``make test`` here, one run of the baseline's suite there): a first run also compiles
+the kernels.
 
 An older checkout whose package reads ``cobot_drake/systems`` and ``cobot_drake/models`` (the
 layout an install made) gets those two links to its top-level folders, and the benchmark says so.
@@ -53,7 +53,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--baseline-src", type=Path, required=True, help="a checkout of the baseline commit")
     p.add_argument("--rounds", type=int, default=1, help="the runs of a round, this many times (default 1)")
-    p.add_argument("--one-mode", action="store_true", help="ours on two workers only, not in one process too")
+    p.add_argument("--one-mode", action="store_true", help="ours in one process only (as make test runs it)")
     args = p.parse_args(argv)
     base = args.baseline_src.resolve()
     if not (base / "tests").is_dir():
@@ -68,16 +68,16 @@ def main(argv=None) -> int:
     ours_env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "", "DRAKE_ALLOW_NETWORK": "meshcat"}
     base_env = {**os.environ, "PYTHONPATH": str(base), "DRAKE_ALLOW_NETWORK": "meshcat"}
     one_process = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
-    two = ("ours, two workers", one_process[:4] + ["-n", "2"] + one_process[4:])
-    one, baseline = ("ours, one process", one_process), ("baseline", one_process)
-    order = [two, baseline, two] if args.one_mode else [two, one, baseline, one, two]
+    two = ("ours, two workers (JOBS=2)", one_process[:4] + ["-n", "2"] + one_process[4:])
+    one, baseline = ("ours, make test (one process)", one_process), ("baseline", one_process)
+    order = [one, baseline, one] if args.one_mode else [one, two, baseline, two, one]
     rows = []
     for r in range(args.rounds):
         for who, cmd in order:
             cwd, env = (base, base_env) if who == "baseline" else (REPO, ours_env)
             user, wall, last = suite_cpu(cmd, cwd, env)
             rows.append((who, user))
-            print(f"round {r + 1}, {who:17s}: {user / 60:5.2f} CPU min, {wall:6.1f} s wall  ({last})", flush=True)
+            print(f"round {r + 1}, {who:29s}: {user / 60:5.2f} CPU min, {wall:6.1f} s wall  ({last})", flush=True)
     runs = {who: [u for w, u in rows if w == who] for who in dict.fromkeys(w for w, _ in order)}
     theirs = statistics.median(runs["baseline"])
     print("\n| suite | CPU min, each run | median | / baseline |\n|---|---|---|---|")
