@@ -10,6 +10,9 @@ and the same planner settings, under 2 GiB.
 For each plant time step it prints the wall time, the real-time factor, whether the task logs are
 those of the first time step's run (the robot's decisions never read the plant: tests/test_parity.py),
 and how far the palm is from where the executor's desired joint angles put it (sampled every tick).
+The framework's floor is what the same number of Python systems costs with their work taken out
+(:func:`framework_floor`): the part of "Python systems and framework" no change to the systems'
+Python can remove while each keeps its periodic update.
 """
 
 from __future__ import annotations
@@ -24,8 +27,9 @@ import numpy as np
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
+from pydrake.common.value import AbstractValue  # noqa: E402
 from pydrake.systems.analysis import Simulator  # noqa: E402
-from pydrake.systems.framework import DiagramBuilder  # noqa: E402
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, PortDataType  # noqa: E402
 from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink  # noqa: E402
 
 from cobot_drake.cell import make_cell  # noqa: E402
@@ -77,6 +81,54 @@ def plant_alone(cfg: ScenarioConfig, simulated_s: float) -> float:
     return time.perf_counter() - t0
 
 
+class _Idle:
+    """A state Drake's copies share, as the stations' states (CheapCopy) are shared."""
+
+    def __deepcopy__(self, memo):
+        return self
+
+
+class _FloorSystem(LeafSystem):
+    """One of the station's Python systems with its work taken out: the same abstract input
+    ports and tick; each tick it reads its inputs and stores a new state, as a process update does."""
+
+    def __init__(self, n_inputs: int, period: float):
+        super().__init__()
+        self.inputs = [self.DeclareAbstractInputPort(f"u{i}", AbstractValue.Make(_Idle())) for i in range(n_inputs)]
+        self.index = self.DeclareAbstractState(AbstractValue.Make(_Idle()))
+        self.DeclareAbstractOutputPort("y", lambda: AbstractValue.Make(_Idle()), self._out,
+                                       prerequisites_of_calc={self.all_state_ticket()})
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
+
+    def _out(self, context, output):
+        output.set_value(context.get_abstract_state(self.index).get_value())
+
+    def _update(self, context, state):
+        for port in self.inputs:
+            port.Eval(context)
+        state.get_mutable_abstract_state(self.index).set_value(_Idle())
+
+
+def framework_floor(cfg: ScenarioConfig, simulated_s: float) -> tuple[float, int]:
+    """(wall s, systems) of the framework's own cost for the station's Python systems: one
+    :class:`_FloorSystem` per system with a process update (its abstract inputs and its tick), each
+    input fed by another's output, for ``simulated_s`` and without the plant."""
+    station = build_station(cfg)
+    shapes = [(sum(s.get_input_port(i).get_data_type() == PortDataType.kAbstractValued
+                   for i in range(s.num_input_ports())), s.update_period_s)
+              for s in station.diagram.GetSystems() if hasattr(s, "update_period_s")]
+    builder = DiagramBuilder()
+    floor = [builder.AddSystem(_FloorSystem(n, period)) for n, period in shapes]
+    for k, system in enumerate(floor):
+        for i, port in enumerate(system.inputs):
+            builder.Connect(floor[(k + i + 1) % len(floor)].get_output_port(), port)
+    sim = Simulator(builder.Build())
+    sim.Initialize()
+    t0 = time.perf_counter()
+    sim.AdvanceTo(simulated_s)
+    return time.perf_counter() - t0, len(floor)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tasks", type=int, default=40)
@@ -88,18 +140,23 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     print(f"robot {args.robot}, {args.tasks} tasks, seed {args.seed}\n")
     print("| plant time step | simulated s | wall s | real time | plant alone s | Python systems and framework s "
-          "| palm error mean / max (mm) | task logs as the first row |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| of which the framework's floor s | palm error mean / max (mm) | task logs as the first row |")
+    print("|---|---|---|---|---|---|---|---|---|")
     first = None
     factors = {}
     for step in args.time_steps:
         cfg = ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed, time_step_s=step)
         logs, sim_s, wall, errors = run_diagram(cfg)
         alone = plant_alone(cfg, sim_s)
+        floor, systems = framework_floor(cfg, sim_s)
         first = logs if first is None else first
         factors[step] = sim_s / wall
         print(f"| {1e3 * step:g} ms | {sim_s:.0f} | {wall:.1f} | {sim_s / wall:.1f}x | {alone:.1f} | {wall - alone:.1f} "
-              f"| {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} | {logs == first} |", flush=True)
+              f"| {floor:.1f} ({systems} systems) | {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} "
+              f"| {logs == first} |", flush=True)
+        print(f"\nPython systems and framework / plant alone: {(wall - alone) / alone:.1f}x (target <= 1x: "
+              f"{'met' if wall - alone <= alone else 'MISSED'}); the framework's floor / plant alone: "
+              f"{floor / alone:.1f}x\n", flush=True)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     best = factors.get(default_step, max(factors.values()))
     print(f"\npeak memory {peak:.0f} MiB; at the default time step ({1e3 * default_step:g} ms): {best:.1f}x real time; "

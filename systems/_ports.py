@@ -46,3 +46,4 @@ def process_update(system, period: float, index: int, step) -> None:
         step(context, s)
         state.get_mutable_abstract_state(index).set_value(s)
     system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)
+    system.update_period_s = period  # its tick, for whoever reads the diagram
