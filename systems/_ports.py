@@ -37,12 +37,17 @@ def state_vector_output(system, name: str, size: int, calc):
                                           prerequisites_of_calc={system.time_ticket(), system.all_state_ticket()})
 
 
-def process_update(system, period: float, index: int, step) -> None:
+def process_update(system, period: float, index: int, step, quiet=None) -> None:
     """Every ``period`` seconds: let ``step(context, s)`` change ``s``, a thaw of abstract state
     ``index`` (:meth:`cobot_drake.collab.task.CheapCopy.thaw`: the processes change their state in
-    place, and a stored state never changes), and store it as the update's result."""
+    place, and a stored state never changes), and store it as the update's result. A tick on which
+    ``quiet(context, stored)`` (the process's own test that its update would change nothing) holds
+    does no more: the state Drake hands over is already the stored one."""
     def update(context, state):
-        s = context.get_abstract_state(index).get_value().thaw()
+        stored = context.get_abstract_state(index).get_value()
+        if quiet is not None and quiet(context, stored):
+            return
+        s = stored.thaw()
         step(context, s)
         state.get_mutable_abstract_state(index).set_value(s)
     system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)

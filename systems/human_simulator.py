@@ -24,7 +24,8 @@ class HumanSimulator(LeafSystem):
         task_info, arm_status = abstract_input(self, "task_info", TaskInfo()), abstract_input(self, "arm_status", ArmStatus())
         self.state_index = k = abstract_state(self, HumanState(human))
         process_update(self, period, k, lambda ctx, s: process.update(s, task_info.Eval(ctx), arm_status.Eval(ctx),
-                                                                      ctx.get_time()))
+                                                                      ctx.get_time()),
+                       lambda ctx, s: process.quiet(s, task_info.Eval(ctx), ctx.get_time()))
         abstract_output(self, "body", BodyView(), process.body, k)
         abstract_output(self, "ground_truth", HumanStep(), lambda s: s.step, k)
         abstract_output(self, "resolved_steps", (), lambda s: s.resolved, k)

@@ -34,7 +34,8 @@ class ScenarioLogger(LeafSystem):
         self._executed = abstract_input(self, "executed_actions", ())
         # an update at a tick reads what a publish at that tick would: the context before its updates
         self.state_index = abstract_state(self, LoggerState())
-        process_update(self, period, self.state_index, self._log)
+        process_update(self, period, self.state_index, self._log,
+                       lambda ctx, s: logged_through(s.tasks, self._finished.Eval(ctx)))
 
     def tasks(self, context) -> tuple[TaskLog, ...]:
         """The tasks logged so far in the diagram's root ``context``."""

@@ -20,7 +20,8 @@ class RobotExecutor(LeafSystem):
         task_info = abstract_input(self, "task_info", TaskInfo())
         self.state_index = k = abstract_state(self, process.new_state())
         process_update(self, period, k, lambda ctx, s: process.update(
-            s, task_info.Eval(ctx), decision.Eval(ctx), recognized.Eval(ctx), ctx.get_time()))
+            s, task_info.Eval(ctx), decision.Eval(ctx), recognized.Eval(ctx), ctx.get_time()),
+            lambda ctx, s: process.quiet(s, task_info.Eval(ctx), decision.Eval(ctx), ctx.get_time()))
         abstract_output(self, "arm_status", ArmStatus(), lambda s: s.status, k)
         abstract_output(self, "executed_actions", (), lambda s: s.executed, k)
         state_vector_output(self, "arm_desired_state", 16, self._desired)

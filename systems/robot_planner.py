@@ -26,7 +26,8 @@ class RobotPlanner(LeafSystem):
         self.state_index = k = abstract_state(self, PlannerState(robot))
         process_update(self, period, k, lambda ctx, s: PlannerProcess.update(
             s, task_info.Eval(ctx), recognized.Eval(ctx), product_status.Eval(ctx), arm_status.Eval(ctx),
-            ctx.get_time()))
+            ctx.get_time()), lambda ctx, s: PlannerProcess.quiet(s, task_info.Eval(ctx), recognized.Eval(ctx),
+                                                                 ctx.get_time()))
         abstract_output(self, "decision", Decision(), lambda s: s.decision, k)
         abstract_output(self, "decisions", (), lambda s: s.decisions, k)
         state_vector_output(self, "belief", self.n_states, self._belief)

@@ -85,7 +85,7 @@ class Scene(LeafSystem):
         self._joints = self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
         self.body_poses_port = self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
         self.state_index = k = abstract_state(self, _State())
-        process_update(self, period, k, self._update)
+        process_update(self, period, k, self._update, self._quiet)
         abstract_output(self, "product_status", ProductStatus(), lambda s: s.product, k)
 
         self.source_id = None  # no geometry: nothing to pose
@@ -123,6 +123,12 @@ class Scene(LeafSystem):
                                        prerequisites_of_calc={self.all_state_ticket()})
 
     # -- where the product is: the task rules ----------------------------------------------------
+    def _quiet(self, context, s) -> bool:
+        """Nothing to pose, and the product where it was (its rule is a function of its status)."""
+        return self.source_id is None and self.product.update(
+            s.product, self._task_info.Eval(context), self._body.Eval(context), self._arm_status.Eval(context),
+            context.get_time()) is s.product
+
     def _update(self, context, s):
         info = self._task_info.Eval(context)
         s.product = self.product.update(s.product, info, self._body.Eval(context), self._arm_status.Eval(context),

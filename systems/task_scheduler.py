@@ -17,7 +17,8 @@ class TaskScheduler(LeafSystem):
         self.rules, self.process = rules, Scheduler(rules)
         product_status = abstract_input(self, "product_status", ProductStatus())
         self.state_index = k = abstract_state(self, SchedulerState())
-        process_update(self, period, k, lambda ctx, s: self.process.update(s, product_status.Eval(ctx), ctx.get_time()))
+        process_update(self, period, k, lambda ctx, s: self.process.update(s, product_status.Eval(ctx), ctx.get_time()),
+                       lambda ctx, s: self.process.quiet(s, product_status.Eval(ctx), ctx.get_time()))
         abstract_output(self, "task_info", TaskInfo(), lambda s: s.info, k)
 
     def monitor(self, context):

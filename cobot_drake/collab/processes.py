@@ -88,6 +88,17 @@ class HumanProcess:
                          robot_action=robot_action, reaction=reaction)
         s.resolved = s.resolved + (s.step,)
 
+    @staticmethod
+    def quiet(s: HumanState, info: TaskInfo, t: float) -> bool:
+        """True only if :meth:`update` would change nothing: no new task, no outcome to take in, and
+        her step not yet over (the arm's status is read only when it is)."""
+        if info.running and info.index != s.task:
+            return False
+        if s.task == info.index and info.outcome is not None and s.finished != info.index:
+            return False
+        return not (info.running and s.task == info.index and t >= s.step.start_s + s.step.duration_s - 1e-9
+                    and (s.step.step == 0 or s.held is not None or s.step.next_truth is None))
+
     def update(self, s: HumanState, info: TaskInfo, arm: ArmStatus, t: float) -> None:
         if info.running and info.index != s.task:
             s.human.start_task(info.index)
@@ -168,6 +179,16 @@ class RecognizerProcess:
     def period_s(self) -> float:
         return 1.0 / self.recognizer.config.rate_hz
 
+    def quiet(self, s: RecognizerState, body: BodyView, t: float) -> bool:
+        """True only if :meth:`update` would change nothing: the same step of hers, and neither a
+        label due for delivery nor a window to sample."""
+        key = (body.task, body.step)
+        if key != s.key:
+            return False
+        if s.pending is not None:
+            return t < body.start_s + self.delay_s - 1e-9
+        return not (body.step > 0 and (s.recognized.task, s.recognized.step) != key)
+
     def update(self, s: RecognizerState, body: BodyView, joints, t: float, gesture: str | None = None) -> None:
         """``joints()`` gives the current flattened joints; ``gesture`` the true gesture (oracle only)."""
         key = (body.task, body.step)
@@ -213,6 +234,22 @@ class PlannerProcess:
     """Once per recognised human step: fold in the observation (gesture, detected, tray) and decide.
     A robot with a ``last_chance_s`` (the last moment into the task at which its take-over can still
     land) also decides then if her step is still going on: on what it last saw, at the new time."""
+
+    @staticmethod
+    def quiet(s: PlannerState, info: TaskInfo, rec: Recognized, t: float) -> bool:
+        """True only if :meth:`update` would change nothing: no new task, no end to take in, no fresh
+        recognition and no last chance reached (the trays and the arm are read only to decide)."""
+        if info.running and info.index != s.task:
+            return False
+        if info.outcome is not None and s.task == info.index and s.ended != info.index:
+            return False
+        if info.running and rec.task == info.index and rec.step > 0 \
+                and (rec.task, rec.step) != (s.decision.task, s.decision.step):
+            return False
+        last_chance = s.robot.last_chance_s
+        return not (info.running and last_chance is not None and s.decision.task == info.index
+                    and t - info.start_s >= last_chance - 1e-9
+                    and s.decision.time_s - info.start_s < last_chance - 1e-9)
 
     @staticmethod
     def update(s: PlannerState, info: TaskInfo, rec: Recognized, product: ProductStatus, arm: ArmStatus,
@@ -278,6 +315,21 @@ class ExecutorProcess:
         """(6 arm joint angles, finger opening) at ``t``."""
         return arm_motion.arm_positions(s.motion, t - s.motion_start, self.timing, s.planning_s, s.start_q,
                                         self.poses)
+
+    @staticmethod
+    def quiet(s: ExecutorState, info: TaskInfo, d: Decision, t: float) -> bool:
+        """True only if :meth:`update` would change nothing: no new task, no new decision, and a
+        grasp's status (holding, released) as it was (the recognizer is read only for a decision)."""
+        if info.running and info.index != s.task:
+            return False
+        if info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
+                                                                                           s.status.serial):
+            return False
+        if s.arm.grasping and info.running:
+            st = s.status
+            released = st.released_s is not None or t < s.arm.release_time
+            return st.grasping and st.holds == s.arm.holds_product(t) and released
+        return True
 
     def update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
         if info.running and info.index != s.task:

@@ -95,6 +95,13 @@ class Scheduler:
             s.ended_at = None
 
 
+    def quiet(self, s: SchedulerState, product: ProductStatus, t: float) -> bool:
+        """True only if :meth:`update` would change nothing (none of its conditions holds)."""
+        info = s.info
+        return not (info.index == 0 or (info.running and product.task == info.index and product.tray != "none")
+                    or (not info.running and not info.done and s.ended_at is not None
+                        and t >= s.ended_at + self.rules.gap_s))
+
     def finished(self, s: SchedulerState, t: float) -> bool:
         """Every task has ended, and the last one has settled (the human and the logger see its
         end a tick or two later)."""

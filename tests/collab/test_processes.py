@@ -1,0 +1,70 @@
+"""The processes' quiet tests: a tick on which ``quiet`` holds is one on which ``update`` changes
+nothing, checked at every tick of whole runner scenarios (the diagram skips those ticks)."""
+
+import numpy as np
+import pytest
+
+from cobot_drake.cell import scenario_runner
+from cobot_drake.collab.processes import ExecutorProcess, HumanProcess, PlannerProcess, RecognizerProcess
+from cobot_drake.collab.task import Scheduler
+from cobot_drake.scenario import ScenarioConfig
+
+
+def _look(value, depth: int = 0):
+    """What ``value`` holds, to compare before and after a tick: fields one object deep (the
+    processes' states and the human, robot and arm inside them), arrays and generators by value,
+    anything deeper by identity."""
+    if isinstance(value, np.random.Generator):
+        return ("rng", repr(value.bit_generator.state))
+    if isinstance(value, np.ndarray):
+        return ("array", value.shape, value.tobytes())
+    if isinstance(value, (int, float, str, bool, tuple, type(None))):
+        return value
+    if depth < 2 and hasattr(value, "__dict__"):
+        return (type(value).__name__, tuple((k, _look(v, depth + 1)) for k, v in sorted(vars(value).items())))
+    return ("object", id(value))
+
+
+# each process's update, and how its quiet test reads the same call's arguments
+QUIET = {
+    (Scheduler, "update"): lambda self, s, product, t: self.quiet(s, product, t),
+    (HumanProcess, "update"): lambda self, s, info, arm, t: self.quiet(s, info, t),
+    (RecognizerProcess, "update"): lambda self, s, body, joints, t, gesture=None: self.quiet(s, body, t),
+    (ExecutorProcess, "update"): lambda self, s, info, d, rec, t: self.quiet(s, info, d, t),
+}
+
+
+@pytest.mark.parametrize("cfg", [
+    ScenarioConfig(robot="proactive", tasks=6, seed=11),
+    ScenarioConfig(robot="reactive", tasks=10, seed=12, reactions="logged"),
+    ScenarioConfig(robot="proactive", tasks=6, seed=13, reactions="logged", pace=1.4),
+    ScenarioConfig(robot="none", tasks=6, seed=14),
+], ids=["proactive", "reactive-logged", "proactive-logged-slow", "alone"])
+def test_a_quiet_tick_changes_nothing(monkeypatch, cfg):
+    checked = {name: [0, 0] for name in ("Scheduler", "HumanProcess", "RecognizerProcess", "ExecutorProcess",
+                                          "PlannerProcess")}
+
+    def wrap(cls, quiet, original, static=False):
+        def update(*call):
+            s = call[0] if static else call[1]
+            q = quiet(*call)
+            before = _look(s)
+            original(*call)
+            counts = checked[cls.__name__]
+            counts[0] += 1
+            if q:
+                counts[1] += 1
+                assert _look(s) == before, f"{cls.__name__}: quiet at t = {call[-1]}, yet the update changed its state"
+        return staticmethod(update) if static else update
+
+    for (cls, name), quiet in QUIET.items():
+        monkeypatch.setattr(cls, name, wrap(cls, quiet, getattr(cls, name)))
+    planner_quiet = PlannerProcess.quiet
+    monkeypatch.setattr(PlannerProcess, "update", wrap(
+        PlannerProcess, lambda s, info, rec, product, arm, t: planner_quiet(s, info, rec, t),
+        PlannerProcess.update, static=True))
+    logs = scenario_runner(cfg).run()
+    assert len(logs) == cfg.tasks
+    assert checked["HumanProcess"][0] > 0 and checked["ExecutorProcess"][0] > 0
+    for name, (calls, quiet) in checked.items():
+        assert calls == 0 or 0 < quiet < calls, (name, calls, quiet)  # both kinds of tick were met
