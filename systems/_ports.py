@@ -5,6 +5,9 @@ these return (ports, the state's index), so nothing is looked up by name while i
 from __future__ import annotations
 
 from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import EventStatus
+
+_NOTHING = EventStatus.DidNothing()
 
 
 def abstract_input(system, name: str, example):
@@ -42,11 +45,12 @@ def process_update(system, period: float, index: int, step, quiet=None) -> None:
     ``index`` (:meth:`cobot_drake.collab.task.CheapCopy.thaw`: the processes change their state in
     place, and a stored state never changes), and store it as the update's result. A tick on which
     ``quiet(context, stored)`` (the process's own test that its update would change nothing) holds
-    does no more: the state Drake hands over is already the stored one."""
+    does no more and says so (a tick on which every unrestricted update did nothing writes no state
+    back; in the station the plant's sampled outputs are state it writes every step)."""
     def update(context, state):
         stored = context.get_abstract_state(index).get_value()
         if quiet is not None and quiet(context, stored):
-            return
+            return _NOTHING
         s = stored.thaw()
         step(context, s)
         state.get_mutable_abstract_state(index).set_value(s)
