@@ -11,18 +11,24 @@ from cobot_drake.scenario import ScenarioConfig
 
 
 def _look(value, depth: int = 0):
-    """What ``value`` holds, to compare before and after a tick: fields one object deep (the
+    """What ``value`` holds, to compare before and after a tick: fields two objects deep (the
     processes' states and the human, robot and arm inside them), arrays and generators by value,
-    anything deeper by identity."""
+    anything deeper as itself."""
     if isinstance(value, np.random.Generator):
-        return ("rng", repr(value.bit_generator.state))
+        return value.bit_generator.state
     if isinstance(value, np.ndarray):
-        return ("array", value.shape, value.tobytes())
-    if isinstance(value, (int, float, str, bool, tuple, type(None))):
-        return value
-    if depth < 2 and hasattr(value, "__dict__"):
-        return (type(value).__name__, tuple((k, _look(v, depth + 1)) for k, v in sorted(vars(value).items())))
-    return ("object", id(value))
+        return value.copy()
+    if depth < 2 and hasattr(value, "__dict__") and not isinstance(value, type):
+        return {k: _look(v, depth + 1) for k, v in vars(value).items()}
+    return value
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and np.array_equal(a, b)
+    return a is b or a == b
 
 
 # each process's update, and how its quiet test reads the same call's arguments
@@ -48,13 +54,13 @@ def test_a_quiet_tick_changes_nothing(monkeypatch, cfg):
         def update(*call):
             s = call[0] if static else call[1]
             q = quiet(*call)
-            before = _look(s)
+            before = _look(s) if q else None
             original(*call)
             counts = checked[cls.__name__]
             counts[0] += 1
             if q:
                 counts[1] += 1
-                assert _look(s) == before, f"{cls.__name__}: quiet at t = {call[-1]}, yet the update changed its state"
+                assert _same(_look(s), before), f"{cls.__name__}: quiet at t = {call[-1]}, yet its update changed it"
         return staticmethod(update) if static else update
 
     for (cls, name), quiet in QUIET.items():
