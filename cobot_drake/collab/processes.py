@@ -31,6 +31,50 @@ from .task import CheapCopy
 from .timing import Timing
 
 
+# --- when a tick has work: each condition once, read by a process's update and by its quiet test
+def _new_task(s, info: TaskInfo) -> bool:
+    """A task has started that ``s`` (a process's state with its ``task``) has not."""
+    return info.running and info.index != s.task
+
+
+def _step_over(s: "HumanState", info: TaskInfo, t: float) -> bool:
+    """Her current step of the running task has lasted its length."""
+    return info.running and s.task == info.index and t >= s.step.start_s + s.step.duration_s - 1e-9
+
+
+def _outcome_unseen(s: "HumanState", info: TaskInfo) -> bool:
+    return s.task == info.index and info.outcome is not None and s.finished != info.index
+
+
+def _end_unseen(s: "PlannerState", info: TaskInfo) -> bool:
+    return info.outcome is not None and s.task == info.index and s.ended != info.index
+
+
+def _fresh_recognition(s: "PlannerState", info: TaskInfo, rec: Recognized) -> bool:
+    return info.running and rec.task == info.index and rec.step > 0 \
+        and (rec.task, rec.step) != (s.decision.task, s.decision.step)
+
+
+def _last_chance_reached(s: "PlannerState", info: TaskInfo, t: float) -> bool:
+    """The robot's last chance into the task has come since its last decision of the task."""
+    last_chance = s.robot.last_chance_s
+    return info.running and last_chance is not None and s.decision.task == info.index \
+        and t - info.start_s >= last_chance - 1e-9 and s.decision.time_s - info.start_s < last_chance - 1e-9
+
+
+def _new_decision(s: "ExecutorState", info: TaskInfo, d: Decision) -> bool:
+    return info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
+                                                                                           s.status.serial)
+
+
+def _grasp_status(s: "ExecutorState", t: float) -> tuple[bool, float | None]:
+    """(whether the gripper holds the product, when it released it) during a grasp, at ``t``."""
+    released = s.status.released_s
+    if released is None and t >= s.arm.release_time:
+        released = t
+    return s.arm.holds_product(t), released
+
+
 # --- the human --------------------------------------------------------------------------------
 @dataclass
 class HumanState(CheapCopy):
@@ -92,15 +136,11 @@ class HumanProcess:
     def quiet(s: HumanState, info: TaskInfo, t: float) -> bool:
         """True only if :meth:`update` would change nothing: no new task, no outcome to take in, and
         her step not yet over (the arm's status is read only when it is)."""
-        if info.running and info.index != s.task:
-            return False
-        if s.task == info.index and info.outcome is not None and s.finished != info.index:
-            return False
-        return not (info.running and s.task == info.index and t >= s.step.start_s + s.step.duration_s - 1e-9
-                    and (s.step.step == 0 or s.held is not None or s.step.next_truth is None))
+        return not (_new_task(s, info) or _outcome_unseen(s, info) or (
+            _step_over(s, info, t) and (s.step.step == 0 or s.held is not None or s.step.next_truth is None)))
 
     def update(self, s: HumanState, info: TaskInfo, arm: ArmStatus, t: float) -> None:
-        if info.running and info.index != s.task:
+        if _new_task(s, info):
             s.human.start_task(info.index)
             s.task, s.resolved, s.answered, s.held = info.index, (), None, None
             if self.timing.first_step_after > 0:  # she reaches the new product: no step of hers yet
@@ -108,21 +148,19 @@ class HumanProcess:
                                    type_name=s.human.type_name, trust=s.human.trust)
             else:
                 self._begin(s, t, 1)
-        elif info.running and s.task == info.index and s.step.step == 0 and t >= s.step.start_s + s.step.duration_s - 1e-9:
+        elif s.step.step == 0 and _step_over(s, info, t):
             self._begin(s, t, 1)
-        elif s.task == info.index and info.outcome is not None and s.finished != info.index:
+        elif _outcome_unseen(s, info):
             s.human.set_outcome(info.outcome == "success")
             if s.step.next_truth is None and s.step.step > 0:
                 self._close(s, *(s.held or ()))
             s.held = None
             s.finished = info.index
-        elif info.running and s.task == info.index and s.held is not None \
-                and t >= s.step.start_s + s.step.duration_s - 1e-9:
+        elif s.held is not None and _step_over(s, info, t):
             self._close(s, *s.held)  # her stop gesture begins now
             s.held = None
             self._begin(s, t, s.step.step + 1)
-        elif info.running and s.task == info.index and s.step.next_truth is None \
-                and t >= s.step.start_s + s.step.duration_s - 1e-9:
+        elif s.step.next_truth is None and _step_over(s, info, t):
             executed = arm.executed if (arm.task, arm.step) == (s.task, s.step.step) else None
             takeover = arm.task == s.task and arm.grasping and arm.action_start_s != s.answered
             if takeover:  # the arm is taking the product and she has not answered that yet
@@ -185,9 +223,16 @@ class RecognizerProcess:
         key = (body.task, body.step)
         if key != s.key:
             return False
-        if s.pending is not None:
-            return t < body.start_s + self.delay_s - 1e-9
-        return not (body.step > 0 and (s.recognized.task, s.recognized.step) != key)
+        return not self._label_due(body, t) if s.pending is not None else not self._window_open(s, body, key)
+
+    def _label_due(self, body: BodyView, t: float) -> bool:
+        """The perception delay after her step began has passed."""
+        return t >= body.start_s + self.delay_s - 1e-9
+
+    @staticmethod
+    def _window_open(s: RecognizerState, body: BodyView, key) -> bool:
+        """Her step is one the recognizer has not labelled yet."""
+        return body.step > 0 and (s.recognized.task, s.recognized.step) != key
 
     def update(self, s: RecognizerState, body: BodyView, joints, t: float, gesture: str | None = None) -> None:
         """``joints()`` gives the current flattened joints; ``gesture`` the true gesture (oracle only)."""
@@ -197,11 +242,11 @@ class RecognizerProcess:
                 s.recognized, s.pending = replace(s.pending, time_s=t), None
             s.key, s.frames = key, ()
         cfg = self.recognizer.config
-        due = t >= body.start_s + self.delay_s - 1e-9
+        due = self._label_due(body, t)
         if s.pending is not None:
             if due:
                 s.recognized, s.pending = replace(s.pending, time_s=t), None
-        elif body.step > 0 and (s.recognized.task, s.recognized.step) != key:
+        elif self._window_open(s, body, key):
             frame = np.asarray(joints()).reshape(len(JOINTS), 3)
             s.frames = s.frames + (frame + s.rng.normal(0.0, cfg.sensor_noise_m, frame.shape),)
             if len(s.frames) >= cfg.frames:
@@ -239,36 +284,24 @@ class PlannerProcess:
     def quiet(s: PlannerState, info: TaskInfo, rec: Recognized, t: float) -> bool:
         """True only if :meth:`update` would change nothing: no new task, no end to take in, no fresh
         recognition and no last chance reached (the trays and the arm are read only to decide)."""
-        if info.running and info.index != s.task:
-            return False
-        if info.outcome is not None and s.task == info.index and s.ended != info.index:
-            return False
-        if info.running and rec.task == info.index and rec.step > 0 \
-                and (rec.task, rec.step) != (s.decision.task, s.decision.step):
-            return False
-        last_chance = s.robot.last_chance_s
-        return not (info.running and last_chance is not None and s.decision.task == info.index
-                    and t - info.start_s >= last_chance - 1e-9
-                    and s.decision.time_s - info.start_s < last_chance - 1e-9)
+        return not (_new_task(s, info) or _end_unseen(s, info) or _fresh_recognition(s, info, rec)
+                    or _last_chance_reached(s, info, t))
 
     @staticmethod
     def update(s: PlannerState, info: TaskInfo, rec: Recognized, product: ProductStatus, arm: ArmStatus,
                t: float) -> None:
-        if info.running and info.index != s.task:
+        if _new_task(s, info):
             s.robot.reset()
             s.task, s.decisions = info.index, ()
-        if info.outcome is not None and s.task == info.index and s.ended != info.index:
+        if _end_unseen(s, info):
             s.ended = info.index
             s.robot.task_ended(info.who == "robot")  # the trays: who placed the product, if anyone
             return
-        fresh = (rec.task, rec.step) != (s.decision.task, s.decision.step)
-        last_chance = s.robot.last_chance_s
-        if info.running and rec.task == info.index and rec.step > 0 and fresh:
+        if _fresh_recognition(s, info, rec):
             obs = Observation(rec.gesture, rec.detected, product.tray if product.task == info.index else "none",
                               rec.confidence)
             PlannerProcess._decide(s, info, rec.step, obs, arm, t)
-        elif info.running and last_chance is not None and s.decision.task == info.index \
-                and t - info.start_s >= last_chance - 1e-9 and s.decision.time_s - info.start_s < last_chance - 1e-9:
+        elif _last_chance_reached(s, info, t):
             PlannerProcess._decide(s, info, s.decision.step, None, arm, t)
 
     @staticmethod
@@ -320,25 +353,20 @@ class ExecutorProcess:
     def quiet(s: ExecutorState, info: TaskInfo, d: Decision, t: float) -> bool:
         """True only if :meth:`update` would change nothing: no new task, no new decision, and a
         grasp's status (holding, released) as it was (the recognizer is read only for a decision)."""
-        if info.running and info.index != s.task:
-            return False
-        if info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
-                                                                                           s.status.serial):
+        if _new_task(s, info) or _new_decision(s, info, d):
             return False
         if s.arm.grasping and info.running:
             st = s.status
-            released = st.released_s is not None or t < s.arm.release_time
-            return st.grasping and st.holds == s.arm.holds_product(t) and released
+            return st.grasping and (st.holds, st.released_s) == _grasp_status(s, t)
         return True
 
     def update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
-        if info.running and info.index != s.task:
+        if _new_task(s, info):
             s.arm.reset()
             s.task, s.executed = info.index, ()
             s.start_q, s.motion, s.motion_start = self.positions(s, t)[0], "cancel", t  # retreat home
             s.status = ArmStatus(task=info.index)
-        if info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
-                                                                                           s.status.serial):
+        if _new_decision(s, info, d):
             warned = (rec.task, rec.step) == (d.task, d.step) and rec.gesture == "warnRobot"
             was_grasping, was_planned = s.arm.grasping, s.arm.planned
             executed = s.arm.start(d.action, t, warned)
@@ -358,7 +386,5 @@ class ExecutorProcess:
             s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s,
                                  s.arm.busy_until, start, d.serial)
         if s.arm.grasping and info.running:
-            released = s.status.released_s
-            if released is None and t >= s.arm.release_time:
-                released = t
-            s.status = replace(s.status, grasping=True, holds=s.arm.holds_product(t), released_s=released)
+            holds, released = _grasp_status(s, t)
+            s.status = replace(s.status, grasping=True, holds=holds, released_s=released)

@@ -86,21 +86,28 @@ class Scheduler:
         info = s.info
         if info.index == 0:
             s.info = TaskInfo(index=1, start_s=t, running=True)
-        elif info.running and product.task == info.index and product.tray != "none":
+        elif self._tray_event(info, product):
             s.info = TaskInfo(info.index, info.start_s, False, "success" if product.tray == "success" else "fail",
                               WHO.get(product.where, "none"), done=info.index >= self.rules.n_tasks)
             s.ended_at = t
-        elif not info.running and not info.done and s.ended_at is not None and t >= s.ended_at + self.rules.gap_s:
+        elif self._next_due(s, t):
             s.info = TaskInfo(index=info.index + 1, start_s=t, running=True)
             s.ended_at = None
 
 
     def quiet(self, s: SchedulerState, product: ProductStatus, t: float) -> bool:
         """True only if :meth:`update` would change nothing (none of its conditions holds)."""
+        return not (s.info.index == 0 or self._tray_event(s.info, product) or self._next_due(s, t))
+
+    @staticmethod
+    def _tray_event(info: TaskInfo, product: ProductStatus) -> bool:
+        """The running task's product has reached a container."""
+        return info.running and product.task == info.index and product.tray != "none"
+
+    def _next_due(self, s: SchedulerState, t: float) -> bool:
+        """The pause after an ended task (not the last) is over."""
         info = s.info
-        return not (info.index == 0 or (info.running and product.task == info.index and product.tray != "none")
-                    or (not info.running and not info.done and s.ended_at is not None
-                        and t >= s.ended_at + self.rules.gap_s))
+        return not info.running and not info.done and s.ended_at is not None and t >= s.ended_at + self.rules.gap_s
 
     def finished(self, s: SchedulerState, t: float) -> bool:
         """Every task has ended, and the last one has settled (the human and the logger see its
