@@ -31,12 +31,13 @@ def _same(a, b) -> bool:
     return a is b or a == b
 
 
-# each process's update, and how its quiet test reads the same call's arguments
+# each process: how its quiet test reads its update's arguments, and whether update is a staticmethod
 QUIET = {
-    (Scheduler, "update"): lambda self, s, product, t: self.quiet(s, product, t),
-    (HumanProcess, "update"): lambda self, s, info, arm, t: self.quiet(s, info, t),
-    (RecognizerProcess, "update"): lambda self, s, body, joints, t, gesture=None: self.quiet(s, body, t),
-    (ExecutorProcess, "update"): lambda self, s, info, d, rec, t: self.quiet(s, info, d, t),
+    Scheduler: (lambda self, s, product, t: self.quiet(s, product, t), False),
+    HumanProcess: (lambda self, s, info, arm, t: self.quiet(s, info, t), False),
+    RecognizerProcess: (lambda self, s, body, joints, t, gesture=None: self.quiet(s, body, t), False),
+    ExecutorProcess: (lambda self, s, info, d, rec, t: self.quiet(s, info, d, t), False),
+    PlannerProcess: (lambda s, info, rec, product, arm, t: PlannerProcess.quiet(s, info, rec, t), True),
 }
 
 
@@ -47,10 +48,9 @@ QUIET = {
     ScenarioConfig(robot="none", tasks=6, seed=14),
 ], ids=["proactive", "reactive-logged", "proactive-logged-slow", "alone"])
 def test_a_quiet_tick_changes_nothing(monkeypatch, cfg):
-    checked = {name: [0, 0] for name in ("Scheduler", "HumanProcess", "RecognizerProcess", "ExecutorProcess",
-                                          "PlannerProcess")}
+    checked = {cls.__name__: [0, 0] for cls in QUIET}
 
-    def wrap(cls, quiet, original, static=False):
+    def wrap(cls, quiet, original, static):
         def update(*call):
             s = call[0] if static else call[1]
             q = quiet(*call)
@@ -63,12 +63,8 @@ def test_a_quiet_tick_changes_nothing(monkeypatch, cfg):
                 assert _same(_look(s), before), f"{cls.__name__}: quiet at t = {call[-1]}, yet its update changed it"
         return staticmethod(update) if static else update
 
-    for (cls, name), quiet in QUIET.items():
-        monkeypatch.setattr(cls, name, wrap(cls, quiet, getattr(cls, name)))
-    planner_quiet = PlannerProcess.quiet
-    monkeypatch.setattr(PlannerProcess, "update", wrap(
-        PlannerProcess, lambda s, info, rec, product, arm, t: planner_quiet(s, info, rec, t),
-        PlannerProcess.update, static=True))
+    for cls, (quiet, static) in QUIET.items():
+        monkeypatch.setattr(cls, "update", wrap(cls, quiet, cls.update, static))
     logs = scenario_runner(cfg).run()
     assert len(logs) == cfg.tasks
     assert checked["HumanProcess"][0] > 0 and checked["ExecutorProcess"][0] > 0
