@@ -1,8 +1,9 @@
 """The cell's processes, in plain Python, one tick at a time.
 
 Each process is the logic of one system of the Drake diagram (``systems/``): a small state
-object and an ``update(state, inputs..., t)`` that changes that state in place, plus functions
-for what its output ports show. The LeafSystems only translate ports to these calls, and the
+object and an ``update(state, inputs..., t)`` that changes that state in place, a ``quiet`` test
+of whether a tick's update would change nothing (the same conditions, read from the functions
+below), plus functions for what its output ports show. The LeafSystems only translate ports to these calls, and the
 plant-free runner (:mod:`.episode`) ticks the same processes in the diagram's order.
 
 * :class:`HumanProcess`: one human step after another (action, grasp outcome, duration), each
@@ -37,37 +38,41 @@ def _new_task(s, info: TaskInfo) -> bool:
     return info.running and info.index != s.task
 
 
-def _step_over(s: "HumanState", info: TaskInfo, t: float) -> bool:
+def _step_over(s: HumanState, info: TaskInfo, t: float) -> bool:
     """Her current step of the running task has lasted its length."""
     return info.running and s.task == info.index and t >= s.step.start_s + s.step.duration_s - 1e-9
 
 
-def _outcome_unseen(s: "HumanState", info: TaskInfo) -> bool:
+def _outcome_unseen(s: HumanState, info: TaskInfo) -> bool:
     return s.task == info.index and info.outcome is not None and s.finished != info.index
 
 
-def _end_unseen(s: "PlannerState", info: TaskInfo) -> bool:
+def _end_unseen(s: PlannerState, info: TaskInfo) -> bool:
     return info.outcome is not None and s.task == info.index and s.ended != info.index
 
 
-def _fresh_recognition(s: "PlannerState", info: TaskInfo, rec: Recognized) -> bool:
+def _fresh_recognition(s: PlannerState, info: TaskInfo, rec: Recognized) -> bool:
     return info.running and rec.task == info.index and rec.step > 0 \
         and (rec.task, rec.step) != (s.decision.task, s.decision.step)
 
 
-def _last_chance_reached(s: "PlannerState", info: TaskInfo, t: float) -> bool:
+def _last_chance_reached(s: PlannerState, info: TaskInfo, t: float) -> bool:
     """The robot's last chance into the task has come since its last decision of the task."""
     last_chance = s.robot.last_chance_s
     return info.running and last_chance is not None and s.decision.task == info.index \
         and t - info.start_s >= last_chance - 1e-9 and s.decision.time_s - info.start_s < last_chance - 1e-9
 
 
-def _new_decision(s: "ExecutorState", info: TaskInfo, d: Decision) -> bool:
+def _new_decision(s: ExecutorState, info: TaskInfo, d: Decision) -> bool:
     return info.running and d.task == info.index and d.step > 0 and (d.step, d.serial) != (s.status.step,
                                                                                            s.status.serial)
 
 
-def _grasp_status(s: "ExecutorState", t: float) -> tuple[bool, float | None]:
+def _grasp_going_on(s: ExecutorState, info: TaskInfo) -> bool:
+    return s.arm.grasping and info.running
+
+
+def _grasp_status(s: ExecutorState, t: float) -> tuple[bool, float | None]:
     """(whether the gripper holds the product, when it released it) during a grasp, at ``t``."""
     released = s.status.released_s
     if released is None and t >= s.arm.release_time:
@@ -355,7 +360,7 @@ class ExecutorProcess:
         grasp's status (holding, released) as it was (the recognizer is read only for a decision)."""
         if _new_task(s, info) or _new_decision(s, info, d):
             return False
-        if s.arm.grasping and info.running:
+        if _grasp_going_on(s, info):
             st = s.status
             return st.grasping and (st.holds, st.released_s) == _grasp_status(s, t)
         return True
@@ -385,6 +390,6 @@ class ExecutorProcess:
             start = s.arm.grasp_start if executed == "grasp" else t
             s.status = ArmStatus(d.task, d.step, executed, s.arm.grasping, s.arm.holds_product(t), s.status.released_s,
                                  s.arm.busy_until, start, d.serial)
-        if s.arm.grasping and info.running:
+        if _grasp_going_on(s, info):
             holds, released = _grasp_status(s, t)
             s.status = replace(s.status, grasping=True, holds=holds, released_s=released)
