@@ -26,7 +26,7 @@ from .collab.layout import Layout, load_layout
 from .collab.robot_models import load_pomdpx_robot, load_proactive_clock, load_proactive_model, \
     load_reactive_model, reactive_help_timeout
 from .collab.robots import NullRobot, ProactiveRobot, ReactiveRobot, Robot
-from .collab.timing import Timing, load_timing
+from .collab.timing import Timing, check_timing, load_timing
 from .collab.task import TaskRules
 from .scenario import ProactiveSettings, ReactiveSettings, ScenarioConfig, check_files
 
@@ -53,10 +53,7 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
     names are checked first: :func:`.scenario.check_files`)."""
     check_files(cfg)
     models = cfg.models_dir
-    timing = load_timing(model_file("timing.yaml", models))
-    if cfg.t_max_s is not None:
-        timing = replace(timing, t_max=cfg.t_max_s)
-    timing = replace(timing.scaled(cfg.pace), drawn=timing.drawn and cfg.step_lengths == "drawn")
+    timing = world_timing(cfg)
     layout = load_layout(model_file("layout.yaml", models))
     rules = TaskRules(cfg.tasks, timing, belt_speed=layout.belt_speed(timing))
     # one stream per concern (a child of the seed keeps its stream whatever streams follow it)
@@ -85,6 +82,33 @@ def make_cell(cfg: ScenarioConfig) -> Cell:
         har = HARConfig() if cfg.har_noise_m is None else HARConfig(sensor_noise_m=cfg.har_noise_m)
         recognizer = GestureClassifier(har, oracle=cfg.har == "oracle")
     return Cell(cfg, rules, layout, human, person, types, recognizer, rng_har, robot)
+
+
+def world_timing(cfg: ScenarioConfig) -> Timing:
+    """The timing the cell of ``cfg`` runs on: ``timing.yaml`` of its models, with the scenario's
+    t_max and pace applied and checked again (:func:`.collab.timing.check_timing`); an error then
+    names the file with the scenario's change, e.g. ``.../timing.yaml with t_max_s = 2``."""
+    timing = load_timing(model_file("timing.yaml", cfg.models_dir))
+    changes = ([f"t_max_s = {cfg.t_max_s:g}"] if cfg.t_max_s is not None else []) + \
+        ([f"pace = {cfg.pace:g}"] if cfg.pace != 1.0 else [])
+    if cfg.t_max_s is not None:
+        timing = replace(timing, t_max=cfg.t_max_s)
+    timing = replace(timing.scaled(cfg.pace), drawn=timing.drawn and cfg.step_lengths == "drawn")
+    if changes:
+        timing = check_timing(replace(timing, source=f"{timing.source} with {', '.join(changes)}"))
+    return timing
+
+
+def check_world(cfg: ScenarioConfig) -> ScenarioConfig:
+    """``cfg`` if its cell's timing holds, and its robot's model can be derived from it (the timed
+    proactive model); else the :class:`ConfigError` of the first that does not. Cheap: a study
+    calls it for each condition before any run."""
+    timing = world_timing(cfg)
+    s = cfg.robot_settings
+    if cfg.robot == "proactive" and s.robot_model is None and s.proactive_model == "timed":
+        from .collab.timed_model import derive
+        derive(timing)
+    return cfg
 
 
 def scenario_runner(cfg: ScenarioConfig):

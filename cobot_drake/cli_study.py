@@ -76,7 +76,7 @@ def _ablation_parser():
 
 
 def ablation(argv) -> int:
-    from cobot_drake.study import ABLATION_AXES, CONDITIONS, conditions_from, run_ablation
+    from cobot_drake.study import ABLATION_AXES, CONDITIONS, check_worlds, conditions_from, run_ablation
     prog = f"{PROG} ablation"
     args = _ablation_parser().parse_args(argv)
     check_counts(args, prog)
@@ -96,6 +96,8 @@ def ablation(argv) -> int:
             raise UsageError(f"{prog}: {exc}") from None
         if values:
             axes[name] = values
+    check_worlds(CONDITIONS[c].config(ABLATION_AXES[name].apply(base, v), 0)
+                 for name, values in axes.items() for v in values for c in conditions)
     from cobot_drake.study import output_folder
     from cobot_drake.provenance import provenance, study_settings
     settings = study_settings(base, conditions=list(conditions), engine=args.engine)
@@ -129,7 +131,7 @@ def main_job() -> int:
 
 
 def experiment(argv, brief: bool = False) -> int:
-    from cobot_drake.study import CONDITIONS, conditions_from, output_folder, run_experiment
+    from cobot_drake.study import CONDITIONS, check_worlds, conditions_from, output_folder, run_experiment
     prog = f"{PROG} experiment"
     args = _experiment_parser().parse_args(argv)
     check_counts(args, prog)
@@ -141,6 +143,7 @@ def experiment(argv, brief: bool = False) -> int:
             CONDITIONS[c].config(base, 0)
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
+    check_worlds(CONDITIONS[c].config(base, 0) for c in conditions)
     from cobot_drake.provenance import provenance, study_settings
     settings = study_settings(base, conditions=list(conditions), engine=args.engine)
     start = time.perf_counter()
@@ -195,6 +198,9 @@ def calibrate(argv) -> int:
         if getattr(args, name) < 1:
             raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
     base = dataclasses.replace(scenario_config(args, prog, EXPERIMENT_FIELDS), seed=args.first_seed)
+    from cobot_drake.study import check_worlds
+    from cobot_drake.study.calibration import CALIBRATION_RUNS
+    check_worlds(dataclasses.replace(base, robot=robot) for robot in CALIBRATION_RUNS.values())
     from cobot_drake.provenance import FolderError
     start = time.perf_counter()
     prepare(for_planners(base.planner.kind))  # the calibration runs the proactive robot on this planner

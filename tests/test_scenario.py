@@ -153,3 +153,26 @@ def test_each_robot_has_its_builder_and_its_own_settings():
     proc = run_cli(["--robot", "reactive", "--learning", "off", "--tasks", "1"])
     assert proc.returncode == 2 and "--learning configures the proactive robot" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_the_timing_a_scenario_changes_is_checked_again(tmp_path):
+    """The scenario's t_max and pace change the timing the cell runs on, so its checks run again on
+    it, and the error names the file with the change; the timed robot's derivation is checked too."""
+    import shutil
+    from cobot_drake.cell import check_world, world_timing
+    with pytest.raises(ConfigError, match=r"timing.yaml with t_max_s = 2: field 'task.perception_delay'"):
+        world_timing(ScenarioConfig(t_max_s=2.0))
+    with pytest.raises(ConfigError, match=r"timing.yaml with pace = 4: field 'human\.[a-zA-Z_]+': a step of hers"):
+        world_timing(ScenarioConfig(pace=4.0))
+    assert world_timing(ScenarioConfig(t_max_s=12.0, pace=0.7)).t_max == 12.0
+    models = tmp_path / "models"
+    shutil.copytree(REPO / "models", models)
+    timing = models / "timing.yaml"
+    text = timing.read_text()
+    for key, value in (("lift_after", 33.0), ("release_after", 33.5), ("grasp_motion", 34.0)):
+        text = text.replace(f"  {key}: [", f"  {key}: [{value}, \"edited\"]  # ", 1)
+    timing.write_text(text)
+    cfg = ScenarioConfig(models_dir=str(models))
+    assert world_timing(cfg).lift_after == 33.0 and check_world(dataclasses.replace(cfg, robot="reactive"))
+    with pytest.raises(ConfigError, match=r"field 'robot.lift_after': a take-over could never lift"):
+        check_world(cfg)

@@ -93,8 +93,8 @@ def load_timing(path=None) -> Timing:
                point=r.number("point", low=0), cancel=r.number("cancel", low=0), t_max=t_max,
                drop_after=k.number("drop_after", low=0), har_window=k.number("har_window", low=0.05),
                perception_delay=k.number("perception_delay", 0.0) if k.has("perception_delay") else 0.0,
-               first_step_after=k.number("first_step_after", 0.0, low=0.0, high=t_max))
-    if k.has("perception_delay") and not 0.0 < t.perception_delay < t_max:
+               first_step_after=k.number("first_step_after", 0.0, low=0.0))
+    if k.has("perception_delay") and t.perception_delay <= 0.0:
         raise ConfigError(path, "task.perception_delay", t.perception_delay,
                           f"the delay must lie in (0, t_max = {t_max:g} s)")
     if f.has("human_by_state"):
@@ -109,11 +109,27 @@ def load_timing(path=None) -> Timing:
                 sigmas.append(((state, a), sigma))
         t = replace(t, by_state=tuple(pairs))
     t = replace(t, sigmas=tuple(sigmas), drawn=any(sigma > 0 for _, sigma in sigmas), source=str(path))
+    check_timing(t)
+    return t
+
+
+def check_timing(t: Timing) -> Timing:
+    """``t`` if its numbers fit together (each step of hers, the first step and the perception
+    delay inside the task; lift <= release <= the grasp's motion); else :class:`ConfigError`
+    naming ``t.source``, the field and the value. Checked where the file is read and again once a
+    scenario changes its t_max or pace (:func:`cobot_drake.cell.world_timing`)."""
+    t_max = t.t_max
+    if t.perception_delay >= t_max:  # 0: no delay beyond the recognizer's window
+        raise ConfigError(t.source, "task.perception_delay", t.perception_delay,
+                          f"the delay must lie in (0, t_max = {t_max:g} s)")
+    if t.first_step_after > t_max:
+        raise ConfigError(t.source, "task.first_step_after", t.first_step_after,
+                          f"her first step must begin within the task (t_max = {t_max:g} s)")
     for name, value in [("human." + key, getattr(t, attr)) for key, attr in HUMAN_TIMING_KEYS.items()] + \
             [(f"human_by_state.{s}.{a}", v) for (s, a), v in t.by_state]:
         if value >= t_max:
-            raise ConfigError(path, name, value, f"a step of hers must be shorter than the task (t_max = {t_max:g} s)")
+            raise ConfigError(t.source, name, value, f"a step of hers must be shorter than the task (t_max = {t_max:g} s)")
     if not t.lift_after <= t.release_after <= t.grasp_motion:
-        raise ConfigError(path, "robot.release_after", t.release_after,
+        raise ConfigError(t.source, "robot.release_after", t.release_after,
                           "need lift_after <= release_after <= grasp_motion")
     return t

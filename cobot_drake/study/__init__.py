@@ -9,9 +9,9 @@ from .calibration import calibrate
 from .conditions import AUTHORS_PROACTIVE_MODEL, CONDITIONS, DEFAULT_CONDITIONS, Condition, conditions_from
 from .folders import OutputError, output_folder, write_atomic
 from .report import brief_table, check_claims, headline
-from .runs import ENGINES, aggregate, load_runs, read_per_task, run_all, run_dir, run_experiment, run_folder
+from .runs import ENGINES, aggregate, check_worlds, load_runs, read_per_task, run_all, run_dir, run_experiment, run_folder
 
 __all__ = ["ABLATION_AXES", "AUTHORS_PROACTIVE_MODEL", "Axis", "CONDITIONS", "Condition", "DEFAULT_CONDITIONS",
            "ENGINES", "OutputError", "aggregate", "brief_table", "calibrate", "check_claims", "conditions_from",
-           "headline", "load_runs", "output_folder", "read_per_task", "run_ablation", "run_all", "run_dir",
+           "check_worlds", "headline", "load_runs", "output_folder", "read_per_task", "run_ablation", "run_all", "run_dir",
            "run_experiment", "run_folder", "write_atomic"]

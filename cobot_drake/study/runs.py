@@ -18,6 +18,7 @@ flips), which need no normality assumption with 5 scenarios.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -99,10 +100,25 @@ def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: in
         return aggregate(out, scenarios, base_cfg, conditions)
 
 
+def check_worlds(cfgs) -> None:
+    """Each distinct cell of ``cfgs`` (seeds aside) can be made: its timing holds and its robot's
+    model derives from it (:func:`cobot_drake.cell.check_world`); else that :class:`ConfigError`.
+    A study calls it before it claims a folder or starts a run."""
+    from ..cell import check_world
+    seen = set()
+    for cfg in cfgs:
+        key = repr(dataclasses.replace(cfg, seed=0))
+        if key not in seen:
+            seen.add(key)
+            check_world(cfg)
+
+
 def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs") -> None:
     """Run each ``(condition, scenario, its config, out)`` of ``runs`` whose folder is not complete yet
-    (:func:`run_folder`); every study's runs go this one way."""
+    (:func:`run_folder`), once every cell they make is checked (:func:`check_worlds`); every
+    study's runs go this one way."""
     from ..executor import make_executor
+    check_worlds(cfg for _, _, cfg, _ in runs)
     todo = [(c, k, cfg, out) for c, k, cfg, out in runs if not (run_dir(out, c, k) / "summary.json").is_file()]
     for out in {r[3] for r in runs}:
         out.mkdir(parents=True, exist_ok=True)

@@ -82,6 +82,7 @@ def test_unreadable_and_invalid_yaml(tmp_path):
     ('walkAway: {median: 11.9, iqr: [7.5, 15.9]', 'walkAway: {median: 31.0, iqr: [7.5, 35.0]', "human.walkAway"),
     ('perception_delay: [2.7,', 'perception_delay: [0.0,', "task.perception_delay"),
     ('perception_delay: [2.7,', 'perception_delay: [30.0,', "task.perception_delay"),
+    ('first_step_after: [0.9,', 'first_step_after: [31.0,', "task.first_step_after"),
 ])
 def test_timing_distributions_and_delay_are_checked(tmp_path, old, new, field):
     """A step length with a non-positive median or spread, a step longer than the task and a

@@ -100,6 +100,11 @@ def test_experiment_cli_and_settings_guard(tmp_path):
     bad = subprocess.run([sys.executable, str(REPO / "run_scenario.py"), "experiment", "--scenarios", "0"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
+    # a task shorter than the robot's perception delay: refused before the folder is claimed or a run starts
+    short = run_cli([*args[:5], "--out", tmp_path / "short", "--t-max-s", "2", "--conditions", "reactive,human_alone"])
+    assert short.returncode == 2 and short.stderr.count("\n") == 1, short.stderr
+    assert "timing.yaml with t_max_s = 2: field 'task.perception_delay'" in short.stderr and "(value: 2.7)" in short.stderr
+    assert not (tmp_path / "short").exists()
 
 
 def test_noise_calibration_hits_the_target_error():

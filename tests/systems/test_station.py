@@ -59,7 +59,7 @@ def test_the_cell_sdf_agrees_with_the_layout():
 def test_a_run_that_stops_before_the_scenario_ends_is_an_error(monkeypatch):
     from cobot_drake.collab.task import Scheduler
     monkeypatch.setattr(Scheduler, "finished", lambda self, s, t: False)  # the monitor never ends the run
-    st = build_station(ScenarioConfig(robot="none", tasks=1, t_max_s=5.0))
+    st = build_station(ScenarioConfig(robot="none", tasks=1, t_max_s=12.0))
     with pytest.raises(RuntimeError, match="before the scenario ended"):
         st.run()
 
