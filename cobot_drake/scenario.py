@@ -223,8 +223,8 @@ class ScenarioConfig:
     planner: PlannerConfig = setting(PlannerConfig(), "planner", "the proactive robot's planner: KIND or "
                                      f"KIND:key=value,... (kinds: {', '.join(PLANNERS)})")
     robot_model: str | None = setting(None, "file", "the proactive robot's POMDP from a POMDPX file (the authors' "
-                                      "12-observation model, or one with our 180 observations); default: "
-                                      "models/proactive_robot.yaml", optional=True)
+                                      "12-observation model, or one with our 180 observations) in place of our own model "
+                                      "(--proactive-model)", optional=True)
     reactive_rules: str = setting("authors", "choice", "how the reactive robot reads its state: the authors' rules "
                                   "(REFERENCE §2) or our earlier variant", choices=("authors", "ours"))
     reactions: str = setting("paper", "name", "how the simulated human answers the robot: a reaction model, the file "
