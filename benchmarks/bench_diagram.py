@@ -6,20 +6,27 @@ Target: the proactive 40-task run at >= 100x real time with the full plant in th
 and the same planner settings, under 2 GiB.
 
     python benchmarks/bench_diagram.py [--tasks 40] [--robot proactive] [--seed 0] [--time-steps 0.05 0.01]
+        [--decompose ROUNDS]
 
 For each plant time step it prints the wall time, the real-time factor, whether the task logs are
 those of the first time step's run (the robot's decisions never read the plant: tests/test_parity.py),
 and how far the palm is from where the executor's desired joint angles put it (sampled every tick).
 The framework's floor is what the same number of Python systems costs with their work taken out
 (:func:`framework_floor`): the part of "Python systems and framework" no change to the systems'
-Python can remove while each keeps its periodic update.
+Python can remove while each keeps its periodic update. ``--decompose ROUNDS`` splits the time
+beyond the plant on the station itself (:func:`decompose`): its wiring with every update doing
+nothing, its quiet tests, its work on busy ticks, and the rest.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import importlib
 import os
+import pkgutil
 import resource
+import statistics
 import sys
 import time
 
@@ -129,6 +136,85 @@ def framework_floor(cfg: ScenarioConfig, simulated_s: float) -> tuple[float, int
     return time.perf_counter() - t0, len(floor)
 
 
+@contextlib.contextmanager
+def _process_updates(mode: str, clock=time.perf_counter):
+    """Stations built inside run their process updates as ``mode`` says: ``"none"``, every update
+    returns at once (the wiring's own cost: callbacks, Drake's copies, the arm's desired state);
+    ``"timed"``, as they are, with the time in their quiet tests and in their work summed into
+    the dict yielded (``{"quiet": s, "work": s}``)."""
+    import cobot_drake.systems as package
+    from cobot_drake.systems import _ports
+    spent = {"quiet": 0.0, "work": 0.0}
+    original = _ports.process_update
+
+    def process_update(system, period, index, step, quiet=None):
+        if mode == "none":
+            def update(context, state):
+                return _ports._NOTHING
+            system.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, update)
+            system.update_period_s = period
+            return
+
+        def timed_quiet(context, stored):
+            t0 = clock()
+            try:
+                return quiet(context, stored)
+            finally:
+                spent["quiet"] += clock() - t0
+
+        def timed_step(context, s):
+            t0 = clock()
+            try:
+                step(context, s)
+            finally:
+                spent["work"] += clock() - t0
+        original(system, period, index, timed_step, timed_quiet if quiet is not None else None)
+
+    modules = [importlib.import_module(f"{package.__name__}.{m.name}") for m in pkgutil.iter_modules(package.__path__)]
+    patched = [m for m in modules if m is not _ports and getattr(m, "process_update", None) is original]
+    for m in patched:
+        m.process_update = process_update
+    try:
+        yield spent
+    finally:
+        for m in patched:
+            m.process_update = original
+
+
+def _advance(cfg: ScenarioConfig, simulated_s: float) -> float:
+    """Wall seconds of a fresh station of ``cfg`` advanced to ``simulated_s`` (no monitor)."""
+    station = build_station(cfg)
+    sim = Simulator(station.diagram)
+    sim.Initialize()
+    t0 = time.perf_counter()
+    sim.AdvanceTo(simulated_s)
+    return time.perf_counter() - t0
+
+
+def decompose(cfg: ScenarioConfig, simulated_s: float, rounds: int) -> None:
+    """Where the Python systems' and framework's time goes, in ``rounds`` alternating rounds: the
+    station with no work in its updates, the station as it is (its quiet tests and its work
+    timed), and the plant alone; each as seconds beyond the plant alone of its round."""
+    rows = {k: [] for k in ("wiring (updates doing nothing)", "whole station", "  its quiet tests",
+                            "  its work (busy ticks)", "  the rest: ports read, copies, arm, framework")}
+    for _ in range(rounds):
+        with _process_updates("none"):
+            bare = _advance(cfg, simulated_s)
+        with _process_updates("timed") as spent:
+            whole = _advance(cfg, simulated_s)
+        alone = plant_alone(cfg, simulated_s)
+        rows["wiring (updates doing nothing)"].append((bare - alone) / alone)
+        rows["whole station"].append((whole - alone) / alone)
+        rows["  its quiet tests"].append(spent["quiet"] / alone)
+        rows["  its work (busy ticks)"].append(spent["work"] / alone)
+        rows["  the rest: ports read, copies, arm, framework"].append((whole - alone - spent["quiet"] - spent["work"]) / alone)
+    print(f"\nwhere the time beyond the plant goes, {rounds} alternating rounds, {simulated_s:.0f} simulated s "
+          "(each as a multiple of the plant alone in its round):\n")
+    print("| part | median | min | max |\n|---|---|---|---|")
+    for name, values in rows.items():
+        print(f"| {name} | {statistics.median(values):.2f}x | {min(values):.2f}x | {max(values):.2f}x |")
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tasks", type=int, default=40)
@@ -137,13 +223,15 @@ def main(argv=None) -> int:
     default_step = ScenarioConfig().time_step_s
     p.add_argument("--time-steps", type=float, nargs="+", default=sorted({default_step, 0.01}, reverse=True),
                    help=f"plant time steps to run (default: ours, {default_step}, and today's baseline, 0.01)")
+    p.add_argument("--decompose", type=int, default=0, metavar="ROUNDS",
+                   help="also split the time beyond the plant into its parts, in ROUNDS alternating rounds")
     args = p.parse_args(argv)
     print(f"robot {args.robot}, {args.tasks} tasks, seed {args.seed}\n")
     print("| plant time step | simulated s | wall s | real time | plant alone s | Python systems and framework s "
           "| of which the framework's floor s | palm error mean / max (mm) | task logs as the first row |")
     print("|---|---|---|---|---|---|---|---|---|")
     first = None
-    factors = {}
+    factors, sim_by_step = {}, {}
     for step in args.time_steps:
         cfg = ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed, time_step_s=step)
         logs, sim_s, wall, errors = run_diagram(cfg)
@@ -151,12 +239,16 @@ def main(argv=None) -> int:
         floor, systems = framework_floor(cfg, sim_s)
         first = logs if first is None else first
         factors[step] = sim_s / wall
+        sim_by_step[step] = sim_s
         print(f"| {1e3 * step:g} ms | {sim_s:.0f} | {wall:.1f} | {sim_s / wall:.1f}x | {alone:.1f} | {wall - alone:.1f} "
               f"| {floor:.1f} ({systems} systems) | {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} "
               f"| {logs == first} |", flush=True)
         print(f"\nPython systems and framework / plant alone: {(wall - alone) / alone:.1f}x (target <= 1x: "
               f"{'met' if wall - alone <= alone else 'MISSED'}); the framework's floor / plant alone: "
               f"{floor / alone:.1f}x\n", flush=True)
+    if args.decompose > 0:
+        decompose(ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed, time_step_s=args.time_steps[0]),
+                  sim_by_step[args.time_steps[0]], args.decompose)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     best = factors.get(default_step, max(factors.values()))
     print(f"\npeak memory {peak:.0f} MiB; at the default time step ({1e3 * default_step:g} ms): {best:.1f}x real time; "
