@@ -87,6 +87,21 @@ def test_the_arm_starts_at_home_and_follows_its_path():
     assert errors[0] < 1e-6 and errors.mean() < 0.01 and errors.max() < 0.06, (errors[0], errors.mean(), errors.max())
 
 
+def test_the_benchmarks_timed_updates_change_no_log_and_are_undone():
+    """bench_diagram's decomposition times each update's quiet test and work without changing
+    what the station does, and puts the systems' own update back afterwards."""
+    import sys as _sys
+    _sys.path.insert(0, str(REPO / "benchmarks"))
+    from bench_diagram import _process_updates
+    import cobot_drake.systems.human_simulator as human_module
+    from cobot_drake.systems._ports import process_update
+    cfg = ScenarioConfig(robot="proactive", tasks=2, seed=1)
+    with _process_updates("timed") as spent:
+        timed = build_station(cfg).run()
+    assert timed == build_station(cfg).run() and spent["quiet"] > 0 and spent["work"] > 0
+    assert human_module.process_update is process_update
+
+
 def test_three_task_run_ends_by_its_monitor():
     st = build_station(ScenarioConfig(robot="proactive", tasks=3, seed=4))
     logs = st.run()
