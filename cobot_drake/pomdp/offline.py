@@ -29,7 +29,8 @@ from .mdp import blind_policy_values
 from .model import POMDP
 from .planning import PlanResult, SearchStats, as_distribution
 from .sparse import SparsePOMDP
-from . import _offline_kernel as _kernel
+from . import _bound_kernel as _bounds, _offline_kernel as _kernel
+from .offline_rows import Rows, SparseRows, dense_rows, one_row, row, sparse_belief
 
 
 def _rows(model):
@@ -41,11 +42,11 @@ def _rows(model):
 
 def fast_informed_bound(model, tolerance: float = 1e-9, max_iterations: int = 20_000) -> np.ndarray:
     """FIB Q-values Q[a, s] (Hauskrecht 2000): an upper bound at least as tight as QMDP, iterated
-    from QMDP on the model's sparse rows (compiled: :func:`._offline_kernel.fast_informed_bound`)."""
+    from QMDP on the model's sparse rows (compiled: :func:`._bound_kernel.fast_informed_bound`)."""
     (transitions, observations), args = _rows(model), (np.array(model.expected_reward), model.discount,
                                                          np.array(model.terminal))
-    q = _kernel.qmdp(*transitions, *args, tolerance, 100_000)
-    return _kernel.fast_informed_bound(*transitions, *observations, model.n_observations, *args, q, tolerance,
+    q = _bounds.qmdp(*transitions, *args, tolerance, 100_000)
+    return _bounds.fast_informed_bound(*transitions, *observations, model.n_observations, *args, q, tolerance,
                                        max_iterations)
 
 
@@ -72,7 +73,7 @@ class OfflineSolution:
     @property
     def points(self) -> np.ndarray:
         """The upper-bound belief points, dense (m, S)."""
-        return _dense_rows(self.point_rows, self.model.n_states)
+        return dense_rows(self.point_rows, self.model.n_states)
 
     def lower(self, belief: np.ndarray) -> float:
         return float(np.max(self.alphas @ belief))
@@ -97,86 +98,6 @@ def _drops(rows, values, corners) -> np.ndarray:
     return values - np.add.reduceat(probs * corners[states], starts[:-1]) if len(values) else np.zeros(0)
 
 
-def _dense_rows(rows, n_columns: int) -> np.ndarray:
-    starts, cols, vals = rows
-    out = np.zeros((len(starts) - 1, n_columns))
-    out[np.repeat(np.arange(len(starts) - 1), np.diff(starts)), cols] = vals
-    return out
-
-
-def sparse_belief(b: np.ndarray):
-    """A dense belief as the solver keeps it: (its states with P > 0, in order; their probabilities)."""
-    states = np.flatnonzero(b > 0)
-    return states.astype(np.int64), np.array(b[states], dtype=float)
-
-
-def _one_row(b):
-    """A sparse belief as one CSR row."""
-    return np.array([0, len(b[0])], np.int64), b[0], b[1]
-
-
-def _row(rows, k):
-    """Row ``k`` of CSR ``rows`` as a sparse belief."""
-    starts, states, probs = rows
-    return states[starts[k]:starts[k + 1]], probs[starts[k]:starts[k + 1]]
-
-
-class _Rows:
-    """Vectors kept as the rows of a preallocated (capacity, S) array that doubles when full."""
-
-    def __init__(self, rows: np.ndarray):
-        rows = np.asarray(rows, dtype=float)
-        self.store = np.empty((max(16, 2 * len(rows)), rows.shape[1]))
-        self.store[:len(rows)] = rows
-        self.n = len(rows)
-
-    @property
-    def rows(self) -> np.ndarray:
-        return self.store[:self.n]
-
-    def append(self, vector) -> None:
-        if self.n == len(self.store):  # grown in place where the allocator can (no copy of every vector)
-            self.store.resize((2 * len(self.store), self.store.shape[1]), refcheck=False)
-        self.store[self.n] = vector
-        self.n += 1
-
-    def trim(self) -> None:
-        """Give back the capacity past the rows kept."""
-        self.store.resize((max(self.n, 1), self.store.shape[1]), refcheck=False)
-
-    def keep(self, mask) -> None:
-        """Keep the rows of ``mask``, in order: each moves up over the dropped ones, in place."""
-        for to, i in enumerate(np.flatnonzero(mask)):
-            if to != i:
-                self.store[to] = self.store[i]
-        self.n = int(np.count_nonzero(mask))
-
-
-class _SparseRows:
-    """Sparse rows appended one at a time (CSR, each array grown by doubling)."""
-
-    def __init__(self):
-        self.starts, self.states, self.probs = np.zeros(16, np.int64), np.empty(1024, np.int64), np.empty(1024)
-        self.n = 0
-
-    def append(self, b) -> None:
-        states, probs = b
-        end = self.starts[self.n] + len(states)
-        if self.n + 2 > len(self.starts):
-            self.starts = np.resize(self.starts, 2 * len(self.starts))
-        if end > len(self.states):
-            size = max(end, 2 * len(self.states))
-            self.states, self.probs = np.resize(self.states, size), np.resize(self.probs, size)
-        self.states[self.starts[self.n]:end], self.probs[self.starts[self.n]:end] = states, probs
-        self.n += 1
-        self.starts[self.n] = end
-
-    @property
-    def rows(self):
-        end = self.starts[self.n]
-        return self.starts[:self.n + 1], self.states[:end], self.probs[:end]
-
-
 class _Bounds:
     """The solver's two bounds: alpha vectors below, corner values and sawtooth points above.
     Beliefs are sparse, ``(states, probabilities)``, and every belief operation runs compiled on
@@ -188,10 +109,10 @@ class _Bounds:
         self.csr, self.obs_csr = _rows(model)  # sparse T_a rows (b·T_a, T_a·v) and O(· | a, s') rows
         blind = blind_policy_values(model)
         self.corners = fast_informed_bound(model).max(axis=0)
-        self._alphas = _Rows(blind)
+        self._alphas = Rows(blind)
         self.alpha_actions = np.arange(model.n_actions)
         # the beliefs backed up so far, and at each the vector best there: a prune keeps those
-        self._backed_up = _SparseRows()
+        self._backed_up = SparseRows()
         self._best_at, self._best_value = np.zeros(0, np.int64), np.zeros(0)
         # writeable copies of the tables the kernels read: numba compiles once per array type, and
         # a dense model's tables are read-only (another type, compiled inside the time limit)
@@ -232,13 +153,13 @@ class _Bounds:
         self.keep = np.append(self.keep, True)
 
     def lower(self, b):
-        return float(self.lower_rows(_one_row(b))[0])
+        return float(self.lower_rows(one_row(b))[0])
 
     def lower_rows(self, rows):
         return _kernel.best_rows(*rows, self._alphas.store, self._alphas.n)[0]
 
     def upper(self, b):
-        return float(self.upper_rows(_one_row(b))[0])
+        return float(self.upper_rows(one_row(b))[0])
 
     def upper_rows(self, rows):
         return _kernel.sawtooth_rows(*rows, self.corners, *self.support, self.drop, self.keep, *self.index,
@@ -267,7 +188,7 @@ class _Bounds:
         alpha, action, value = _kernel.backup_lower(*b, self._alphas.store, self._alphas.n, *self.csr, *self.obs_csr,
                                                     m.n_observations, self.reward, m.discount, self.terminal,
                                                     self.scratch, self.mark)
-        (here,), (best,) = _kernel.best_rows(*_one_row(b), self._alphas.store, self._alphas.n)
+        (here,), (best,) = _kernel.best_rows(*one_row(b), self._alphas.store, self._alphas.n)
         if value > here + 1e-12:
             self._alphas.append(alpha)
             self.alpha_actions = np.append(self.alpha_actions, action)
@@ -312,7 +233,7 @@ class _Bounds:
             keep = self.keep  # the compiled sawtooth skips the points set aside
             for i in range(n):
                 keep[i] = False
-                keep[i] = self.point_values[i] < self.upper(_row(self.point_rows, i)) - 1e-12
+                keep[i] = self.point_values[i] < self.upper(row(self.point_rows, i)) - 1e-12
             keep = keep.copy()
             counts = np.diff(self.point_starts)[keep]
             entries = np.repeat(keep, np.diff(self.point_starts))
@@ -365,7 +286,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             excess = u - bounds.lower_rows(nb) - eps * model.discount ** (-(d + 1))
             k = int(np.argmax(p[live] * excess))
             stack.append(b)
-            b, ub_b = _row(nb, k), float(u[k])
+            b, ub_b = row(nb, k), float(u[k])
         stack.append(b)
         for i, b in enumerate(reversed(stack)):
             if i and clock() - start >= time_limit:
@@ -438,7 +359,7 @@ class AlphaVectorPolicy:
                                                     self.model.n_observations, *self._work)
             if not len(live):
                 break
-            nb = _row(rows, int(np.argmax(p[live])))
+            nb = row(rows, int(np.argmax(p[live])))
             if np.all(self.model.terminal[nb[0]]):
                 break
             planned.append(int(sol.alpha_actions[int(np.argmax(sol.alphas[:, nb[0]] @ nb[1]))]))

@@ -25,7 +25,8 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from .draws import categorical
-from ._offline_kernel import qmdp, row_starts, step_distribution
+from ._bound_kernel import qmdp
+from ._offline_kernel import row_starts, step_distribution
 from .model import (ROW_TOLERANCE, ModelError, ModelSizes, _as_names, _check_discount, _check_distribution, _table,
                     _terminal_mask, max_model_bytes)
 

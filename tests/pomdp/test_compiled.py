@@ -12,11 +12,12 @@ from cobot_drake.pomdp import compiled
 def test_after_the_warm_up_a_robots_run_compiles_nothing_new():
     from cobot_drake.cell import make_cell
     from cobot_drake.collab.episode import ScenarioRunner
-    from cobot_drake.pomdp import _despot_kernel, _offline_kernel
+    from cobot_drake.pomdp import _bound_kernel, _despot_kernel, _offline_kernel
     from cobot_drake.pomdp.compiled import warm_up
     from cobot_drake.scenario import ScenarioConfig
     warm_up(kernels=("DESPOT",))  # what a run or a study prepares
-    kernels = {(m.__name__, n): getattr(m, n) for m in (_despot_kernel, _offline_kernel) for n in dir(m)
+    kernels = {(m.__name__, n): getattr(m, n) for m in (_despot_kernel, _offline_kernel, _bound_kernel)
+               for n in dir(m)
                if hasattr(getattr(m, n), "signatures")}
     before = {key: len(k.signatures) for key, k in kernels.items()}
     for cfg in (ScenarioConfig(robot="proactive", tasks=1), ScenarioConfig(robot="proactive", tasks=1,

@@ -162,7 +162,7 @@ def _flatten(node):
 
 
 def test_a_sparse_model_is_searched_only_by_the_compiled_search():
-    from cobot_drake.pomdp.despot import MDPUpperBound
+    from cobot_drake.pomdp.despot_bounds import MDPUpperBound
     sparse = rock_sample(4, 4, sparse=True)
     with pytest.raises(ValueError, match="sparse"):
         DESPOT(sparse, np.random.default_rng(0), DESPOTConfig(budget_s=None, max_trials=1), compiled=False)
@@ -172,7 +172,7 @@ def test_a_sparse_model_is_searched_only_by_the_compiled_search():
 def test_the_python_searchs_support_draws_are_the_whole_rows_count():
     """Drawing from a row's support gives the index the whole row's count gives, for one action or
     one per row, for short and long supports, a u of exactly 0, a u past the row's last total (rounding), and ties at a total."""
-    from cobot_drake.pomdp.despot import _RowDraws, _SupportDraws
+    from cobot_drake.pomdp.despot_bounds import RowDraws, SupportDraws
     rng = np.random.default_rng(4)
     A, S, n = 3, 40, 37
     p = np.zeros((A, S, n))
@@ -183,7 +183,7 @@ def test_the_python_searchs_support_draws_are_the_whole_rows_count():
     p[0, 0] = 0.0
     p[0, 0, [3, 4]] = [1e-300, 1.0]  # a positive entry too small to move the running total
     cum = np.cumsum(p, axis=2)
-    draws = _SupportDraws(p, cum)
+    draws = SupportDraws(p, cum)
     rows = rng.integers(0, S, size=5000)
     u = rng.random(5000)
     u[:10] = 0.0
@@ -192,7 +192,7 @@ def test_the_python_searchs_support_draws_are_the_whole_rows_count():
     for a in range(A):
         expected = np.minimum((cum[a, rows] < u[:, None]).sum(axis=1), n - 1)
         assert np.array_equal(draws(a, rows, u), expected), a
-        assert np.array_equal(_RowDraws(cum)(a, rows, u), expected), a
+        assert np.array_equal(RowDraws(cum)(a, rows, u), expected), a
     actions = rng.integers(0, A, size=len(rows))  # an action of each row (a rollout's policy)
     expected = np.minimum((cum[actions, rows] < u[:, None]).sum(axis=1), n - 1)
     assert np.array_equal(draws(actions, rows, u), expected)

@@ -175,7 +175,7 @@ def test_sparse_model_errors_name_the_table():
 def test_qmdp_is_the_fast_informed_bound_with_the_next_state_observed():
     """The value-iteration kernel gives, number for number, what the FIB kernel gives with an
     identity observation row per (a, s'), which it replaced at 1/A of the work."""
-    from cobot_drake.pomdp import _offline_kernel as kernel
+    from cobot_drake.pomdp import _bound_kernel as kernel
     from cobot_drake.pomdp.offline import _rows
     for model in (tiger(), rock_sample(), rock_sample(sparse=True)):
         transitions, _ = _rows(model)
@@ -190,7 +190,8 @@ def test_qmdp_is_the_fast_informed_bound_with_the_next_state_observed():
 def test_a_prune_keeps_the_bound_at_every_belief_backed_up_and_drops_the_vectors_best_at_none():
     """The lower bound's prune keeps, at every belief backed up so far and at the root, the value
     it had; the vectors it drops are those best at none of them."""
-    from cobot_drake.pomdp.offline import _Bounds, _row, sparse_belief
+    from cobot_drake.pomdp.offline import _Bounds
+    from cobot_drake.pomdp.offline_rows import row, sparse_belief
     m = rock_sample(sparse=True)
     rng = np.random.default_rng(3)
     bounds = _Bounds(m)
@@ -200,7 +201,7 @@ def test_a_prune_keeps_the_bound_at_every_belief_backed_up_and_drops_the_vectors
         bounds.backup_lower(b)
         visited.append(b)
         p, live, rows = bounds.successors(b, int(rng.integers(m.n_actions)))
-        b = bounds.root if not len(live) or rng.random() < 0.15 else _row(rows, int(rng.choice(len(live),
+        b = bounds.root if not len(live) or rng.random() < 0.15 else row(rows, int(rng.choice(len(live),
                                                                                              p=p[live] / p[live].sum())))
     before = [bounds.lower(v) for v in visited + [bounds.root]]
     n_before = len(bounds.alphas)
@@ -233,7 +234,8 @@ def test_the_compiled_backup_is_the_point_based_backup_by_its_formula():
     action best at b."""
     from cobot_drake.pomdp import _offline_kernel as kernel
     from cobot_drake.pomdp.model import POMDP
-    from cobot_drake.pomdp.offline import _rows, sparse_belief
+    from cobot_drake.pomdp.offline import _rows
+    from cobot_drake.pomdp.offline_rows import sparse_belief
     from cobot_drake.pomdp.random_models import sparse_rows
     rng = np.random.default_rng(5)
     S, A, Z, n = 12, 5, 3, 6

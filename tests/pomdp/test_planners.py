@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from cobot_drake.pomdp import DESPOT, DESPOTConfig, POMCP, POMCPConfig, ParticleBelief, evaluate, solve
-from cobot_drake.pomdp.despot import MDPUpperBound, RolloutLowerBound
+from cobot_drake.pomdp.despot_bounds import MDPUpperBound, RolloutLowerBound
 from cobot_drake.stats import mean_ci95
 from cobot_drake.pomdp.problems import rock_sample, tiger
 
