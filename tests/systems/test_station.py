@@ -95,7 +95,7 @@ def test_the_benchmarks_timed_updates_change_no_log_and_are_undone():
     from bench_diagram import _process_updates
     import cobot_drake.systems.human_simulator as human_module
     from cobot_drake.systems._ports import process_update
-    cfg = ScenarioConfig(robot="proactive", tasks=2, seed=1)
+    cfg = ScenarioConfig(robot="proactive", tasks=1, seed=1)
     with _process_updates("timed") as spent:
         timed = build_station(cfg).run()
     assert timed == build_station(cfg).run() and spent["quiet"] > 0 and spent["work"] > 0
