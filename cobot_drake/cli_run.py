@@ -72,39 +72,46 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
     if earlier and not overwrite:
         raise UsageError(f"{PROG}: {out} holds an earlier run ({', '.join(earlier)}); choose another --out, "
                          f"or pass --overwrite to replace it")
+    made = [f for f in (out, *out.parents) if not f.exists()]  # the folders this run makes, deepest first
     try:
         out.mkdir(parents=True, exist_ok=True)
         _check_writable(out / "summary.json")
     except OSError as exc:
         raise UsageError(f"{PROG}: --out {out} cannot be written: {exc.strerror or exc}") from None
-    if record is not None:  # every output path is checked before simulating
-        _check_writable(record)
-    meshcat = None
-    if cfg.human == "operator" and not meshcat_live:
-        raise UsageError(f"{PROG}: --human operator needs --meshcat (the person plays at its control panel)")
-    if realtime_rate is None:
-        realtime_rate = 1.0 if meshcat_live else 0.0
-    if meshcat_live or record:
-        from pydrake.geometry import Meshcat, MeshcatParams
-        warning = meshcat_host_warning(meshcat_host)
-        if warning:
-            print(f"warning: {warning}", file=sys.stderr, flush=True)
-        meshcat = Meshcat(MeshcatParams(host=meshcat_host))
-        from cobot_drake.view import CAMERA_EYE, CAMERA_TARGET, RECORDING_FPS
-        meshcat.SetCameraPose(CAMERA_EYE, CAMERA_TARGET)  # the board beside the cell faces this camera
-        if meshcat_live:
-            print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
-                  f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)
-    from cobot_drake.executor import progress_bar
+    try:
+        if record is not None:  # every output path is checked before simulating
+            _check_writable(record)
+        meshcat = None
+        if cfg.human == "operator" and not meshcat_live:
+            raise UsageError(f"{PROG}: --human operator needs --meshcat (the person plays at its control panel)")
+        if realtime_rate is None:
+            realtime_rate = 1.0 if meshcat_live else 0.0
+        if meshcat_live or record:
+            from pydrake.geometry import Meshcat, MeshcatParams
+            warning = meshcat_host_warning(meshcat_host)
+            if warning:
+                print(f"warning: {warning}", file=sys.stderr, flush=True)
+            meshcat = Meshcat(MeshcatParams(host=meshcat_host))
+            from cobot_drake.view import CAMERA_EYE, CAMERA_TARGET, RECORDING_FPS
+            meshcat.SetCameraPose(CAMERA_EYE, CAMERA_TARGET)  # the board beside the cell faces this camera
+            if meshcat_live:
+                print(f"Meshcat: {meshcat.web_url()}  (real-time rate {realtime_rate:g}"
+                      f"{', as fast as possible' if realtime_rate == 0 else ''})", file=sys.stderr, flush=True)
+        from cobot_drake.executor import progress_bar
 
-    def on_task(t: TaskLog):
-        writer.writerow(task_row(t))
-        tasks_file.flush()
-        progress.update(1)
+        def on_task(t: TaskLog):
+            writer.writerow(task_row(t))
+            tasks_file.flush()
+            progress.update(1)
 
-    if cfg.robot == "proactive":
-        prepare(for_planners(cfg.planner.kind))  # its planner's kernels, before the clock (and any viewer's wait) starts
-    station = build_station(cfg, meshcat=meshcat, on_task=on_task)  # a bad model file fails here, writing nothing
+        if cfg.robot == "proactive":
+            prepare(for_planners(cfg.planner.kind))  # its planner's kernels, before the clock (and any viewer's wait) starts
+        station = build_station(cfg, meshcat=meshcat, on_task=on_task)  # a bad model file fails here, writing nothing
+    except BaseException:  # nothing written: the folders this run made go too
+        for folder in made:
+            if folder.is_dir() and not any(folder.iterdir()):
+                folder.rmdir()
+        raise
     # the tasks as they finish go to tasks.csv.partial, which replaces tasks.csv once the run has
     # ended: a run that fails or is interrupted leaves an earlier tasks.csv as it was
     partial = out / "tasks.csv.partial"

@@ -123,10 +123,20 @@ def study_settings(base, ignored=(), **extra) -> dict:
     return {**{k: v for k, v in base.as_dict().items() if k not in skipped}, "first_seed": base.seed, **extra}
 
 
+def finished_runs(out: Path) -> bool:
+    """Whether a study's folder holds a finished run (its ``summary.json``, in ``out/runs`` or an
+    ablation point's ``out/AXIS=VALUE/runs``)."""
+    return any(out.glob("runs/*/*/summary.json")) or any(out.glob("*=*/runs/*/*/summary.json"))
+
+
 def claim_runs(out: Path, name: str, settings: dict, record: dict, redo_changed: bool) -> str | None:
     """:func:`claim_folder` for the record file ``out/name`` of a study's folder; when an input
     changed and ``redo_changed`` asks for it, the runs made from the old inputs are removed, so
-    they are redone. Returns the change (one line) or None."""
+    they are redone. A folder with no finished run holds nothing to reuse, so it is claimed
+    afresh whatever made it (a study that failed before its first run ended, say on a model file
+    since fixed). Returns the change (one line) or None."""
+    if not finished_runs(out):
+        (out / name).unlink(missing_ok=True)
     changed = claim_folder(out / name, settings, record, redo_changed)
     if changed:
         import shutil

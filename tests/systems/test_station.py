@@ -280,7 +280,8 @@ def test_the_live_bars_show_the_belief():
 
 def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_path):
     """A bad model file is found while starting: the earlier run's tasks.csv is left as it was,
-    and nothing is written beside it, even when the run was asked to replace it."""
+    and nothing is written beside it, even when the run was asked to replace it; a folder the
+    run made for itself goes too."""
     import shutil
     out = tmp_path / "o"
     out.mkdir()
@@ -292,6 +293,9 @@ def test_a_single_run_that_fails_at_its_start_keeps_the_earlier_tasks_csv(tmp_pa
     assert proc.returncode == 2 and "timing.yaml" in proc.stderr and "t_max" in proc.stderr
     assert sorted(p.name for p in out.iterdir()) == ["tasks.csv"]
     assert (out / "tasks.csv").read_text() == "the earlier run's tasks\n"
+    fresh = tmp_path / "fresh" / "o"  # a folder the run would make is not left behind, empty
+    proc = run_cli(["--robot", "none", "--tasks", "1", "--out", fresh, "--models-dir", models])
+    assert proc.returncode == 2 and "timing.yaml" in proc.stderr and not fresh.parent.exists()
 
 
 def test_a_single_run_never_replaces_an_earlier_run_unless_asked(tmp_path):
