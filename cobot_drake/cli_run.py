@@ -73,6 +73,8 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
         raise UsageError(f"{PROG}: {out} holds an earlier run ({', '.join(earlier)}); choose another --out, "
                          f"or pass --overwrite to replace it")
     made = [f for f in (out, *out.parents) if not f.exists()]  # the folders this run makes, deepest first
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"{PROG}: --out {out} is a file; --out names a folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
         _check_writable(out / "summary.json")
@@ -80,7 +82,11 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
         raise UsageError(f"{PROG}: --out {out} cannot be written: {exc.strerror or exc}") from None
     try:
         if record is not None:  # every output path is checked before simulating
-            _check_writable(record)
+            try:
+                _check_writable(record)
+            except OSError as exc:
+                where = f" ({exc.filename})" if getattr(exc, "filename", None) not in (None, str(record)) else ""
+                raise UsageError(f"{PROG}: --record {record} cannot be written: {exc.strerror or exc}{where}") from None
         meshcat = None
         if cfg.human == "operator" and not meshcat_live:
             raise UsageError(f"{PROG}: --human operator needs --meshcat (the person plays at its control panel)")

@@ -330,6 +330,13 @@ def test_a_record_path_that_cannot_be_written_is_refused_before_simulating(tmp_p
     record = Path("/proc/no-such-folder/replay.html")
     proc = run_cli(["--robot", "none", "--tasks", "40", "--out", tmp_path / "o", "--record", record])
     assert proc.returncode == 2 and "/proc/no-such-folder" in proc.stderr, proc.stderr
+    assert "--record" in proc.stderr and not (tmp_path / "o").exists()  # the flag named; no folder left behind
+    a_file = tmp_path / "a_file"
+    a_file.write_text("")
+    under_a_file = run_cli(["--robot", "none", "--tasks", "1", "--out", tmp_path / "o", "--record", a_file / "r.html"])
+    assert under_a_file.returncode == 2 and f"--record {a_file / 'r.html'} cannot be written" in under_a_file.stderr
+    as_out = run_cli(["--robot", "none", "--tasks", "1", "--out", a_file])
+    assert as_out.returncode == 2 and f"--out {a_file} is a file" in as_out.stderr
     out = tmp_path / "o"
     assert not (out / "tasks.csv.partial").exists() and not (out / "tasks.csv").exists()  # before the first task
 
