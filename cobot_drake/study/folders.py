@@ -26,7 +26,8 @@ def output_folder(out: Path):
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OutputError(exc.errno, f"cannot create the output folder {out}: {exc.strerror}") from None
+        what = "it is a file" if out.is_file() else exc.strerror
+        raise OutputError(exc.errno, f"cannot create the output folder {out}: {what}") from None
     key = out.resolve()
     if key in _HELD:
         yield out

@@ -102,6 +102,8 @@ def test_an_out_below_a_file_is_one_line_and_exit_2(tmp_path, capsys):
     assert run_scenario.main([*ARGS, "--out", str(tmp_path / "file" / "exp")]) == 2
     err = capsys.readouterr().err.strip()
     assert err == f"error: cannot create the output folder {tmp_path / 'file' / 'exp'}: Not a directory"
+    assert run_scenario.main([*ARGS, "--out", str(tmp_path / "file")]) == 2
+    assert capsys.readouterr().err.strip() == f"error: cannot create the output folder {tmp_path / 'file'}: it is a file"
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
