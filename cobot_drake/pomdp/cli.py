@@ -87,8 +87,24 @@ def _load(args):
         raise UsageError(str(exc)) from None
 
 
+def _writable(path) -> None:
+    """``path`` can be written (an existing file is left as it was): checked before a solve, so a
+    long solve never ends in a policy that cannot be kept."""
+    from pathlib import Path
+    path = Path(path)
+    try:
+        existed = path.exists()
+        with path.open("a"):
+            pass
+        if not existed:
+            path.unlink()
+    except OSError as exc:
+        raise UsageError(f"cannot write the policy to {path}: {exc.strerror}") from None
+
+
 def _solve(args, out):
     model = _load(args)
+    _writable(args.output)
     print(f"{model!r}", file=out)
     print(f"{'time_s':>8} {'trials':>7} {'lower':>12} {'upper':>12} {'gap':>10}", file=out)
 

@@ -52,6 +52,7 @@ def test_evaluate_is_reproducible_with_a_trial_cap(tiger_file):
     (["evaluate", "{tiger}", "--terminal", "nope"], "unknown terminal state"),
     (["evaluate", "{tiger}", "--episodes", "0"], "must be > 0"),
     (["evaluate", "{tiger}", "--planner", "magic"], "invalid choice"),
+    (["solve", "{tiger}", "--time-limit", "600", "-o", "/proc/no-such-folder/t.policy"], "cannot write the policy"),
     (["fly"], "invalid choice"),
     ([], "required"),
 ])
