@@ -52,7 +52,6 @@ def test_evaluate_is_reproducible_with_a_trial_cap(tiger_file):
     (["evaluate", "{tiger}", "--terminal", "nope"], "unknown terminal state"),
     (["evaluate", "{tiger}", "--episodes", "0"], "must be > 0"),
     (["evaluate", "{tiger}", "--planner", "magic"], "invalid choice"),
-    (["solve", "{tiger}", "--time-limit", "600", "-o", "/proc/no-such-folder/t.policy"], "cannot write the policy"),
     (["fly"], "invalid choice"),
     ([], "required"),
 ])
@@ -70,3 +69,9 @@ def test_module_entry_point(tiger_file, tmp_path):
     proc = subprocess.run([sys.executable, "-m", "cobot_drake.pomdp", "solve", "nope.pomdpx"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
+
+
+def test_a_policy_that_could_not_be_kept_is_refused_before_the_solve(tiger_file, capsys):
+    code, out = _run(["solve", str(tiger_file), "--time-limit", "1", "-o", "/proc/no-such-folder/t.policy"])
+    assert code == 2 and "cannot write the policy to /proc/no-such-folder/t.policy" in capsys.readouterr().err
+    assert "time_s" not in out  # no solve began
