@@ -73,10 +73,21 @@ def add_seed_argument(p) -> None:
                    help="scenario k runs on seed N + k (default 0), so a study can use seeds nobody tuned on")
 
 
+def _cluster_address(text: str) -> str:
+    """--cluster's value, checked as it is parsed (a usage error, exit 2, before anything runs)."""
+    import argparse
+    from cobot_drake.executor import ExecutorError, check_cluster
+    try:
+        return check_cluster(text)
+    except ExecutorError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--cluster ")) from None
+
+
 def add_executor_arguments(p) -> None:
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="local worker processes (default: one a core; 1 runs them in this process)")
-    p.add_argument("--cluster", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (tcp://host:8786), "
+    p.add_argument("--cluster", metavar="ADDRESS", type=_cluster_address,
+                   help="run on the Dask scheduler at ADDRESS (tcp://host:8786), "
                    "or on a Dask LocalCluster with 'local' or 'local:N'; the files are the same as with --jobs")
 
 

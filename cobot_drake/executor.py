@@ -202,15 +202,38 @@ class DaskExecutor:
                 raise
 
 
+DASK_SCHEMES = ("tcp", "tls", "ucx", "ws", "wss")  # the address schemes dask.distributed speaks
+
+
+def check_cluster(address: str) -> str:
+    """``address`` if it is ``local``, ``local:N`` (N >= 1) or a scheduler address
+    ``[SCHEME://]HOST:PORT`` (SCHEME one of :data:`DASK_SCHEMES`); else :class:`ExecutorError`
+    saying what is wrong with it."""
+    if address == "local":
+        return address
+    if address.startswith("local:"):
+        n = address.partition(":")[2]
+        if not (n.isdigit() and int(n) >= 1):
+            raise ExecutorError(f"--cluster local:N needs a positive worker count, got {address!r}")
+        return address
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    host, colon, port = rest.rpartition(":")
+    if scheme not in DASK_SCHEMES or not colon or not host or not (port.isdigit() and 0 < int(port) < 65536):
+        raise ExecutorError(f"--cluster expects 'local', 'local:N' or a Dask scheduler address "
+                            f"[{'|'.join(DASK_SCHEMES)}://]HOST:PORT, got {address!r}")
+    return address
+
+
 def make_executor(jobs: int = 1, cluster: str | None = None):
     """The executor for ``--jobs``/``--cluster``: ``cluster=None`` a local process pool of
     ``jobs``, or this process for one job; ``"local"`` or ``"local:N"`` a Dask LocalCluster (of
     N, default ``jobs``); anything else the address of a running Dask scheduler."""
     if cluster is None:
         return InProcess() if int(jobs) <= 1 else LocalPool(jobs)
+    check_cluster(cluster)
     if cluster == "local" or cluster.startswith("local:"):
         n = cluster.partition(":")[2]
-        if n and not (n.isdigit() and int(n) >= 1):
-            raise ExecutorError(f"--cluster local:N needs a positive worker count, got {cluster!r}")
         return DaskExecutor(None, int(n) if n else jobs)
     return DaskExecutor(cluster)

@@ -57,6 +57,24 @@ def test_unreachable_cluster_is_a_clear_error():
         make_executor(1, "local:x")
 
 
+@pytest.mark.parametrize("address", ["bogus", "tcp://127.0.0.1", "http://host:1", "host:99999", "local:0", ":8786"])
+def test_a_cluster_address_that_cannot_be_one_is_refused_before_anything_connects(address):
+    from cobot_drake.executor import check_cluster
+    with pytest.raises(ExecutorError, match="--cluster"):
+        check_cluster(address)
+    with pytest.raises(ExecutorError):
+        make_executor(1, address)
+    assert check_cluster("tcp://[::1]:8786") and check_cluster("head:8786") and check_cluster("local:2")
+
+
+def test_the_cli_names_a_bad_cluster_address_in_one_line(tmp_path, capsys):
+    from cobot_drake import cli
+    assert cli.main(["experiment", "--cluster", "bogus", "--out", str(tmp_path / "e")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "argument --cluster" in err and "'bogus'" in err
+    assert not (tmp_path / "e").exists()
+
+
 @pytest.fixture(scope="module")
 def local_cluster():
     with make_executor(2, "local:2") as ex:

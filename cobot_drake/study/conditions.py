@@ -90,8 +90,11 @@ PAPER_COLUMNS = ("reactive", "proactive")  # the paper's Table 1 columns, in its
 
 
 def conditions_from(names) -> tuple[str, ...]:
-    """Condition names checked against :data:`CONDITIONS` (ValueError names the unknown one)."""
+    """Condition names checked against :data:`CONDITIONS`, each once in the order first named (a
+    condition named twice runs once); ValueError names an unknown one, or says none was named."""
     for n in names:
         if n not in CONDITIONS:
             raise ValueError(f"unknown condition {n!r}; known: {', '.join(CONDITIONS)}")
-    return tuple(names)
+    if not names:
+        raise ValueError(f"no condition named; known: {', '.join(CONDITIONS)}")
+    return tuple(dict.fromkeys(names))

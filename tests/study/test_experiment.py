@@ -291,3 +291,12 @@ def test_a_condition_added_in_one_place_appears_in_every_table_and_figure(tmp_pa
                  conditions=("reactive", "reactive_added"))
     assert drawn["ablation"]["t_max_s"] == ["reactive", "reactive_added"]
     assert "reactive_added" in (tmp_path / "abl" / "ablation.csv").read_text()
+
+
+def test_conditions_are_each_run_once_and_at_least_one_is_named():
+    from cobot_drake.study import conditions_from
+    assert conditions_from(["reactive", "proactive", "reactive"]) == ("reactive", "proactive")
+    with pytest.raises(ValueError, match="no condition named"):
+        conditions_from([])
+    with pytest.raises(ValueError, match="unknown condition 'robots'"):
+        conditions_from(["robots"])
