@@ -5,17 +5,13 @@ search (:mod:`._despot_kernel`) takes number for number."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import Protocol
 
 import numpy as np
 
 from .mdp import blind_policy_values, value_iteration
 from .model import POMDP
 from .sparse import SparsePOMDP
-
-if TYPE_CHECKING:
-    from .despot import DESPOT
-
 
 class LowerBound(Protocol):
     def __call__(self, states: np.ndarray, scenarios: np.ndarray, depth: int) -> tuple[float, int]:
@@ -43,7 +39,9 @@ class RolloutLowerBound:
     """Upstream DESPOT's default-policy bound: run a state-feedback policy on each scenario's
     own random stream up to the search depth and sum the discounted rewards."""
 
-    def __init__(self, model: POMDP, policy: np.ndarray, planner: "DESPOT"):
+    def __init__(self, model: POMDP, policy: np.ndarray, planner):
+        """``planner``: the :class:`.despot.DESPOT` search it bounds, whose scenario streams,
+        depth and draws it reads."""
         self.model, self.policy, self.planner = model, np.asarray(policy, dtype=int), planner
 
     def __call__(self, states, scenarios, depth):
