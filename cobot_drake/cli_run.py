@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import os
 import sys
 from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_run_record
@@ -97,7 +98,14 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
             warning = meshcat_host_warning(meshcat_host)
             if warning:
                 print(f"warning: {warning}", file=sys.stderr, flush=True)
-            meshcat = Meshcat(MeshcatParams(host=meshcat_host))
+            try:
+                meshcat = Meshcat(MeshcatParams(host=meshcat_host))
+            except RuntimeError as exc:  # e.g. DRAKE_ALLOW_NETWORK leaves Meshcat out
+                allowed = os.environ.get("DRAKE_ALLOW_NETWORK")
+                hint = (f"; DRAKE_ALLOW_NETWORK={allowed} leaves it out (add 'meshcat', or unset it)"
+                        if allowed is not None and "meshcat" not in allowed.split(":") else "")
+                raise UsageError(f"{PROG}: {'--meshcat' if meshcat_live else '--record'} needs Meshcat, which "
+                                 f"cannot start: {str(exc).splitlines()[0]}{hint}") from None
             from cobot_drake.view import CAMERA_EYE, CAMERA_TARGET, RECORDING_FPS
             meshcat.SetCameraPose(CAMERA_EYE, CAMERA_TARGET)  # the board beside the cell faces this camera
             if meshcat_live:

@@ -326,6 +326,14 @@ def test_an_interrupted_single_run_does_not_promise_a_resume(monkeypatch, tmp_pa
     assert "cannot resume" in err and "resume" not in err.replace("cannot resume", "")
 
 
+def test_a_record_without_meshcat_allowed_is_one_line_naming_the_setting(tmp_path, monkeypatch):
+    monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "none")
+    proc = run_cli(["--robot", "none", "--tasks", "1", "--out", tmp_path / "o", "--record", tmp_path / "r.html"])
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    assert "--record needs Meshcat" in proc.stderr and "DRAKE_ALLOW_NETWORK=none" in proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_record_path_that_cannot_be_written_is_refused_before_simulating(tmp_path):
     record = Path("/proc/no-such-folder/replay.html")
     proc = run_cli(["--robot", "none", "--tasks", "40", "--out", tmp_path / "o", "--record", record])
