@@ -48,6 +48,14 @@ def scenario_config(args, prog: str, names, base=None):
     """The scenario YAML (if any) over ``base``, then the command-line flags; a bad flag is a usage error."""
     cfg = schema.load_scenario(args.scenario, base or schema.ScenarioConfig()) if args.scenario else \
         (base or schema.ScenarioConfig())
+    if args.scenario:  # a study sets the other fields per run: a file that sets them is told so
+        start = base or schema.ScenarioConfig()
+        ignored = [n for n, f in schema.FIELDS.items()
+                   if f.scope != "shared" and n not in names and getattr(cfg, n) != getattr(start, n)]
+        if ignored:
+            print(f"warning: {args.scenario}: {', '.join(ignored)} set there {'is' if len(ignored) == 1 else 'are'} "
+                  f"not read by {prog}, which sets {'it' if len(ignored) == 1 else 'them'} for each run itself",
+                  file=sys.stderr)
     try:
         cfg = apply_arguments(cfg, args, names)
     except ConfigError as exc:

@@ -110,3 +110,18 @@ def test_the_main_job_prints_no_line_over_100_columns(tmp_path, monkeypatch, cap
     assert max(map(len, out.splitlines())) <= 100, out
     assert "our proactive robot succeeded in" in out and "The full" in out
     assert (tmp_path / "out" / "main" / "table1.md").is_file()
+
+
+def test_a_study_says_which_settings_of_its_scenario_file_it_does_not_read(tmp_path, capsys):
+    """A study sets the robot, the tasks and the human for each run itself: a scenario file that
+    sets them is told so, and its shared settings are read."""
+    path = tmp_path / "s.yaml"
+    path.write_text("robot: reactive\ntasks: 3\nreactions: logged\n")
+    args = cli_study._experiment_parser().parse_args(["--scenario", str(path)])
+    cfg = cli_args.scenario_config(args, "cobot-drake experiment", cli_args.EXPERIMENT_FIELDS)
+    err = capsys.readouterr().err
+    assert cfg.reactions == "logged"
+    assert err.startswith(f"warning: {path}: robot, tasks set there are not read by cobot-drake experiment")
+    args = cli_run.run_parser().parse_args(["--scenario", str(path)])
+    cli_args.scenario_config(args, "cobot-drake run", cli_args.RUN_FIELDS)
+    assert capsys.readouterr().err == ""  # a single run reads them all
