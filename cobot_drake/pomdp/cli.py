@@ -13,7 +13,7 @@ import numpy as np
 
 from .belief import ImpossibleObservation
 from .compiled import prepare
-from .evaluate import evaluate
+from .evaluate import evaluate, simulate_alpha_policy
 from .model import ModelError
 from .offline import solve
 from .planners import PLANNERS, SettingError, make_planner
@@ -172,7 +172,7 @@ def _simulate(args, out):
     rng = np.random.default_rng(args.seed)
     print(f"{model!r}, policy {args.policy_file} ({len(policy.alphas)} vectors)", file=out)
     try:
-        ev = evaluate(model, policy, args.episodes, args.steps, rng)
+        ev = simulate_alpha_policy(model, policy.alphas, policy.actions, args.episodes, args.steps, rng)
     except ImpossibleObservation as exc:
         raise UsageError(str(exc)) from None
     print(f"mean discounted return {ev.mean_return:.4f} ± {ev.ci95:.4f} (95 % CI, {ev.episodes} runs of "

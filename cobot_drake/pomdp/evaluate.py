@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from .belief import Recovery, update
+from .belief import ImpossibleObservation, Recovery, update
 from .draws import categorical, cumulative, from_cumulative
 from .model import POMDP
 from .planning import Planner
@@ -83,3 +83,45 @@ def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.
             progress(ep + 1, episodes)
     mean, ci = mean_ci95(returns)
     return Evaluation(np.array(returns), np.array(times), mean, ci)
+
+
+def simulate_alpha_policy(model: POMDP, alphas: np.ndarray, actions: np.ndarray, episodes: int, steps: int,
+                          rng: np.random.Generator) -> Evaluation:
+    """:func:`evaluate` of the greedy alpha-vector policy (:class:`.policy.PolicyFile`) on a dense
+    model, every episode stepped at once (``pomdp simulate``, as ``pomdpsim`` runs a policy file).
+    Each episode takes its own block of 1 + 2·``steps`` numbers of ``rng`` (its start, then the
+    next state and the observation of each step, used or not), so where no episode ends early the
+    returns are :func:`evaluate`'s with the same policy and seed. Decision times are each step's
+    time shared over the episodes it stepped."""
+    if episodes < 1 or steps < 1:
+        raise ValueError(f"episodes and steps must be >= 1, got {episodes} and {steps}")
+    u = rng.random((episodes, 1 + 2 * steps))
+    next_cdf, observation_cdf = cumulative(model.T), cumulative(model.O)
+    start = cumulative(model.initial_belief)
+    s = (start[None, :] <= u[:, :1]).sum(axis=1)
+    beliefs = np.tile(np.asarray(model.initial_belief, dtype=float), (episodes, 1))
+    totals, g, times = np.zeros(episodes), 1.0, []
+    terminal = np.asarray(model.terminal, dtype=bool)
+    alphas_t = np.ascontiguousarray(np.asarray(alphas, dtype=float).T)
+    for k in range(steps):
+        live = np.flatnonzero(~terminal[s])
+        if not len(live):
+            break
+        t0 = time.perf_counter()
+        a = np.asarray(actions)[np.argmax(beliefs[live] @ alphas_t, axis=1)]
+        times.extend([(time.perf_counter() - t0) / len(live)] * len(live))
+        here = s[live]
+        nxt = (next_cdf[a, here] <= u[live, 1 + 2 * k, None]).sum(axis=1)
+        o = (observation_cdf[a, nxt] <= u[live, 2 + 2 * k, None]).sum(axis=1)
+        totals[live] += g * model.R[a, here, nxt]
+        g *= model.discount
+        for action in np.unique(a):
+            rows = live[a == action]
+            unnormalized = model.O[action][:, o[a == action]].T * (beliefs[rows] @ model.T[action])
+            total = unnormalized.sum(axis=1)
+            if not (total > 0.0).all():
+                raise ImpossibleObservation(model, int(action), int(o[a == action][np.argmin(total > 0.0)]))
+            beliefs[rows] = unnormalized / total[:, None]
+        s[live] = nxt
+    mean, ci = mean_ci95(totals)
+    return Evaluation(totals, np.array(times), mean, ci)

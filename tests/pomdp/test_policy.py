@@ -79,3 +79,28 @@ def test_pomdpsim_reads_our_policy_and_gets_our_value(tmp_path, tiger_solution):
     # the two means differ by less than their two 95 % half-widths combined (both are simulations,
     # each from a fixed seed: pomdpsim's default seed is the time, which made this test fail now and then)
     assert abs(mine["mean_return"] - theirs) <= mine["ci95"] + (high - low) / 2
+
+
+def test_a_policy_simulated_all_episodes_at_once_is_evaluate_number_for_number(tiger_solution):
+    """``pomdp simulate`` steps every episode at once; on a model where no episode ends early it
+    draws each episode's numbers in the order ``evaluate`` does, so the returns are the same."""
+    from cobot_drake.pomdp.evaluate import evaluate, simulate_alpha_policy
+    model = tiger()
+    policy = PolicyFile(model, tiger_solution.alphas, tiger_solution.alpha_actions)
+    one_by_one = evaluate(model, policy, 300, 40, np.random.default_rng(4))
+    at_once = simulate_alpha_policy(model, policy.alphas, policy.actions, 300, 40, np.random.default_rng(4))
+    assert np.array_equal(one_by_one.returns, at_once.returns) and len(at_once.decision_times_s) == 300 * 40
+
+
+def test_a_policy_simulated_at_once_agrees_with_evaluate_where_episodes_end_early():
+    """RockSample ends when the rover exits: the episodes draw apart after an early end, and the
+    two estimates of the same policy agree within their intervals."""
+    from cobot_drake.pomdp.evaluate import evaluate, simulate_alpha_policy
+    from cobot_drake.pomdp.problems import rock_sample
+    model = rock_sample()
+    sol = solve(model, time_limit=30.0, target_gap=0.5)
+    policy = PolicyFile(model, sol.alphas, sol.alpha_actions)
+    one_by_one = evaluate(model, policy, 200, 60, np.random.default_rng(5))
+    at_once = simulate_alpha_policy(model, policy.alphas, policy.actions, 200, 60, np.random.default_rng(5))
+    assert model.terminal.any() and abs(one_by_one.mean_return - at_once.mean_return) <= one_by_one.ci95 + at_once.ci95
+    assert at_once.mean_return <= sol.upper_bound + at_once.ci95
