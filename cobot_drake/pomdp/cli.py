@@ -6,8 +6,11 @@ or Cassandra .pomdp files."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import signal
 import sys
+import threading
 
 import numpy as np
 
@@ -102,6 +105,25 @@ def _writable(path) -> None:
         raise UsageError(f"cannot write the policy to {path}: {exc.strerror}") from None
 
 
+@contextlib.contextmanager
+def _first_interrupt_stops():
+    """A list that the first Ctrl-C (SIGINT) appends to instead of interrupting; a second one
+    interrupts as usual. Outside the main thread, where no handler can be set, Ctrl-C interrupts."""
+    seen: list = []
+    if threading.current_thread() is not threading.main_thread():
+        yield seen
+        return
+
+    def first(signum, frame):
+        seen.append(signum)
+        signal.signal(signal.SIGINT, previous)
+    previous = signal.signal(signal.SIGINT, first)
+    try:
+        yield seen
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _solve(args, out):
     model = _load(args)
     _writable(args.output)
@@ -112,7 +134,9 @@ def _solve(args, out):
         print(f"{t:8.1f} {n:7d} {lb:12.6f} {ub:12.6f} {ub - lb:10.6f}", file=out, flush=True)
 
     prepare(("the offline solver",))
-    sol = solve(model, time_limit=args.time_limit, target_gap=args.target_gap, progress=progress)
+    with _first_interrupt_stops() as interrupted:  # Ctrl-C ends the solve and keeps its policy
+        sol = solve(model, time_limit=args.time_limit, target_gap=args.target_gap, progress=progress,
+                    stop=lambda: bool(interrupted))
     progress(sol.elapsed_s, sol.trials, sol.lower_bound, sol.upper_bound)
     print(f"alpha vectors: {len(sol.alphas)}, upper-bound points: {len(sol.point_values)}", file=out)
     try:
@@ -120,6 +144,10 @@ def _solve(args, out):
     except OSError as exc:
         raise UsageError(f"cannot write the policy to {args.output}: {exc.strerror}") from None
     print(f"policy written to {args.output}", file=out)
+    if interrupted:
+        print(f"interrupted after {sol.trials} trials ({sol.elapsed_s:.1f} s): the policy so far, its bounds "
+              f"[{sol.lower_bound:.6f}, {sol.upper_bound:.6f}], is written to {args.output}", file=sys.stderr)
+        return 130
     if args.json:
         print(json.dumps({"lower_bound": sol.lower_bound, "upper_bound": sol.upper_bound,
                           "gap": sol.gap, "trials": sol.trials, "elapsed_s": sol.elapsed_s}), file=out)
@@ -186,7 +214,9 @@ def main(argv=None, out=None, prog: str = "python -m cobot_drake.pomdp") -> int:
     out = out or sys.stdout
     try:
         args = _parser(prog).parse_args(argv)
-        {"solve": _solve, "evaluate": _evaluate, "simulate": _simulate}[args.command](args, out)
+        code = {"solve": _solve, "evaluate": _evaluate, "simulate": _simulate}[args.command](args, out)
+        if code:
+            return code
     except UsageError as exc:
         print(str(exc).splitlines()[0] if str(exc) else "usage error", file=sys.stderr)
         return 2

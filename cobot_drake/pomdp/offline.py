@@ -244,14 +244,16 @@ class _Bounds:
 def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, relative_gap: bool = True,
           max_trials: int | None = None, max_depth: int = 500, trial_gap=(0.9, 0.5),
           progress: Callable[[float, int, float, float], None] | None = None,
-          initial_belief: np.ndarray | None = None, clock=time.perf_counter) -> OfflineSolution:
+          initial_belief: np.ndarray | None = None, clock=time.perf_counter,
+          stop: Callable[[], bool] | None = None) -> OfflineSolution:
     """Run HSVI-style trials until the gap at the initial belief is below ``target_gap``
     (relative to max(1, |lower|) when ``relative_gap``), the time limit or the trial cap.
 
     ``trial_gap``: the fraction(s) of the root gap at which a trial stops, used in turn (see below).
     ``progress(t, trials, lower, upper)`` is called about once a second. ``model`` is a
     :class:`POMDP` or a :class:`~cobot_drake.pomdp.sparse.SparsePOMDP`. ``clock``: the clock the
-    time limit is kept on (seconds; a test gives its own).
+    time limit is kept on (seconds; a test gives its own). ``stop()``, if given, ends the solve as
+    the time limit does, at once and with valid bounds (the command's Ctrl-C).
     """
     _kernel.warm_up()  # compiling is not solving: before the clock starts
     start = clock()
@@ -262,6 +264,9 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     history = []
     trials = 0
     last_report = start
+
+    def over() -> bool:
+        return clock() - start >= time_limit or (stop is not None and stop())
 
     def bounds_at_root():
         lb = bounds.lower(b0)
@@ -277,7 +282,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         b, ub_b = b0, bounds.upper(b0)
         stack = []
         for d in range(max_depth):
-            if ub_b - bounds.lower(b) <= eps * model.discount ** (-d) or clock() - start >= time_limit:
+            if ub_b - bounds.lower(b) <= eps * model.discount ** (-d) or over():
                 break
             q, cache = bounds.q_upper(b)
             p, live, nb, u = cache[int(np.argmax(q))]
@@ -289,7 +294,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             b, ub_b = row(nb, k), float(u[k])
         stack.append(b)
         for i, b in enumerate(reversed(stack)):
-            if i and clock() - start >= time_limit:
+            if i and over():
                 break
             bounds.backup_lower(b)
             q, _ = bounds.q_upper(b)
@@ -299,7 +304,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     history.append((0.0, 0, lb, ub))
     while True:
         now = clock()
-        if ub - lb <= target(lb) or now - start >= time_limit:
+        if ub - lb <= target(lb) or over():
             break
         if max_trials is not None and trials >= max_trials:
             break
@@ -314,7 +319,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         explore(eps)
         trials += 1
         now = clock()
-        if now - start < time_limit:
+        if not over():
             bounds.prune_lower()  # costs the vectors' count
             if trials % 25 == 0:
                 bounds.prune_upper()  # costs a bound per point
@@ -324,7 +329,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
             progress(now - start, trials, lb, ub)
         history.append((now - start, trials, lb, ub))
     bounds.prune_lower()
-    if clock() - start < time_limit:  # past it, the points bounded by others stay: harmless, and pruning can take seconds
+    if not over():  # past it, the points bounded by others stay: harmless, and pruning can take seconds
         bounds.prune_upper()
     bounds.trim()
     lb, ub = bounds_at_root()

@@ -75,3 +75,34 @@ def test_a_policy_that_could_not_be_kept_is_refused_before_the_solve(tiger_file,
     code, out = _run(["solve", str(tiger_file), "--time-limit", "1", "-o", "/proc/no-such-folder/t.policy"])
     assert code == 2 and "cannot write the policy to /proc/no-such-folder/t.policy" in capsys.readouterr().err
     assert "time_s" not in out  # no solve began
+
+
+def test_ctrl_c_ends_a_solve_and_keeps_its_policy(tiger_file, tmp_path, capsys, monkeypatch):
+    """The first Ctrl-C ends the solve as its time limit would: the policy so far is written,
+    its bounds are said, and the exit code is 130."""
+    import os
+    import signal
+    from cobot_drake.pomdp import cli
+    real = cli.solve
+
+    def interrupted_at_once(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)  # handled by the command: the solve stops at its first check
+        return real(*args, **kwargs)
+    monkeypatch.setattr(cli, "solve", interrupted_at_once)
+    policy, before = tmp_path / "t.policy", signal.getsignal(signal.SIGINT)
+    code, out = _run(["solve", str(tiger_file), "--time-limit", "600", "--target-gap", "1e-12", "-o", str(policy)])
+    err = capsys.readouterr().err
+    assert code == 130 and policy.is_file() and "interrupted after 0 trials" in err and "is written to" in err
+    assert signal.getsignal(signal.SIGINT) is before  # the command's handler is gone
+
+
+def test_a_stopped_solve_returns_valid_bounds_at_once():
+    from cobot_drake.pomdp.offline import solve
+    from cobot_drake.pomdp.problems import rock_sample
+    asked = []
+
+    def stop():
+        asked.append(1)
+        return len(asked) > 40
+    sol = solve(rock_sample(), time_limit=600, target_gap=1e-12, stop=stop)
+    assert sol.lower_bound <= sol.upper_bound and 0 < sol.trials < 40 and sol.elapsed_s < 600
