@@ -265,8 +265,9 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     trials = 0
     last_report = start
 
-    def over() -> bool:
-        return clock() - start >= time_limit or (stop is not None and stop())
+    def over(now: float | None = None) -> bool:
+        """The time limit is reached (at ``now``, else read off the clock), or ``stop()`` says so."""
+        return (clock() if now is None else now) - start >= time_limit or (stop is not None and stop())
 
     def bounds_at_root():
         lb = bounds.lower(b0)
@@ -304,7 +305,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
     history.append((0.0, 0, lb, ub))
     while True:
         now = clock()
-        if ub - lb <= target(lb) or over():
+        if ub - lb <= target(lb) or over(now):
             break
         if max_trials is not None and trials >= max_trials:
             break
@@ -319,7 +320,7 @@ def solve(model: POMDP, time_limit: float = 60.0, target_gap: float = 1e-3, rela
         explore(eps)
         trials += 1
         now = clock()
-        if not over():
+        if not over(now):
             bounds.prune_lower()  # costs the vectors' count
             if trials % 25 == 0:
                 bounds.prune_upper()  # costs a bound per point
