@@ -144,13 +144,13 @@ def _solve(args, out):
     except OSError as exc:
         raise UsageError(f"cannot write the policy to {args.output}: {exc.strerror}") from None
     print(f"policy written to {args.output}", file=out)
+    if args.json:
+        print(json.dumps({"lower_bound": sol.lower_bound, "upper_bound": sol.upper_bound,
+                          "gap": sol.gap, "trials": sol.trials, "elapsed_s": sol.elapsed_s}), file=out)
     if interrupted:
         print(f"interrupted after {sol.trials} trials ({sol.elapsed_s:.1f} s): the policy so far, its bounds "
               f"[{sol.lower_bound:.6f}, {sol.upper_bound:.6f}], is written to {args.output}", file=sys.stderr)
         return 130
-    if args.json:
-        print(json.dumps({"lower_bound": sol.lower_bound, "upper_bound": sol.upper_bound,
-                          "gap": sol.gap, "trials": sol.trials, "elapsed_s": sol.elapsed_s}), file=out)
 
 
 def _evaluate(args, out):
@@ -171,7 +171,9 @@ def _evaluate(args, out):
             print(f"\r  episode {done}/{total}", end="" if done < total else "\n", file=sys.stderr, flush=True)
 
     try:
-        ev = evaluate(model, planner, args.episodes, args.steps, world_rng, progress=progress)
+        with _first_interrupt_stops() as interrupted:  # Ctrl-C ends it after the episode under way
+            ev = evaluate(model, planner, args.episodes, args.steps, world_rng, progress=progress,
+                          stop=lambda: bool(interrupted))
     except ImpossibleObservation as exc:
         raise UsageError(str(exc)) from None
     print(f"mean discounted return {ev.mean_return:.4f} ± {ev.ci95:.4f} (95 % CI, {ev.episodes} episodes, "
@@ -179,6 +181,10 @@ def _evaluate(args, out):
     print(f"ms per decision: median {ev.ms_per_decision_median:.2f}, p95 {ev.ms_per_decision_p95:.2f}", file=out)
     if args.json:
         print(json.dumps(ev.as_dict()), file=out)
+    if interrupted:
+        print(f"interrupted after {ev.episodes} of {args.episodes} episodes: the figures above are theirs",
+              file=sys.stderr)
+        return 130
 
 
 def _dense(model, command: str, planner: str | None = None):

@@ -42,14 +42,16 @@ class Evaluation:
 def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.random.Generator,
              progress: Callable[[int, int], None] | None = None,
              recovery: Recovery | str = Recovery.RAISE,
-             tail_value: Callable[[np.ndarray], float] | None = None) -> Evaluation:
+             tail_value: Callable[[np.ndarray], float] | None = None,
+             stop: Callable[[], bool] | None = None) -> Evaluation:
     """Run ``episodes`` episodes of at most ``steps`` decisions (a sparse model's world steps on its
     rows, each step earning E[R | s, a]); the world's draws use ``rng``
     (keep it apart from the planner's so planners are compared on the same worlds).
 
     ``tail_value(b)``, if given, is added as γ^H · tail_value(b_H) to episodes still running after
     H = ``steps`` decisions. With an offline lower bound as the tail, E[return] ≤ V*(b0), so a
-    short horizon can be compared with infinite-horizon bounds."""
+    short horizon can be compared with infinite-horizon bounds. ``stop()``, if given, is asked
+    after each episode: True ends the evaluation there, with the episodes done (at least one)."""
     if episodes < 1 or steps < 1:
         raise ValueError(f"episodes and steps must be >= 1, got {episodes} and {steps}")
     returns, times = [], []
@@ -81,6 +83,8 @@ def evaluate(model: POMDP, planner: Planner, episodes: int, steps: int, rng: np.
         returns.append(total)
         if progress:
             progress(ep + 1, episodes)
+        if stop is not None and stop():
+            break
     mean, ci = mean_ci95(returns)
     return Evaluation(np.array(returns), np.array(times), mean, ci)
 

@@ -106,3 +106,19 @@ def test_a_stopped_solve_returns_valid_bounds_at_once():
         return len(asked) > 40
     sol = solve(rock_sample(), time_limit=600, target_gap=1e-12, stop=stop)
     assert sol.lower_bound <= sol.upper_bound and 0 < sol.trials < 40 and sol.elapsed_s < 600
+
+
+def test_ctrl_c_ends_an_evaluation_after_its_episode_and_reports_those_done(tiger_file, capsys, monkeypatch):
+    import os
+    import signal
+    from cobot_drake.pomdp import cli
+    real = cli.evaluate
+
+    def interrupted_at_once(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)  # handled by the command: the episode under way still ends
+        return real(*args, **kwargs)
+    monkeypatch.setattr(cli, "evaluate", interrupted_at_once)
+    code, out = _run(["evaluate", str(tiger_file), "--planner", "despot", "--episodes", "50", "--steps", "3",
+                      "--trials", "5", "--json"])
+    assert code == 130 and "interrupted after 1 of 50 episodes" in capsys.readouterr().err
+    assert json.loads(out.strip().splitlines()[-1])["episodes"] == 1
