@@ -12,7 +12,7 @@ from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_run_record
 
 from cobot_drake.pomdp.compiled import for_planners, prepare
-from cobot_drake.pomdp.usage import Parser, UsageError
+from cobot_drake.pomdp.usage import Parser, UsageError, check_writable
 
 from .cli_args import OVERVIEW, PROG, RUN_FIELDS, add_arguments
 
@@ -78,13 +78,13 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
         raise UsageError(f"{PROG}: --out {out} is a file; --out names a folder")
     try:
         out.mkdir(parents=True, exist_ok=True)
-        _check_writable(out / "summary.json")
+        check_writable(out / "summary.json")
     except OSError as exc:
         raise UsageError(f"{PROG}: --out {out} cannot be written: {exc.strerror or exc}") from None
     try:
         if record is not None:  # every output path is checked before simulating
             try:
-                _check_writable(record)
+                check_writable(record, make_folder=True)
             except OSError as exc:
                 where = f" ({exc.filename})" if getattr(exc, "filename", None) not in (None, str(record)) else ""
                 raise UsageError(f"{PROG}: --record {record} cannot be written: {exc.strerror or exc}{where}") from None
@@ -166,16 +166,6 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
     if meshcat_live and wait:
         serve_until_interrupted()
     return summary
-
-
-def _check_writable(path: Path) -> None:
-    """That ``path`` can be written (its folder made if need be), or the OSError naming it."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    existed = path.exists()
-    with path.open("a"):
-        pass
-    if not existed:
-        path.unlink()
 
 
 def write_choices(path: Path, picks) -> None:

@@ -23,7 +23,7 @@ from .planners import PLANNERS, SettingError, make_planner
 from .policy import PolicyFile, write_policy
 from .sparse import SparsePOMDP
 from .files import read_model
-from .usage import Parser, UsageError
+from .usage import Parser, UsageError, check_writable
 
 # flag → planner setting; a planner takes the ones it declares (cobot_drake.pomdp.planners)
 _SETTING_OF_FLAG = {"scenarios": "scenarios", "trials": "trials", "budget_ms": "budget_ms",
@@ -90,21 +90,6 @@ def _load(args):
         raise UsageError(str(exc)) from None
 
 
-def _writable(path) -> None:
-    """``path`` can be written (an existing file is left as it was): checked before a solve, so a
-    long solve never ends in a policy that cannot be kept."""
-    from pathlib import Path
-    path = Path(path)
-    try:
-        existed = path.exists()
-        with path.open("a"):
-            pass
-        if not existed:
-            path.unlink()
-    except OSError as exc:
-        raise UsageError(f"cannot write the policy to {path}: {exc.strerror}") from None
-
-
 @contextlib.contextmanager
 def _first_interrupt_stops():
     """A list that the first Ctrl-C (SIGINT) appends to instead of interrupting; a second one
@@ -126,7 +111,10 @@ def _first_interrupt_stops():
 
 def _solve(args, out):
     model = _load(args)
-    _writable(args.output)
+    try:  # before the solve: a long solve never ends in a policy that cannot be kept
+        check_writable(args.output)
+    except OSError as exc:
+        raise UsageError(f"cannot write the policy to {args.output}: {exc.strerror}") from None
     print(f"{model!r}", file=out)
     print(f"{'time_s':>8} {'trials':>7} {'lower':>12} {'upper':>12} {'gap':>10}", file=out)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 class UsageError(Exception):
@@ -14,3 +15,16 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message):
         raise UsageError(f"{self.prog}: {message}")
+
+
+def check_writable(path, make_folder: bool = False) -> None:
+    """That ``path`` can be written, checked before long work whose result goes there (an existing
+    file is left as it was; with ``make_folder`` its folder is made first); else the OSError."""
+    path = Path(path)
+    if make_folder:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    existed = path.exists()
+    with path.open("a"):
+        pass
+    if not existed:
+        path.unlink()
