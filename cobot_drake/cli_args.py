@@ -46,10 +46,9 @@ ABLATION_FIELDS = ("reactions", "models_dir")  # the shared settings an ablation
 
 def scenario_config(args, prog: str, names, base=None):
     """The scenario YAML (if any) over ``base``, then the command-line flags; a bad flag is a usage error."""
-    cfg = schema.load_scenario(args.scenario, base or schema.ScenarioConfig()) if args.scenario else \
-        (base or schema.ScenarioConfig())
+    start = base or schema.ScenarioConfig()
+    cfg = schema.load_scenario(args.scenario, start) if args.scenario else start
     if args.scenario:  # a study sets the other fields per run: a file that sets them is told so
-        start = base or schema.ScenarioConfig()
         ignored = [n for n, f in schema.FIELDS.items()
                    if f.scope != "shared" and n not in names and getattr(cfg, n) != getattr(start, n)]
         if ignored:

@@ -123,10 +123,15 @@ def study_settings(base, ignored=(), **extra) -> dict:
     return {**{k: v for k, v in base.as_dict().items() if k not in skipped}, "first_seed": base.seed, **extra}
 
 
+def _run_holders(out: Path) -> list[Path]:
+    """The folders of a study's folder that hold its runs: ``out/runs`` and each ablation point's
+    ``out/AXIS=VALUE``."""
+    return [out / "runs", *out.glob("*=*")]
+
+
 def finished_runs(out: Path) -> bool:
-    """Whether a study's folder holds a finished run (its ``summary.json``, in ``out/runs`` or an
-    ablation point's ``out/AXIS=VALUE/runs``)."""
-    return any(out.glob("runs/*/*/summary.json")) or any(out.glob("*=*/runs/*/*/summary.json"))
+    """Whether a study's folder holds a finished run (a run's ``summary.json``)."""
+    return any(any(folder.glob("**/summary.json")) for folder in _run_holders(out))
 
 
 def claim_runs(out: Path, name: str, settings: dict, record: dict, redo_changed: bool) -> str | None:
@@ -140,7 +145,7 @@ def claim_runs(out: Path, name: str, settings: dict, record: dict, redo_changed:
     changed = claim_folder(out / name, settings, record, redo_changed)
     if changed:
         import shutil
-        for runs in [out / "runs", *out.glob("*=*")]:
+        for runs in _run_holders(out):
             shutil.rmtree(runs, ignore_errors=True)
     return changed
 
