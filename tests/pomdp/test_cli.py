@@ -104,7 +104,8 @@ def test_a_stopped_solve_returns_valid_bounds_at_once():
     def stop():
         asked.append(1)
         return len(asked) > 40
-    sol = solve(rock_sample(), time_limit=600, target_gap=1e-12, stop=stop)
+    ticks = iter(range(1, 10 ** 9))  # the solver's clock: 1 ms a reading, so no reading of it is wall time
+    sol = solve(rock_sample(), time_limit=600, target_gap=1e-12, stop=stop, clock=lambda: 0.001 * next(ticks))
     assert sol.lower_bound <= sol.upper_bound and 0 < sol.trials < 40 and sol.elapsed_s < 600
 
 

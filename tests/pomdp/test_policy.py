@@ -98,7 +98,8 @@ def test_a_policy_simulated_at_once_agrees_with_evaluate_where_episodes_end_earl
     from cobot_drake.pomdp.evaluate import evaluate, simulate_alpha_policy
     from cobot_drake.pomdp.problems import rock_sample
     model = rock_sample()
-    sol = solve(model, time_limit=30.0, target_gap=0.5)
+    ticks = iter(range(1, 10 ** 9))  # the solver's clock (1 ms a reading): the gap, not the machine, ends it
+    sol = solve(model, time_limit=30.0, target_gap=0.5, clock=lambda: 0.001 * next(ticks))
     policy = PolicyFile(model, sol.alphas, sol.alpha_actions)
     one_by_one = evaluate(model, policy, 200, 60, np.random.default_rng(5))
     at_once = simulate_alpha_policy(model, policy.alphas, policy.actions, 200, 60, np.random.default_rng(5))
