@@ -107,9 +107,11 @@ def parse_floats(text: str, name: str):
 
 
 def check_counts(args, prog: str) -> None:
-    for name in ("scenarios", "tasks", "jobs"):
-        if getattr(args, name) < 1:
-            raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
+    """The study's counts (each >= 1) and its first seed (>= 0), those of them the command has."""
+    for name, least in (("scenarios", 1), ("tasks", 1), ("jobs", 1), ("first_seed", 0)):
+        if hasattr(args, name) and getattr(args, name) < least:
+            flag = "--" + name.replace("_", "-")
+            raise UsageError(f"{prog}: argument {flag}: must be >= {least}, got {getattr(args, name)}")
 
 
 def claim_out(prog: str, args, name: str, settings: dict, record: dict) -> None:

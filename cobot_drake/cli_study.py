@@ -194,9 +194,7 @@ def calibrate(argv) -> int:
     from cobot_drake.study.calibration import calibrate as run_calibration
     prog = f"{PROG} calibrate"
     args = _calibrate_parser().parse_args(argv)
-    for name in ("scenarios", "jobs"):
-        if getattr(args, name) < 1:
-            raise UsageError(f"{prog}: argument --{name}: must be >= 1, got {getattr(args, name)}")
+    check_counts(args, prog)
     base = dataclasses.replace(scenario_config(args, prog, EXPERIMENT_FIELDS), seed=args.first_seed)
     from cobot_drake.study import check_worlds
     from cobot_drake.study.calibration import CALIBRATION_RUNS

@@ -69,6 +69,19 @@ def test_an_unknown_command_is_misuse(capsys):
     assert "unknown command 'experimnet'" in err and "experiment" in err
 
 
+@pytest.mark.parametrize("command, argv, message", [
+    ("experiment", ["--first-seed", "-1"], "cobot-drake experiment: argument --first-seed: must be >= 0, got -1"),
+    ("ablation", ["--first-seed", "-2"], "cobot-drake ablation: argument --first-seed: must be >= 0, got -2"),
+    ("calibrate", ["--first-seed", "-3"], "cobot-drake calibrate: argument --first-seed: must be >= 0, got -3"),
+    ("calibrate", ["--jobs", "0"], "cobot-drake calibrate: argument --jobs: must be >= 1, got 0"),
+    ("ablation", ["--tasks", "0"], "cobot-drake ablation: argument --tasks: must be >= 1, got 0"),
+])
+def test_a_studys_counts_and_first_seed_are_checked_before_it_runs(command, argv, message, tmp_path, capsys):
+    assert cli.main([command, *argv, "--out", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err.strip() == message
+    assert not (tmp_path / "out").exists()
+
+
 def test_the_version_matches_the_package_metadata():
     from importlib.metadata import PackageNotFoundError, version
     try:
