@@ -164,9 +164,11 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, timing: Timing, 
 
     planner_for = PlannerFactory(s.planner.kind, streams.planner, dict(s.planner.settings))
     timed = s.robot_model is None and s.proactive_model == "timed"
-    # the timed robot also decides at its last chance, four ticks early: the decision, the arm's
-    # start, its status and the product's place each take a tick before the lift counts
-    last_chance = derived.last_chance_s - 4 * cfg.period_s if timed and s.last_chance == "on" else None
+    # the last decision at which a take-over lands, four ticks before the last chance: the decision,
+    # the arm's start, its status and the product's place each take a tick before the lift counts.
+    # The timed robot also decides then, and starts no take-over later
+    deadline = derived.last_chance_s - 4 * cfg.period_s if timed else None
+    last_chance = deadline if s.last_chance == "on" else None
     updater = None  # the exact filter
     if s.belief == "particles":
         from .pomdp.belief import Recovery
@@ -174,7 +176,8 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, timing: Timing, 
         updater = ParticleUpdater(s.particles, streams.belief, Recovery.LIKELIHOOD)
     return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
                           planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
-                          last_chance_s=last_chance, updater=updater)
+                          last_chance_s=last_chance, takeover_deadline_s=deadline if s.late_takeovers == "off" else None,
+                          updater=updater)
 
 
 # each robot of the schema and how the cell makes it from its typed settings (scenario.ROBOT_SETTINGS)

@@ -101,6 +101,7 @@ class ProactiveSettings:
     prior_weight: float
     hazards: str
     last_chance: str
+    late_takeovers: str
     belief: str
     particles: int
 
@@ -244,6 +245,9 @@ class ScenarioConfig:
                            choices=("phases", "late"))
     last_chance: str = setting("on", "choice", "whether the timed robot also decides at its last chance to take over "
                                "when her step is still going on", choices=("on", "off"))
+    late_takeovers: str = setting("off", "choice", "whether the timed robot may begin a take-over after its last "
+                                  "chance, when the arm can no longer lift the product before it falls",
+                                  choices=("off", "on"))
     belief: str = setting("exact", "choice", "how our proactive robot folds each observation into its belief: the "
                           "exact Bayes filter, or a particle filter of --particles states",
                           choices=("exact", "particles"))

@@ -71,7 +71,7 @@ class ProactiveRobot:
                  observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None,
                  learner=None, planner_for: Callable[[POMDP], Planner] | None = None, plan_while_waiting: bool = False,
                  phase_from_clock: bool = False, last_chance_s: float | None = None,
-                 updater: BeliefUpdater | None = None):
+                 takeover_deadline_s: float | None = None, updater: BeliefUpdater | None = None):
         """By default an observation is coded with the robot's own context (its last attempt
         failed, the task phase of ``clock``) into :data:`.observation.CONTEXT_OBSERVATIONS`;
         ``observation_code`` replaces that, e.g. :func:`.observation.reference_code` runs the
@@ -83,10 +83,12 @@ class ProactiveRobot:
         take-over that model assumes the real one. With ``phase_from_clock`` the belief takes the task
         phase from the clock at each observation (a long step of hers can skip a phase the model's
         flow would pass through). With ``last_chance_s`` it also decides then, if her step is still
-        going on (:class:`.processes.PlannerProcess`). ``updater`` folds each observation into the
-        belief (default: the exact filter with ``recovery``)."""
+        going on (:class:`.processes.PlannerProcess`). A take-over begun later than
+        ``takeover_deadline_s`` into a task cannot lift the product before it falls, so there the
+        robot starts none (it waits instead; one under way goes on). ``updater`` folds each
+        observation into the belief (default: the exact filter with ``recovery``)."""
         self.plan_while_waiting, self.phase_from_clock = plan_while_waiting, phase_from_clock
-        self.last_chance_s = last_chance_s
+        self.last_chance_s, self.takeover_deadline_s = last_chance_s, takeover_deadline_s
         self._last_obs: Observation | None = None
         self.model, self.planner, self.recovery = model, planner, Recovery(recovery)
         self.updater = updater if updater is not None else ExactUpdater(self.recovery)
@@ -136,6 +138,7 @@ class ProactiveRobot:
         self.planned: tuple[str, ...] = ()
         self.previous_gesture: str | None = None  # None: no observation yet in this task
         self._last_obs = None
+        self._time_s = 0.0  # into the task, at its last observation
 
     def code(self, obs: Observation, task_time_s: float) -> int:
         if self.observation_code is not None:
@@ -163,13 +166,14 @@ class ProactiveRobot:
             self.belief = self.updater.update(self.model, self.belief, self.last_action, self.code(obs, task_time_s),
                                               transition=not first)
         self.previous_gesture = obs.gesture
-        self._last_obs = obs
+        self._last_obs, self._time_s = obs, task_time_s
         return self.estimate
 
     def observe_again(self, task_time_s: float) -> str:
         """Time has passed within her step: nothing new is seen, so her situation stays as believed
         and only the task phase moves to the clock's (a model without phases is left as it is)."""
         self.belief = self._at_phase(self.belief, self.clock.phase(task_time_s, self.previous_gesture))
+        self._time_s = task_time_s
         return self.estimate
 
     def _at_phase(self, belief: np.ndarray, phase: str) -> np.ndarray:
@@ -197,7 +201,14 @@ class ProactiveRobot:
         self.planned = tuple(self.model.actions[a] for a in result.planned_actions)
         self._decided = self.belief.copy()
         action = self.model.actions[result.action]
+        if action == "grasp" and self._too_late_to_take_over():
+            action = "idle"
         return "graspPlanning" if self.plan_while_waiting and action == "idle" else action
+
+    def _too_late_to_take_over(self) -> bool:
+        """A new take-over now would lift the product only after it has fallen."""
+        return (self.takeover_deadline_s is not None and self._time_s > self.takeover_deadline_s + 1e-9
+                and self.model.actions[self.last_action] != "grasp")
 
     def executed(self, action: str) -> None:
         if self.learner is not None and self._decided is not None:

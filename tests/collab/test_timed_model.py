@@ -153,6 +153,44 @@ def test_the_robot_decides_again_at_its_last_chance():
     assert isinstance(s.decisions[-1], Decision)
 
 
+class _AlwaysTakesOver:
+    """A planner whose every decision is a take-over."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def plan(self, belief):
+        from cobot_drake.pomdp.planning import PlanResult
+        grasp = self.model.action_index("grasp")
+        return PlanResult(grasp, (grasp,), None)
+
+
+@pytest.mark.parametrize("late_takeovers", ["off", "on"])
+def test_no_take_over_begins_after_the_last_chance(late_takeovers):
+    """A take-over begun after the last decision at which it lands is not started (the robot
+    waits, its arm planning); one under way goes on; with --late-takeovers on (the design not
+    chosen) it is started all the same. The deadline is the cell's: last chance less four ticks."""
+    from cobot_drake.cell import make_cell
+    cfg = ScenarioConfig(robot="proactive", late_takeovers=late_takeovers, learning="off")
+    robot = make_cell(cfg).robot
+    deadline = derive(TIMING).last_chance_s - 4 * cfg.period_s
+    assert robot.last_chance_s == pytest.approx(deadline)
+    assert robot.takeover_deadline_s == (pytest.approx(deadline) if late_takeovers == "off" else None)
+    robot.planner = _AlwaysTakesOver(robot.model)
+    robot.observe(Observation("idle", True, "none"), 4.0)
+    robot.observe(Observation("idle", True, "none"), deadline)
+    assert robot.decide() == "grasp"  # at the deadline it still lands
+    robot.executed("graspPlanning")
+    robot.observe(Observation("lookAround", True, "none"), deadline + 0.05)
+    assert robot.decide() == ("graspPlanning" if late_takeovers == "off" else "grasp")
+    robot.executed("grasp")  # one begun in time goes on
+    robot.observe_again(deadline + 1.0)
+    assert robot.decide() == "grasp"
+    robot.reset()  # a new task: the clock starts again
+    robot.observe(Observation("idle", True, "none"), 4.0)
+    assert robot.decide() == "grasp"
+
+
 def test_pace_scales_her_steps_and_the_robot_derived_from_them():
     slow = TIMING.scaled(1.4)
     assert slow.idle == pytest.approx(1.4 * TIMING.idle) and slow.t_max == TIMING.t_max
