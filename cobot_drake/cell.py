@@ -166,11 +166,9 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, timing: Timing, 
     timed = s.robot_model is None and s.proactive_model == "timed"
     # the last decision at which a take-over lands, four ticks before the last chance: the decision,
     # the arm's start, its status and the product's place each take a tick before the lift counts.
-    # The timed robot also decides then, and starts no take-over later; once no lift of hers can
-    # land either, it cancels none under way
+    # The timed robot also decides then, and starts no take-over later
     deadline = derived.last_chance_s - 4 * cfg.period_s if timed else None
     last_chance = deadline if s.last_chance == "on" else None
-    cancel_deadline = derived.her_last_lift_s if timed and s.late_cancels == "off" else None
     updater = None  # the exact filter
     if s.belief == "particles":
         from .pomdp.belief import Recovery
@@ -179,7 +177,7 @@ def _proactive_robot(s: ProactiveSettings, cfg: ScenarioConfig, timing: Timing, 
     return ProactiveRobot(model, planner_for(model), observation_code=code, clock=clock, learner=learner,
                           planner_for=planner_for, plan_while_waiting=timed, phase_from_clock=timed,
                           last_chance_s=last_chance, takeover_deadline_s=deadline if s.late_takeovers == "off" else None,
-                          cancel_deadline_s=cancel_deadline, updater=updater)
+                          updater=updater)
 
 
 # each robot of the schema and how the cell makes it from its typed settings (scenario.ROBOT_SETTINGS)

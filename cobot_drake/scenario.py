@@ -102,7 +102,6 @@ class ProactiveSettings:
     hazards: str
     last_chance: str
     late_takeovers: str
-    late_cancels: str
     belief: str
     particles: int
 
@@ -249,8 +248,6 @@ class ScenarioConfig:
     late_takeovers: str = setting("off", "choice", "whether the timed robot may begin a take-over after its last "
                                   "chance, when the arm can no longer lift the product before it falls",
                                   choices=("off", "on"))
-    late_cancels: str = setting("off", "choice", "whether the timed robot may cancel a take-over under way once no "
-                                "lift of hers could place the product before it falls", choices=("off", "on"))
     belief: str = setting("exact", "choice", "how our proactive robot folds each observation into its belief: the "
                           "exact Bayes filter, or a particle filter of --particles states",
                           choices=("exact", "particles"))

@@ -71,8 +71,7 @@ class ProactiveRobot:
                  observation_code: Callable[[Observation], int] | None = None, clock: TaskClock | None = None,
                  learner=None, planner_for: Callable[[POMDP], Planner] | None = None, plan_while_waiting: bool = False,
                  phase_from_clock: bool = False, last_chance_s: float | None = None,
-                 takeover_deadline_s: float | None = None, cancel_deadline_s: float | None = None,
-                 updater: BeliefUpdater | None = None):
+                 takeover_deadline_s: float | None = None, updater: BeliefUpdater | None = None):
         """By default an observation is coded with the robot's own context (its last attempt
         failed, the task phase of ``clock``) into :data:`.observation.CONTEXT_OBSERVATIONS`;
         ``observation_code`` replaces that, e.g. :func:`.observation.reference_code` runs the
@@ -86,14 +85,10 @@ class ProactiveRobot:
         flow would pass through). With ``last_chance_s`` it also decides then, if her step is still
         going on (:class:`.processes.PlannerProcess`). A take-over begun later than
         ``takeover_deadline_s`` into a task cannot lift the product before it falls, so there the
-        robot starts none (it waits instead; one under way goes on). Later than
-        ``cancel_deadline_s`` no lift of hers can place the product before it falls, so there it
-        cancels no take-over under way: a cancel would hand back a product nobody can place, and the
-        take-over, begun in time, places it. ``updater`` folds each observation into the belief
-        (default: the exact filter with ``recovery``)."""
+        robot starts none (it waits instead; one under way goes on). ``updater`` folds each
+        observation into the belief (default: the exact filter with ``recovery``)."""
         self.plan_while_waiting, self.phase_from_clock = plan_while_waiting, phase_from_clock
         self.last_chance_s, self.takeover_deadline_s = last_chance_s, takeover_deadline_s
-        self.cancel_deadline_s = cancel_deadline_s
         self._last_obs: Observation | None = None
         self.model, self.planner, self.recovery = model, planner, Recovery(recovery)
         self.updater = updater if updater is not None else ExactUpdater(self.recovery)
@@ -206,16 +201,14 @@ class ProactiveRobot:
         self.planned = tuple(self.model.actions[a] for a in result.planned_actions)
         self._decided = self.belief.copy()
         action = self.model.actions[result.action]
-        taking_over = self.model.actions[self.last_action] == "grasp"
-        if action == "grasp" and not taking_over and self._past(self.takeover_deadline_s):
-            action = "idle"  # a take-over begun now would lift the product only after it has fallen
-        elif action == "cancel" and taking_over and self._past(self.cancel_deadline_s):
-            action = "grasp"  # she could no longer place what a cancel hands back
+        if action == "grasp" and self._too_late_to_take_over():
+            action = "idle"
         return "graspPlanning" if self.plan_while_waiting and action == "idle" else action
 
-    def _past(self, deadline: float | None) -> bool:
-        """Whether its last observation came later than ``deadline`` into the task (None: never)."""
-        return deadline is not None and self._time_s > deadline + 1e-9
+    def _too_late_to_take_over(self) -> bool:
+        """A new take-over now would lift the product only after it has fallen."""
+        return (self.takeover_deadline_s is not None and self._time_s > self.takeover_deadline_s + 1e-9
+                and self.model.actions[self.last_action] != "grasp")
 
     def executed(self, action: str) -> None:
         if self.learner is not None and self._decided is not None:

@@ -47,7 +47,6 @@ class Derived:
     takeover_pace: float
     early_hazard: float = 0.0  # the same chance over the early and the middle phase
     middle_hazard: float = 0.0
-    her_last_lift_s: float = 0.0  # the last moment a lift of hers can begin and place the product in time
     reasons: dict = field(default_factory=dict, compare=False)
 
     @property
@@ -102,7 +101,6 @@ def derive(timing: Timing) -> Derived:
         advance_early=min(1.0, first / middle), advance_middle=min(1.0, look / middle_len),
         late_hazard=hazard(late, last), takeover_pace=min(1.0, look / timing.release_after),
         early_hazard=hazard(0.0, min(middle, late)), middle_hazard=hazard(middle, late),
-        her_last_lift_s=drop - timing.grasp_success,
         reasons={
             "last_chance_s": f"t_max + drop_after - lift_after = {timing.t_max:g} + {timing.drop_after:g} - "
                              f"{timing.lift_after:g}: a planned lift decided later leaves the product to fall",
@@ -119,9 +117,6 @@ def derive(timing: Timing) -> Derived:
             "early_hazard": "the same mean over the early phase's decisions",
             "takeover_pace": f"Evaluating/idle / release_after = {look:g} / {timing.release_after:g}: a planned "
                              "take-over places the product within about one of her steps",
-            "her_last_lift_s": f"t_max + drop_after - grasp_success = {timing.t_max:g} + {timing.drop_after:g} - "
-                               f"{timing.grasp_success:g}: a lift of hers begun later places the product only after "
-                               "it has fallen",
         })
     return d
 

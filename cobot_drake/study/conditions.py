@@ -80,10 +80,8 @@ CONDITIONS: dict[str, Condition] = {c.name: c for c in (
               colour="tab:olive", in_figures=False),
     Condition("proactive_no_last_chance", "proactive, no last-chance decision", _proactive(last_chance="off"),
               colour="tab:pink", in_figures=False),
-    Condition("proactive_late_cancels", "proactive, cancels after her last lift",
-              _proactive(late_cancels="on"), colour="tab:green", in_figures=False),
-    Condition("proactive_late_takeovers", "proactive, begins and cancels take-overs late",
-              _proactive(late_takeovers="on", late_cancels="on"), colour="black", in_figures=False),
+    Condition("proactive_late_takeovers", "proactive, take-overs after the last chance",
+              _proactive(late_takeovers="on"), colour="tab:green", in_figures=False),
     Condition("proactive_v2", "proactive v2 (typed clock)", _proactive(proactive_model="v2", learning="off"),
               colour="tab:brown", in_figures=False),
 )}

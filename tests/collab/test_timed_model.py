@@ -32,14 +32,11 @@ def test_every_time_dependent_number_is_its_formula():
     assert d.late_after_s == pytest.approx(d.last_chance_s - look)
     assert dict(d.late_by_gesture)["walkAway"] == pytest.approx(d.last_chance_s - TIMING.walk_away)
     assert d.takeover_pace == pytest.approx(look / TIMING.release_after)
-    assert d.her_last_lift_s == pytest.approx(drop - TIMING.grasp_success) == pytest.approx(27.6)
-    assert derive(TIMING.scaled(0.7)).her_last_lift_s == pytest.approx(drop - 0.7 * TIMING.grasp_success)
     # E[min(X, m)] / m for X log-normal of median m: between P(X > m) = 1/2 and 1
     assert 0.5 < d.late_hazard < 1.0 and d.early_hazard < d.middle_hazard < d.late_hazard
     fixed = derive(dataclasses.replace(TIMING, drawn=False))
     assert fixed.late_hazard == pytest.approx(1.0) and fixed.middle_hazard == 0.0  # a fixed step never outlasts
-    assert set(d.reasons) >= {"last_chance_s", "middle_after_s", "late_after_s", "late_hazard", "takeover_pace",
-                              "her_last_lift_s"}
+    assert set(d.reasons) >= {"last_chance_s", "middle_after_s", "late_after_s", "late_hazard", "takeover_pace"}
 
 
 def test_changing_timing_yaml_changes_the_model(tmp_path):
@@ -156,33 +153,30 @@ def test_the_robot_decides_again_at_its_last_chance():
     assert isinstance(s.decisions[-1], Decision)
 
 
-class _Scripted:
-    """A planner that decides each action of a list in turn."""
+class _AlwaysTakesOver:
+    """A planner whose every decision is a take-over."""
 
-    def __init__(self, model, actions):
-        self.model, self.actions = model, list(actions)
+    def __init__(self, model):
+        self.model = model
 
     def plan(self, belief):
         from cobot_drake.pomdp.planning import PlanResult
-        a = self.model.action_index(self.actions.pop(0))
-        return PlanResult(a, (a,), None)
-
-
-def _timed_robot(**settings):
-    from cobot_drake.cell import make_cell
-    cfg = ScenarioConfig(robot="proactive", learning="off", **settings)
-    return make_cell(cfg).robot, derive(TIMING).last_chance_s - 4 * cfg.period_s
+        grasp = self.model.action_index("grasp")
+        return PlanResult(grasp, (grasp,), None)
 
 
 @pytest.mark.parametrize("late_takeovers", ["off", "on"])
 def test_no_take_over_begins_after_the_last_chance(late_takeovers):
     """A take-over begun after the last decision at which it lands is not started (the robot
-    waits, its arm planning); one under way goes on; with --late-takeovers on (a design not
+    waits, its arm planning); one under way goes on; with --late-takeovers on (the design not
     chosen) it is started all the same. The deadline is the cell's: last chance less four ticks."""
-    robot, deadline = _timed_robot(late_takeovers=late_takeovers)
+    from cobot_drake.cell import make_cell
+    cfg = ScenarioConfig(robot="proactive", late_takeovers=late_takeovers, learning="off")
+    robot = make_cell(cfg).robot
+    deadline = derive(TIMING).last_chance_s - 4 * cfg.period_s
     assert robot.last_chance_s == pytest.approx(deadline)
     assert robot.takeover_deadline_s == (pytest.approx(deadline) if late_takeovers == "off" else None)
-    robot.planner = _Scripted(robot.model, ["grasp"] * 4)
+    robot.planner = _AlwaysTakesOver(robot.model)
     robot.observe(Observation("idle", True, "none"), 4.0)
     robot.observe(Observation("idle", True, "none"), deadline)
     assert robot.decide() == "grasp"  # at the deadline it still lands
@@ -195,27 +189,6 @@ def test_no_take_over_begins_after_the_last_chance(late_takeovers):
     robot.reset()  # a new task: the clock starts again
     robot.observe(Observation("idle", True, "none"), 4.0)
     assert robot.decide() == "grasp"
-
-
-@pytest.mark.parametrize("late_cancels", ["off", "on"])
-def test_no_take_over_under_way_is_cancelled_once_her_lift_could_not_land(late_cancels):
-    """Once a lift of hers begun now would land after the product has fallen (t_max + drop -
-    grasp_success, 27.6 s), a take-over under way is not cancelled (it goes on); before then, or
-    with --late-cancels on (a design not chosen), it is; a cancel with no take-over under way
-    is left as decided."""
-    robot, _ = _timed_robot(late_cancels=late_cancels)
-    last_lift = derive(TIMING).her_last_lift_s
-    assert robot.cancel_deadline_s == (pytest.approx(last_lift) if late_cancels == "off" else None)
-    robot.planner = _Scripted(robot.model, ["cancel"] * 3)
-    robot.observe(Observation("idle", True, "none"), 20.0)
-    robot.executed("grasp")
-    robot.observe(Observation("warnRobot", True, "none"), last_lift)
-    assert robot.decide() == "cancel"  # she can still place it herself
-    robot.observe(Observation("warnRobot", True, "none"), last_lift + 0.05)
-    assert robot.decide() == ("grasp" if late_cancels == "off" else "cancel")
-    robot.executed("cancel")
-    robot.observe(Observation("idle", True, "none"), last_lift + 2.0)
-    assert robot.decide() == "cancel"  # nothing under way to keep
 
 
 def test_pace_scales_her_steps_and_the_robot_derived_from_them():
