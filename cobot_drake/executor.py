@@ -29,6 +29,7 @@ Workers are spawned, never forked: a parent that already runs pydrake's threads 
 from __future__ import annotations
 
 import multiprocessing
+import os
 import sys
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -69,8 +70,15 @@ def _bar(n_items: int, desc: str, progress: bool, initial: int, total: int | Non
     return progress_bar(initial + n_items if total is None else total, initial, desc, enabled=progress)
 
 
+# a run is single-threaded: its matrices are small, and a worker's BLAS threads would only compete
+# with the other workers for the cores (docs/performance.md, "The evaluation's plant-alone bound")
+WORKER_THREADS = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 class LocalPool:
-    """``jobs`` spawned worker processes on this machine (``concurrent.futures``)."""
+    """``jobs`` spawned worker processes on this machine (``concurrent.futures``). The workers
+    inherit :data:`WORKER_THREADS` (set in this process's environment where it sets none itself),
+    so each runs its BLAS on one thread."""
 
     name = "local process pool"
 
@@ -91,6 +99,8 @@ class LocalPool:
 
     def _new_pool(self):
         self.close(wait=False)
+        for name, value in WORKER_THREADS.items():
+            os.environ.setdefault(name, value)  # read by a spawned worker as it starts, before numpy
         self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"))
         return self._pool
 

@@ -9,6 +9,10 @@ def square(x):
     return x * x
 
 
+def blas_threads(_):
+    return os.environ.get("OPENBLAS_NUM_THREADS")
+
+
 def die_once(x, marker_dir):
     """Kill this worker process the first time it sees ``x == 1`` (as the OOM killer would)."""
     marker = Path(marker_dir) / f"died-{x}"

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from cobot_drake.executor import DaskExecutor, ExecutorError, InProcess, LocalPool, make_executor
+from cobot_drake.executor import WORKER_THREADS, DaskExecutor, ExecutorError, InProcess, LocalPool, make_executor
 from cobot_drake.study import run_experiment
 from cobot_drake.scenario import ScenarioConfig
-from tests.executor_jobs import die_once, fail, pid, square
+from tests.executor_jobs import blas_threads, die_once, fail, pid, square
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
@@ -19,10 +19,16 @@ def _files(root: Path) -> dict[str, bytes]:
             if p.is_file() and p.name != ".lock"}
 
 
-def test_local_pool_returns_every_item_with_its_result():
+def test_local_pool_returns_every_item_with_its_result(monkeypatch):
+    """Every item with its result; the workers run their BLAS on one thread."""
+    for name in WORKER_THREADS:  # unset here, and as it was after the test
+        monkeypatch.setenv(name, "")
+        monkeypatch.delenv(name)
     with LocalPool(2) as ex:
         got = dict(ex.imap_unordered(square, [(i,) for i in range(6)], progress=False))
+        threads = {v for _, v in ex.imap_unordered(blas_threads, [(i,) for i in range(4)], progress=False)}
     assert got == {(i,): i * i for i in range(6)}
+    assert threads == {"1"}
 
 
 def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
