@@ -323,8 +323,8 @@ def _calibrate(base: ScenarioConfig, scenarios: int, out: Path, jobs: int, progr
 # why a row may not pass with the human side alone (shown under the table for each failing row)
 EXPLANATIONS = (
     ("proactive: take-overs refused, begun at >= 30 s", "Our timed robot begins no take-over after its last chance "
-     "(28.2 s into the task: one begun later lifts the product only after it has fallen), so there is none to "
-     "count; the logs' proactive robot began 3 of its 56 after 30 s."),
+     "(t_max + drop - lift, less the four ticks a decision needs: one begun later lifts the product only after it "
+     "has fallen), so there is none to count; the logs' proactive robot began 3 of its 56 after 30 s."),
     ("proactive: take-overs refused", "These depend on when, and in which of her states, the robot takes over: a "
      "property of the robot. Our proactive robot takes over mostly when she has walked away or is tired (whom the "
      "logged human never refused); the logs' proactive robot took over while she was evaluating in 32 of 56 grasps "
