@@ -49,7 +49,7 @@ class Reactions:
     distrust_approval_scale: float = 0.5  # approvals are this much less likely without trust
     gives_up_after_warning: float = 0.0  # P(after her stop gesture she makes no further attempt)
     warning_delay_s: float = 0.0  # her stop gesture starts at least this long after the take-over began (median)
-    answers_while_warning: bool = False  # she answers a take-over while warning or warned too
+    answers_while_warning: bool = True  # she answers a take-over while warning or warned too
     name: str = "paper"
     warning_delay_sigma: float = 0.0  # log-normal spread of that delay (0: fixed)
     lead_in: float = 0.0  # P(a row of idling comes before her stop gesture)
@@ -137,7 +137,7 @@ def load_reactions(path=None) -> ReactionModel:
 def _load_paper(path, data, name) -> Reactions:
     f = Fields(path, "", data, ["kind", "description", "warn_when_not_needed", "approve_when_tired",
                                 "distraction_steps_for_full_approval", "approve_after_failure",
-                                "trust_probability", "distrust_approval_scale"])
+                                "trust_probability", "distrust_approval_scale", "answers_while_warning"])
     return Reactions(
         warn_when_not_needed=f.number("warn_when_not_needed", low=0, high=1),
         approve_when_tired=f.number("approve_when_tired", low=0, high=1),
@@ -145,6 +145,8 @@ def _load_paper(path, data, name) -> Reactions:
         approve_after_failure=f.number("approve_after_failure", low=0, high=1),
         trust_probability=f.number("trust_probability", low=0, high=1),
         distrust_approval_scale=f.number("distrust_approval_scale", low=0, high=1),
+        answers_while_warning=_reasoned_flag(path, f, "answers_while_warning") if f.has("answers_while_warning")
+        else Reactions.answers_while_warning,
         name=name,
     )
 

@@ -1,6 +1,7 @@
 """The human of the authors' logs (models/reactions_logged.yaml), rule by rule on hand-made
 situations, and the --reactions plumbing."""
 
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -122,10 +123,16 @@ def test_the_papers_reading_hands_the_task_to_the_robot():
 def test_she_answers_a_re_grasp_while_warned():
     h = _human(state="RobotIsWarned")
     assert h.step("idle", "grasp", takeover_s=16.0).reaction in ("accepted", "refused")
-    paper = Human(default_human_types(), load_reactions(), load_schedule(), np.random.default_rng(0))
-    paper.start_task(5)
-    paper.state = "RobotIsWarned"
-    assert paper.step("idle", "grasp").reaction is None  # the paper's rules: no answer while warned
+    reactions, types, schedule = load_reactions(), default_human_types(), load_schedule()
+    answers = Counter()
+    for seed in range(200):  # the paper's rules: warned, she does not need help, and says so
+        paper = Human(types, reactions, schedule, np.random.default_rng(seed))
+        paper.start_task(5)
+        paper.state = "RobotIsWarned"
+        answers[paper.step("idle", "grasp").reaction] += 1
+    assert set(answers) == {"accepted", "refused"}
+    p_accept = (1 - reactions.warn_when_not_needed) * (2 / 3 + reactions.distrust_approval_scale / 3)
+    assert abs(answers["accepted"] / 200 - p_accept) < 0.05
 
 
 def test_pointing_brings_her_back_from_no_attention():
