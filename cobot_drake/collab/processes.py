@@ -167,11 +167,14 @@ class HumanProcess:
             self._begin(s, t, s.step.step + 1)
         elif s.step.next_truth is None and _step_over(s, info, t):
             executed = arm.executed if (arm.task, arm.step) == (s.task, s.step.step) else None
-            takeover = arm.task == s.task and arm.grasping and arm.action_start_s != s.answered
+            going_on = arm.task == s.task and arm.grasping
+            takeover = going_on and arm.action_start_s != s.answered
             if takeover:  # the arm is taking the product and she has not answered that yet
                 executed = "grasp"
+            # she answers each take-over once: a grasp decided again while hers goes on is no new one
+            to_her = None if going_on and not takeover and executed == "grasp" else executed
             h = s.human
-            out = h.step(s.step.action, executed, s.grasp_ok, arm.action_start_s - info.start_s,
+            out = h.step(s.step.action, to_her, s.grasp_ok, arm.action_start_s - info.start_s,
                          arm.action_start_s if takeover else None, grasp_first=takeover and not arm.holds)
             if out.reaction is not None:
                 s.answered = arm.action_start_s

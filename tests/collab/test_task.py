@@ -129,3 +129,35 @@ def test_fixed_step_lengths_stay_available():
     logs = scenario_runner(ScenarioConfig(robot="none", tasks=6, seed=1, step_lengths="fixed")).run()
     ended = [d for t in logs for _, _, _, d in t.human_steps[:-1]]  # the last step ends with the task
     assert ended and all(any(abs(d - m) < 1e-9 for m in medians) for d in ended)
+
+
+def _refused_by_the_paper_human():
+    """The paper's human, task 5: she refused a take-over decided 2.7 s into her second step
+    (106.8 s) and her stop gesture is her third step. Returns (process, state, end of that step)."""
+    timing = dataclasses.replace(load_timing(), drawn=False)
+    for seed in range(100):
+        h = Human(TYPES, load_reactions(), load_schedule(), np.random.default_rng(seed))
+        proc, s = HumanProcess(timing, Person()), HumanState(h)
+        proc.update(s, INFO, ArmStatus(), 100.0)  # the task begins
+        h.state = "Evaluating"
+        s.step = HumanStep(task=5, step=2, action="idle", start_s=104.1, duration_s=4.8, state="Evaluating")
+        proc.update(s, INFO, _takeover(holds=False), 108.9)
+        if s.resolved[-1].reaction == "refused":
+            assert (s.step.step, s.step.action, h.state) == (3, "warnRobot", "WarningTheRobot")
+            return proc, s, round(s.step.start_s + s.step.duration_s, 2)
+    pytest.fail("no refusal in 100 seeds")
+
+
+def test_she_answers_a_take_over_once_though_the_robot_decides_it_again():
+    proc, s, end = _refused_by_the_paper_human()
+    again = ArmStatus(task=5, step=3, executed="grasp", grasping=True, holds=False, action_start_s=106.8)
+    proc.update(s, INFO, again, end)  # the same take-over goes on: her gesture missed, the robot decides grasp again
+    assert s.resolved[-1].robot_action == "grasp" and s.resolved[-1].reaction is None
+    assert s.human.state == "RobotIsWarned"
+
+
+def test_the_paper_human_answers_a_re_grasp_while_warning():
+    proc, s, end = _refused_by_the_paper_human()
+    regrasp = ArmStatus(task=5, step=3, executed="grasp", grasping=True, holds=False, action_start_s=end - 1.0)
+    proc.update(s, INFO, regrasp, end)  # a new take-over, begun during her stop gesture
+    assert s.resolved[-1].reaction in ("accepted", "refused")
