@@ -171,7 +171,8 @@ class HumanProcess:
             takeover = going_on and arm.action_start_s != s.answered
             if takeover:  # the arm is taking the product and she has not answered that yet
                 executed = "grasp"
-            # she answers each take-over once: a grasp decided again while hers goes on is no new one
+            # she answers each take-over once (in the logs, in her next step or not at all): a grasp
+            # decided again while it goes on is no new one
             to_her = None if going_on and not takeover and executed == "grasp" else executed
             h = s.human
             out = h.step(s.step.action, to_her, s.grasp_ok, arm.action_start_s - info.start_s,
