@@ -22,8 +22,7 @@ def _files(root: Path) -> dict[str, bytes]:
 def test_local_pool_returns_every_item_with_its_result(monkeypatch):
     """Every item with its result; the workers run their BLAS on one thread."""
     for name in WORKER_THREADS:  # unset here, and as it was after the test
-        monkeypatch.setenv(name, "")
-        monkeypatch.delenv(name)
+        monkeypatch.delenv(name, raising=False)
     with LocalPool(2) as ex:
         got = dict(ex.imap_unordered(square, [(i,) for i in range(6)], progress=False))
         threads = {v for _, v in ex.imap_unordered(blas_threads, [(i,) for i in range(4)], progress=False)}

@@ -145,8 +145,7 @@ def _load_paper(path, data, name) -> Reactions:
         approve_after_failure=f.number("approve_after_failure", low=0, high=1),
         trust_probability=f.number("trust_probability", low=0, high=1),
         distrust_approval_scale=f.number("distrust_approval_scale", low=0, high=1),
-        answers_while_warning=_reasoned_flag(path, f, "answers_while_warning") if f.has("answers_while_warning")
-        else Reactions.answers_while_warning,
+        answers_while_warning=_reasoned_flag(path, f, "answers_while_warning", Reactions.answers_while_warning),
         name=name,
     )
 
@@ -175,12 +174,13 @@ def _load_logged(path, data, name) -> LoggedReactions:
                            f.number("gives_up_after_warning", low=0.0, high=1.0), delay,
                            _reasoned_flag(path, f, "answers_while_warning"), name, sigma,
                            f.number("warning_lead_in", low=0.0, high=1.0) if f.has("warning_lead_in") else 0.0,
-                           _reasoned_flag(path, f, "goes_on_after_accepting") if f.has("goes_on_after_accepting")
-                           else False)
+                           _reasoned_flag(path, f, "goes_on_after_accepting", False))
 
 
-def _reasoned_flag(path, f: Fields, key: str) -> bool:
-    """``key: {value: true|false, why: "reason"}``."""
+def _reasoned_flag(path, f: Fields, key: str, default: bool | None = None) -> bool:
+    """``key: {value: true|false, why: "reason"}``; ``default`` where the file leaves it out (None: required)."""
+    if default is not None and not f.has(key):
+        return default
     g = f.sub(key, ["value", "why"])
     flag = g.raw("value")
     if not isinstance(flag, bool):

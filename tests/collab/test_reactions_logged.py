@@ -131,7 +131,8 @@ def test_she_answers_a_re_grasp_while_warned():
         paper.state = "RobotIsWarned"
         answers[paper.step("idle", "grasp").reaction] += 1
     assert set(answers) == {"accepted", "refused"}
-    p_accept = (1 - reactions.warn_when_not_needed) * (2 / 3 + reactions.distrust_approval_scale / 3)
+    trust = reactions.trust_probability
+    p_accept = (1 - reactions.warn_when_not_needed) * (trust + reactions.distrust_approval_scale * (1 - trust))
     assert abs(answers["accepted"] / 200 - p_accept) < 0.05
 
 
