@@ -28,6 +28,7 @@ Workers are spawned, never forked: a parent that already runs pydrake's threads 
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import sys
@@ -75,10 +76,24 @@ def _bar(n_items: int, desc: str, progress: bool, initial: int, total: int | Non
 WORKER_THREADS = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 
+@contextlib.contextmanager
+def _worker_threads():
+    """:data:`WORKER_THREADS` in this process's environment, where it sets none itself, while workers
+    are spawned (a spawned worker reads them as it starts, before numpy); the environment as it was
+    afterwards, so nothing else this process starts inherits them."""
+    added = {name: value for name, value in WORKER_THREADS.items() if name not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for name in added:
+            os.environ.pop(name, None)
+
+
 class LocalPool:
     """``jobs`` spawned worker processes on this machine (``concurrent.futures``). The workers
-    inherit :data:`WORKER_THREADS` (set in this process's environment where it sets none itself),
-    so each runs its BLAS on one thread."""
+    start with :data:`WORKER_THREADS` where this process's environment sets none, so each runs its
+    BLAS on one thread; this process's own environment is left as it was."""
 
     name = "local process pool"
 
@@ -99,8 +114,6 @@ class LocalPool:
 
     def _new_pool(self):
         self.close(wait=False)
-        for name, value in WORKER_THREADS.items():
-            os.environ.setdefault(name, value)  # read by a spawned worker as it starts, before numpy
         self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"))
         return self._pool
 
@@ -111,7 +124,8 @@ class LocalPool:
             todo, attempts = list(items), 0
             while todo:
                 pool = self._new_pool()
-                pending = {pool.submit(fn, *item): item for item in todo}
+                with _worker_threads():  # a spawned pool starts its workers as work is submitted
+                    pending = {pool.submit(fn, *item): item for item in todo}
                 try:
                     while pending:
                         finished, _ = wait(pending, return_when=FIRST_COMPLETED)

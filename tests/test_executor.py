@@ -20,14 +20,20 @@ def _files(root: Path) -> dict[str, bytes]:
 
 
 def test_local_pool_returns_every_item_with_its_result(monkeypatch):
-    """Every item with its result; the workers run their BLAS on one thread."""
+    """Every item with its result; the workers run their BLAS on one thread, and this process's
+    environment is left as it was."""
     for name in WORKER_THREADS:  # unset here, and as it was after the test
         monkeypatch.delenv(name, raising=False)
     with LocalPool(2) as ex:
         got = dict(ex.imap_unordered(square, [(i,) for i in range(6)], progress=False))
         threads = {v for _, v in ex.imap_unordered(blas_threads, [(i,) for i in range(4)], progress=False)}
+        assert not set(WORKER_THREADS) & set(os.environ)
     assert got == {(i,): i * i for i in range(6)}
     assert threads == {"1"}
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")  # a setting of the user's own is the workers' too
+    with LocalPool(2) as ex:
+        threads = {v for _, v in ex.imap_unordered(blas_threads, [(i,) for i in range(4)], progress=False)}
+    assert threads == {"2"} and os.environ["OPENBLAS_NUM_THREADS"] == "2"
 
 
 def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
