@@ -1,11 +1,13 @@
 """Real-time factor, peak memory and arm tracking of a full scenario on the Drake diagram (plant
 in the loop), at the plant's default time step and at 10 ms (today's baseline), measured in the
-same run; and where the time goes: the same plant alone for the same simulated time.
+same run; and where the time goes: the same plant alone for the same simulated time, stepping
+through the run's own arm motion (:func:`arm_commands`: the desired states it read, replayed by a
+C++ source, so it steps through the very states it did in the run; checked every time).
 
 Target: the proactive 40-task run at >= 100x real time with the full plant in the loop
 and the same planner settings, under 2 GiB.
 
-    python benchmarks/bench_diagram.py [--tasks 40] [--robot proactive] [--seed 0] [--time-steps 0.05 0.01]
+    python benchmarks/bench_diagram.py [--tasks 40] [--robot proactive] [--seed 0] [--time-steps 0.05 0.01] [--rounds 3]
         [--decompose ROUNDS]
 
 For each plant time step it prints the wall time, the real-time factor, whether the task logs are
@@ -37,15 +39,19 @@ os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 from pydrake.common.value import AbstractValue  # noqa: E402
 from pydrake.systems.analysis import Simulator  # noqa: E402
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, PortDataType  # noqa: E402
-from pydrake.systems.primitives import ConstantVectorSource, VectorLogSink  # noqa: E402
+from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource, VectorLogSink  # noqa: E402
+from pydrake.trajectories import PiecewisePolynomial  # noqa: E402
 
-from cobot_drake.cell import make_cell  # noqa: E402
+from cobot_drake.cell import make_cell, scenario_runner  # noqa: E402
+from cobot_drake.collab.processes import ExecutorProcess  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.station import add_cell_plant, build_station  # noqa: E402
+from cobot_drake.systems.robot_executor import desired_state  # noqa: E402
 
 
 def run_diagram(cfg: ScenarioConfig):
-    """(task logs, simulated s, wall s, palm tracking errors in m) of one diagram run."""
+    """(task logs, simulated s, wall s, palm tracking errors in m, the plant's states sampled every
+    tick) of one diagram run."""
     def loggers(builder, systems):
         plant = systems["plant"]
         actual = builder.AddSystem(VectorLogSink(plant.num_multibody_states(), cfg.period_s))
@@ -71,21 +77,58 @@ def run_diagram(cfg: ScenarioConfig):
 
     errors = np.array([np.linalg.norm(palm_at(actual[:n, k]) - palm_at(desired[:n, k]))
                        for k in range(actual.shape[1])])
-    return logs, station.simulated_s, wall, errors
+    return logs, station.simulated_s, wall, errors, actual
 
 
-def plant_alone(cfg: ScenarioConfig, simulated_s: float) -> float:
-    """Wall seconds of the station's plant alone (same models, contact settings and gains), held
-    at its home pose, for ``simulated_s``: the part of a run no Python system can shorten."""
+def arm_commands(cfg: ScenarioConfig) -> tuple[np.ndarray, np.ndarray]:
+    """(tick times, desired states as columns): what the station's plant reads at each of its steps
+    in a run of ``cfg``. The plant's step is an update of the tick (its sampled output ports), computed
+    from the context before any of the tick's updates: the executor's desired state from its state
+    after the previous tick, at this tick's time. Recorded on the plant-free runner, whose executor
+    states are the diagram's (tests/test_parity.py); the plant must step at the tick."""
+    if cfg.time_step_s != cfg.period_s:
+        raise ValueError(f"the plant's step {cfg.time_step_s} s is not the tick {cfg.period_s} s: "
+                         "the runner has no executor state between ticks")
+    times, values = [], []
+    original = ExecutorProcess.update
+
+    def update(process, s, *inputs_and_time):
+        t = inputs_and_time[-1]
+        times.append(t)
+        values.append(desired_state(process, s, t))
+        return original(process, s, *inputs_and_time)
+    ExecutorProcess.update = update
+    try:
+        scenario_runner(cfg).run()
+    finally:
+        ExecutorProcess.update = original
+    return np.array(times), np.array(values).T
+
+
+def plant_alone(cfg: ScenarioConfig, simulated_s: float, commands=None, state_log: bool = False):
+    """Wall seconds of the station's plant alone (same models, contact settings and gains) for
+    ``simulated_s``: the part of a run no Python system can shorten. ``commands`` (from
+    :func:`arm_commands`): the plant steps through the run's own arm motion, its desired states
+    replayed by a C++ source; without them it is held at its home pose, which costs it less.
+    With ``state_log``: (wall s, the plant's state sampled every tick, as :func:`run_diagram` logs it)."""
     builder = DiagramBuilder()
     plant, _, arm = add_cell_plant(builder, cfg.time_step_s, make_cell(cfg).layout)
-    source = builder.AddSystem(ConstantVectorSource(np.zeros(2 * plant.num_positions(arm))))
+    if commands is None:
+        source = builder.AddSystem(ConstantVectorSource(np.zeros(2 * plant.num_positions(arm))))
+    else:
+        times, values = commands
+        plant.SetDefaultPositions(arm, values[:plant.num_positions(arm), 0])  # where the station's arm starts
+        source = builder.AddSystem(TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, values)))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(arm))
+    log = builder.AddSystem(VectorLogSink(plant.num_multibody_states(), cfg.period_s)) if state_log else None
+    if log is not None:
+        builder.Connect(plant.get_state_output_port(), log.get_input_port())
     sim = Simulator(builder.Build())
     sim.Initialize()
     t0 = time.perf_counter()
     sim.AdvanceTo(simulated_s)
-    return time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    return (wall, log.FindLog(sim.get_context()).data()) if state_log else wall
 
 
 class _Idle:
@@ -197,12 +240,13 @@ def decompose(cfg: ScenarioConfig, simulated_s: float, rounds: int) -> None:
     timed), and the plant alone; each as seconds beyond the plant alone of its round."""
     rows = {k: [] for k in ("wiring (updates doing nothing)", "whole station", "  its quiet tests",
                             "  its work (busy ticks)", "  the rest: ports read, copies, arm, framework")}
+    commands = arm_commands(cfg) if cfg.time_step_s == cfg.period_s else None
     for _ in range(rounds):
         with _process_updates("none"):
             bare = _advance(cfg, simulated_s)
         with _process_updates("timed") as spent:
             whole = _advance(cfg, simulated_s)
-        alone = plant_alone(cfg, simulated_s)
+        alone = plant_alone(cfg, simulated_s, commands)
         rows["wiring (updates doing nothing)"].append((bare - alone) / alone)
         rows["whole station"].append((whole - alone) / alone)
         rows["  its quiet tests"].append(spent["quiet"] / alone)
@@ -223,29 +267,53 @@ def main(argv=None) -> int:
     default_step = ScenarioConfig().time_step_s
     p.add_argument("--time-steps", type=float, nargs="+", default=sorted({default_step, 0.01}, reverse=True),
                    help=f"plant time steps to run (default: ours, {default_step}, and today's baseline, 0.01)")
+    p.add_argument("--rounds", type=int, default=3, metavar="N",
+                   help="rounds of the diagram and its plant alone, one after the other, for the ratio (default 3)")
     p.add_argument("--decompose", type=int, default=0, metavar="ROUNDS",
                    help="also split the time beyond the plant into its parts, in ROUNDS alternating rounds")
     args = p.parse_args(argv)
     print(f"robot {args.robot}, {args.tasks} tasks, seed {args.seed}\n")
-    print("| plant time step | simulated s | wall s | real time | plant alone s | Python systems and framework s "
-          "| of which the framework's floor s | palm error mean / max (mm) | task logs as the first row |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("The plant alone steps through the run's own arm motion (its desired states replayed; the same plant "
+          "states, checked) where the plant steps at the tick, and is held at its home pose otherwise, "
+          "which costs it less (the column beside).\n")
+    print("| plant time step | simulated s | wall s | real time | plant alone s | plant alone, held still s "
+          "| Python systems and framework s | of which the framework's floor s | palm error mean / max (mm) "
+          "| task logs as the first row |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     first = None
     factors, sim_by_step = {}, {}
     for step in args.time_steps:
         cfg = ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed, time_step_s=step)
-        logs, sim_s, wall, errors = run_diagram(cfg)
-        alone = plant_alone(cfg, sim_s)
+        logs, sim_s, wall, errors, plant_states = run_diagram(cfg)
+        still = plant_alone(cfg, sim_s)
+        alone, replayed = still, "–"
+        if step == cfg.period_s:
+            alone, states = plant_alone(cfg, sim_s, arm_commands(cfg), state_log=True)
+            replayed = f"{still:.1f}"
+            if not np.array_equal(states, plant_states):
+                print(f"the replayed plant's states differ from the run's at {1e3 * step:g} ms", file=sys.stderr)
+                return 1
         floor, systems = framework_floor(cfg, sim_s)
         first = logs if first is None else first
         factors[step] = sim_s / wall
         sim_by_step[step] = sim_s
-        print(f"| {1e3 * step:g} ms | {sim_s:.0f} | {wall:.1f} | {sim_s / wall:.1f}x | {alone:.1f} | {wall - alone:.1f} "
-              f"| {floor:.1f} ({systems} systems) | {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} "
+        print(f"| {1e3 * step:g} ms | {sim_s:.0f} | {wall:.1f} | {sim_s / wall:.1f}x | {alone:.1f} | {replayed} "
+              f"| {wall - alone:.1f} | {floor:.1f} ({systems} systems) | {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} "
               f"| {logs == first} |", flush=True)
-        print(f"\nPython systems and framework / plant alone: {(wall - alone) / alone:.1f}x (target <= 1x: "
-              f"{'met' if wall - alone <= alone else 'MISSED'}); the framework's floor / plant alone: "
-              f"{floor / alone:.1f}x\n", flush=True)
+        ratios = [(wall - alone) / alone]
+        commands = arm_commands(cfg) if step == cfg.period_s else None
+        for _ in range(args.rounds - 1):  # the machine's speed drifts: the ratio of each round, one after the other
+            station = build_station(cfg)
+            t0 = time.perf_counter()
+            station.run()
+            w = time.perf_counter() - t0
+            a = plant_alone(cfg, station.simulated_s, commands)
+            ratios.append((w - a) / a)
+        ratio = statistics.median(ratios)
+        print(f"\nPython systems and framework / plant alone, {len(ratios)} rounds: "
+              f"{', '.join(f'{r:.2f}x' for r in ratios)}; median {ratio:.2f}x (target <= 1x: "
+              f"{'met' if ratio <= 1 else 'MISSED'}); the framework's floor / plant alone: {floor / alone:.1f}x\n",
+              flush=True)
     if args.decompose > 0:
         decompose(ScenarioConfig(robot=args.robot, tasks=args.tasks, seed=args.seed, time_step_s=args.time_steps[0]),
                   sim_by_step[args.time_steps[0]], args.decompose)

@@ -5,8 +5,9 @@ former 10 ms plant step; each Table 1 must be the first one's.
 
 Targets: 5 x 40 x 3 in <= 60 s wall and 30 x 40 x 3 in <= 5 min on 2 cores; the diagram's
 evaluation at most 2x its plant-alone bound: the wall time the station's plant alone takes for
-every diagram run's simulated seconds (read from the runs' summaries), shared over the jobs,
-measured in the same run (``bench_diagram.plant_alone``).
+every diagram run's simulated seconds (read from the runs' summaries), stepping through that
+run's own arm motion (``bench_diagram.arm_commands``), shared over the jobs, measured in the same
+run (``bench_diagram.plant_alone``).
 
     python benchmarks/bench_experiment.py [--scenarios 5] [--tasks 40] [--jobs 2] [--no-baseline]
         [--out out/bench_experiment]
@@ -24,16 +25,25 @@ from pathlib import Path
 
 os.environ.setdefault("DRAKE_ALLOW_NETWORK", "meshcat")
 
-from bench_diagram import plant_alone  # noqa: E402
+from bench_diagram import arm_commands, plant_alone  # noqa: E402
 from cobot_drake.study import run_experiment  # noqa: E402
+from cobot_drake.study.conditions import CONDITIONS  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 
 
 def plant_bound(cfg: ScenarioConfig, out: Path, jobs: int) -> tuple[float, float]:
-    """(simulated s of every diagram run in ``out``, the plant alone's wall s for them over ``jobs``)."""
-    simulated = [json.loads(f.read_text())["simulated_s"] for f in sorted(out.glob("**/summary.json"))]
-    total = sum(simulated)
-    return total, plant_alone(cfg, total) / min(jobs, len(simulated))
+    """(simulated s of every diagram run in ``out``, the plant alone's wall s for them over ``jobs``):
+    for each run, its plant alone stepping through the run's own arm motion (recorded on the
+    runner from the run's config: study ``cfg``, its condition and scenario)."""
+    summaries = [json.loads(f.read_text()) for f in sorted(out.glob("**/summary.json"))]
+    total, alone = 0.0, 0.0
+    for s in summaries:
+        run_cfg = CONDITIONS[s["condition"]].config(cfg, s["scenario"])
+        if (run_cfg.seed, run_cfg.robot) != (s["seed"], s["robot"]):
+            raise RuntimeError(f"run {s['condition']}/{s['scenario']} is not the config rebuilt for it")
+        total += s["simulated_s"]
+        alone += plant_alone(run_cfg, s["simulated_s"], arm_commands(run_cfg))
+    return total, alone / min(jobs, len(summaries))
 
 
 def main(argv=None) -> int:

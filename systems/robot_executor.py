@@ -12,6 +12,16 @@ from cobot_drake.collab.processes import ExecutorProcess
 from ._ports import abstract_input, abstract_output, abstract_state, process_update, state_vector_output
 
 
+def desired_state(process: ExecutorProcess, state, t: float) -> np.ndarray:
+    """The plant's desired state that executor ``state`` wants at ``t``: the arm's 8 joint positions
+    (6 arm joints, both fingers), then 8 zero velocities."""
+    q, finger = process.positions(state, t)
+    out = np.zeros(16)  # the plant reads it at every step: filled in place, not concatenated
+    out[:6] = q
+    out[6] = out[7] = finger
+    return out
+
+
 class RobotExecutor(LeafSystem):
     def __init__(self, process: ExecutorProcess, period: float):
         super().__init__()
@@ -28,13 +38,12 @@ class RobotExecutor(LeafSystem):
 
     def joint_positions(self, state, t: float) -> np.ndarray:
         """The arm's 8 joint positions (6 arm joints, both fingers) that ``state`` wants at ``t``."""
-        q, finger = self.process.positions(state, t)
-        return np.concatenate([q, [finger, finger]])
+        return desired_state(self.process, state, t)[:8]
 
     def initial_joint_positions(self) -> np.ndarray:
         """Where the executor first wants the arm: the plant's default pose, so the run starts still."""
         return self.joint_positions(self.process.new_state(), 0.0)
 
     def _desired(self, context, output):
-        q = self.joint_positions(context.get_abstract_state(self.state_index).get_value(), context.get_time())
-        output.SetFromVector(np.concatenate([q, np.zeros(8)]))
+        output.SetFromVector(desired_state(self.process, context.get_abstract_state(self.state_index).get_value(),
+                                           context.get_time()))
