@@ -49,9 +49,9 @@ from cobot_drake.station import add_cell_plant, build_station  # noqa: E402
 from cobot_drake.systems.robot_executor import desired_state  # noqa: E402
 
 
-def run_diagram(cfg: ScenarioConfig):
+def run_diagram(cfg: ScenarioConfig, palm: bool = True):
     """(task logs, simulated s, wall s, palm tracking errors in m, the plant's states sampled every
-    tick) of one diagram run."""
+    tick) of one diagram run; ``palm=False``: no tracking errors (None), which take a while."""
     def loggers(builder, systems):
         plant = systems["plant"]
         actual = builder.AddSystem(VectorLogSink(plant.num_multibody_states(), cfg.period_s))
@@ -66,6 +66,8 @@ def run_diagram(cfg: ScenarioConfig):
     wall = time.perf_counter() - t0
     ctx = station.simulator.get_context()
     actual, desired = (s.FindLog(ctx).data() for s in station.extras)  # from the root context
+    if not palm:
+        return logs, station.simulated_s, wall, None, actual
     plant = station.plant
     pc = plant.CreateDefaultContext()
     palm = plant.GetBodyByName("palm")
@@ -82,10 +84,11 @@ def run_diagram(cfg: ScenarioConfig):
 
 def arm_commands(cfg: ScenarioConfig) -> tuple[np.ndarray, np.ndarray]:
     """(tick times, desired states as columns): what the station's plant reads at each of its steps
-    in a run of ``cfg``. The plant's step is an update of the tick (its sampled output ports), computed
-    from the context before any of the tick's updates: the executor's desired state from its state
-    after the previous tick, at this tick's time. Recorded on the plant-free runner, whose executor
-    states are the diagram's (tests/test_parity.py); the plant must step at the tick."""
+    in a run of ``cfg``: the executor's desired state from its state after the previous tick, at this
+    tick's time (the arm takes up a new motion one tick after it is decided:
+    ``ExecutorProcess.commanded``). Recorded here from the executor's state before each tick's update
+    on the plant-free runner, whose executor states are the diagram's (tests/test_parity.py); the
+    plant must step at the tick."""
     if cfg.time_step_s != cfg.period_s:
         raise ValueError(f"the plant's step {cfg.time_step_s} s is not the tick {cfg.period_s} s: "
                          "the runner has no executor state between ticks")

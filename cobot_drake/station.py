@@ -100,8 +100,13 @@ def simulate(station: Station, realtime_rate: float = 0.0, context=None):
 def add_cell_plant(builder, time_step_s: float, layout):
     """The cell's finalized plant (conveyor cell welded, the arm on its base with PD-controlled
     actuators) and scene graph, added to ``builder``: (plant, scene_graph, arm model instance)."""
+    # The plant's step is a discrete update, after the tick's process updates, not an unrestricted
+    # update beside them: a tick on which no process changes anything then writes no state back.
+    # The executor sends the arm at a change's tick the motion it replaced
+    # (ExecutorProcess.commanded), so the arm's states are those of a step taken before the updates.
     plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="lagged"), builder)
+        MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="lagged",
+                             use_sampled_output_ports=False), builder)
     parser = make_parser(plant)
     parser.AddModels(url="package://cobot_drake/cell.sdf")
     arm, = parser.AddModels(url="package://cobot_drake/arm.sdf")

@@ -45,8 +45,9 @@ def process_update(system, period: float, index: int, step, quiet=None) -> None:
     ``index`` (:meth:`cobot_drake.collab.task.CheapCopy.thaw`: the processes change their state in
     place, and a stored state never changes), and store it as the update's result. A tick on which
     ``quiet(context, stored)`` (the process's own test that its update would change nothing) holds
-    does no more and says so (a tick on which every unrestricted update did nothing writes no state
-    back; in the station the plant's sampled outputs are state it writes every step)."""
+    does no more and says so: a tick on which every unrestricted update did nothing writes no state
+    back, so Drake's copies and the outputs computed from the stored state are kept (the station's
+    plant steps in a discrete update, after these)."""
     def update(context, state):
         stored = context.get_abstract_state(index).get_value()
         if quiet is not None and quiet(context, stored):

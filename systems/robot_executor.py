@@ -13,9 +13,10 @@ from ._ports import abstract_input, abstract_output, abstract_state, process_upd
 
 
 def desired_state(process: ExecutorProcess, state, t: float) -> np.ndarray:
-    """The plant's desired state that executor ``state`` wants at ``t``: the arm's 8 joint positions
+    """The plant's desired state that executor ``state`` sends the arm at ``t``
+    (:meth:`~cobot_drake.collab.processes.ExecutorProcess.commanded`): the arm's 8 joint positions
     (6 arm joints, both fingers), then 8 zero velocities."""
-    q, finger = process.positions(state, t)
+    q, finger = process.commanded(state, t)
     out = np.zeros(16)  # the plant reads it at every step: filled in place, not concatenated
     out[:6] = q
     out[6] = out[7] = finger

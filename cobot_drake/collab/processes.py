@@ -338,6 +338,8 @@ class ExecutorState(CheapCopy):
     planning_s: float = 0.0
     start_q: np.ndarray = field(default_factory=arm_motion.HOME.copy)
     executed: tuple[tuple[int, str], ...] = ()  # (step, executed action) this task
+    held: tuple | None = None  # the motion before the last change: (motion, motion_start, planning_s, start_q)
+    held_at: float = -1.0  # the tick of that change, at which the arm is still sent the held motion
 
     def _copy_mutable(self) -> None:
         self.arm = shallow_copy(self.arm)
@@ -358,6 +360,15 @@ class ExecutorProcess:
         return arm_motion.arm_positions(s.motion, t - s.motion_start, self.timing, s.planning_s, s.start_q,
                                         self.poses)
 
+    def commanded(self, s: ExecutorState, t: float):
+        """(6 arm joint angles, finger opening) the arm is sent at ``t``: at the tick of a change the
+        motion it replaced, so the arm takes up a new motion one tick after it is decided (the plant
+        steps after the tick's updates, from what the executor had before them)."""
+        if s.held is not None and t <= s.held_at + 1e-9:
+            motion, start, planning, q = s.held
+            return arm_motion.arm_positions(motion, t - start, self.timing, planning, q, self.poses)
+        return self.positions(s, t)
+
     @staticmethod
     def quiet(s: ExecutorState, info: TaskInfo, d: Decision, t: float) -> bool:
         """True only if :meth:`update` would change nothing: no new task, no new decision, and a
@@ -370,6 +381,12 @@ class ExecutorProcess:
         return True
 
     def update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
+        motion, start, planning, q = before = s.motion, s.motion_start, s.planning_s, s.start_q
+        self._update(s, info, d, rec, t)
+        if (s.motion, s.motion_start, s.planning_s) != (motion, start, planning) or s.start_q is not q:
+            s.held, s.held_at = before, t
+
+    def _update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
         if _new_task(s, info):
             s.arm.reset()
             s.task, s.executed = info.index, ()

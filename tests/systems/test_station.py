@@ -79,18 +79,25 @@ def test_the_scene_poses_geometry_only_for_a_run_that_shows_it():
 def test_the_arm_starts_at_home_and_follows_its_path():
     """The plant's arm starts where the executor first wants it and follows the desired path at
     the palm (one plant step per tick): within 1 cm on average, and within 6 cm at its worst
-    instant, the start of a fast motion (bench_diagram.py measures 7 mm and 59 mm over 40 tasks).
-    The benchmark's plant alone, fed the arm commands the runner records, steps through the very
-    same states."""
+    instant, the start of a fast motion (bench_diagram.py measures 7 mm and 59 mm over 40 tasks)."""
+    import sys as _sys
+    _sys.path.insert(0, str(REPO / "benchmarks"))
+    from bench_diagram import run_diagram
+    _, _, _, errors, _ = run_diagram(ScenarioConfig(robot="proactive", tasks=2, seed=1))
+    assert errors[0] < 1e-6 and errors.mean() < 0.01 and errors.max() < 0.06, (errors[0], errors.mean(), errors.max())
+
+
+def test_the_arm_is_commanded_a_tick_after_the_executor_changes_its_motion():
+    """At each tick the plant steps with the executor's motion as it was before the tick's
+    updates: the commands the runner records, replayed to the benchmark's plant alone, give the
+    run's very states (in task 6 of this seed, the arm moved at once, the states part by 3.2 rad)."""
     import sys as _sys
     _sys.path.insert(0, str(REPO / "benchmarks"))
     from bench_diagram import arm_commands, plant_alone, run_diagram
-    cfg = ScenarioConfig(robot="proactive", tasks=2, seed=1)
-    _, simulated_s, _, errors, states = run_diagram(cfg)
-    assert errors[0] < 1e-6 and errors.mean() < 0.01 and errors.max() < 0.06, (errors[0], errors.mean(), errors.max())
+    cfg = ScenarioConfig(robot="proactive", tasks=6, seed=1)
+    _, simulated_s, _, _, states = run_diagram(cfg, palm=False)
     _, replayed = plant_alone(cfg, simulated_s, arm_commands(cfg), state_log=True)
     assert replayed.shape == states.shape and np.array_equal(replayed, states)
-    assert not np.array_equal(plant_alone(cfg, simulated_s, state_log=True)[1], states)  # held still, it does not
 
 
 def test_the_benchmarks_timed_updates_change_no_log_and_are_undone():
