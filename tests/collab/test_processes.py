@@ -70,3 +70,28 @@ def test_a_quiet_tick_changes_nothing(monkeypatch, cfg):
     assert checked["HumanProcess"][0] > 0 and checked["ExecutorProcess"][0] > 0
     for name, (calls, quiet) in checked.items():
         assert calls == 0 or 0 < quiet < calls, (name, calls, quiet)  # both kinds of tick were met
+
+
+def test_the_arm_is_sent_a_new_motion_a_tick_after_it_is_decided():
+    """``ExecutorProcess.commanded``: at the tick a decision changes the executor's motion the arm
+    is still sent the motion it replaced (the plant steps after the tick's updates); from the next
+    tick on, the new one. A grasp after a planned one starts its path elsewhere than the arm is."""
+    from cobot_drake.cell import make_cell
+    from cobot_drake.collab.arm_motion import ArmPoses
+    from cobot_drake.collab.messages import Decision, Recognized, TaskInfo
+    cell = make_cell(ScenarioConfig(robot="proactive", tasks=1, seed=0))
+    ex, h = ExecutorProcess(cell.timing, ArmPoses.from_layout(cell.layout)), cell.config.period_s
+    s, info = ex.new_state(), TaskInfo(index=1, start_s=0.0, running=True)
+    ex.update(s, info, Decision(), Recognized(), 0.0)  # the task starts: the arm retreats home
+    plan = Decision(task=1, step=1, action="graspPlanning", time_s=2.0)
+    ex.update(s, info, plan, Recognized(), 2.0)
+    t = 10.0  # long after the plan: the arm waits at its ready pose
+    ex.update(s, info, plan, Recognized(), t - h)  # nothing new: nothing held
+    assert np.array_equal(ex.commanded(s, t)[0], ex.positions(s, t)[0])
+    before = s.thaw()
+    ex.update(s, info, Decision(task=1, step=2, action="grasp", time_s=t), Recognized(), t)
+    assert s.motion == "grasp" and before.motion == "graspPlanning"
+    assert not np.array_equal(ex.positions(s, t)[0], ex.positions(before, t)[0])  # the new path starts elsewhere
+    assert np.array_equal(ex.commanded(s, t)[0], ex.positions(before, t)[0])
+    ex.update(s, info, Decision(task=1, step=2, action="grasp", time_s=t), Recognized(), t + h)
+    assert np.array_equal(ex.commanded(s, t + h)[0], ex.positions(s, t + h)[0])
