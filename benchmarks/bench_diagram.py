@@ -290,8 +290,9 @@ def main(argv=None) -> int:
         logs, sim_s, wall, errors, plant_states = run_diagram(cfg)
         still = plant_alone(cfg, sim_s)
         alone, replayed = still, "–"
-        if step == cfg.period_s:
-            alone, states = plant_alone(cfg, sim_s, arm_commands(cfg), state_log=True)
+        commands = arm_commands(cfg) if step == cfg.period_s else None
+        if commands is not None:
+            alone, states = plant_alone(cfg, sim_s, commands, state_log=True)
             replayed = f"{still:.1f}"
             if not np.array_equal(states, plant_states):
                 print(f"the replayed plant's states differ from the run's at {1e3 * step:g} ms", file=sys.stderr)
@@ -304,7 +305,6 @@ def main(argv=None) -> int:
               f"| {wall - alone:.1f} | {floor:.1f} ({systems} systems) | {1e3 * errors.mean():.0f} / {1e3 * errors.max():.0f} "
               f"| {logs == first} |", flush=True)
         ratios = [(wall - alone) / alone]
-        commands = arm_commands(cfg) if step == cfg.period_s else None
         for _ in range(args.rounds - 1):  # the machine's speed drifts: the ratio of each round, one after the other
             station = build_station(cfg)
             t0 = time.perf_counter()

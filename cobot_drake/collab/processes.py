@@ -345,6 +345,11 @@ class ExecutorState(CheapCopy):
         self.arm = shallow_copy(self.arm)
 
 
+def _motion(s: ExecutorState) -> tuple:
+    """The executor's current motion: (motion, motion_start, planning_s, start_q)."""
+    return s.motion, s.motion_start, s.planning_s, s.start_q
+
+
 class ExecutorProcess:
     """Executes each decision once (:class:`.arm_schedule.ArmSchedule`: a stop gesture recognised during
     a grasp cancels it) and reports whether the gripper holds the product and when it released it."""
@@ -357,17 +362,18 @@ class ExecutorProcess:
 
     def positions(self, s: ExecutorState, t: float):
         """(6 arm joint angles, finger opening) at ``t``."""
-        return arm_motion.arm_positions(s.motion, t - s.motion_start, self.timing, s.planning_s, s.start_q,
-                                        self.poses)
+        return self._along(_motion(s), t)
 
     def commanded(self, s: ExecutorState, t: float):
         """(6 arm joint angles, finger opening) the arm is sent at ``t``: at the tick of a change the
         motion it replaced, so the arm takes up a new motion one tick after it is decided (the plant
         steps after the tick's updates, from what the executor had before them)."""
-        if s.held is not None and t <= s.held_at + 1e-9:
-            motion, start, planning, q = s.held
-            return arm_motion.arm_positions(motion, t - start, self.timing, planning, q, self.poses)
-        return self.positions(s, t)
+        held = s.held is not None and t <= s.held_at + 1e-9
+        return self._along(s.held if held else _motion(s), t)
+
+    def _along(self, motion: tuple, t: float):
+        kind, start, planning_s, start_q = motion
+        return arm_motion.arm_positions(kind, t - start, self.timing, planning_s, start_q, self.poses)
 
     @staticmethod
     def quiet(s: ExecutorState, info: TaskInfo, d: Decision, t: float) -> bool:
@@ -381,9 +387,10 @@ class ExecutorProcess:
         return True
 
     def update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
-        motion, start, planning, q = before = s.motion, s.motion_start, s.planning_s, s.start_q
+        before = _motion(s)
         self._update(s, info, d, rec, t)
-        if (s.motion, s.motion_start, s.planning_s) != (motion, start, planning) or s.start_q is not q:
+        after = _motion(s)
+        if after[:3] != before[:3] or after[3] is not before[3]:  # the start pose, an array, by identity
             s.held, s.held_at = before, t
 
     def _update(self, s: ExecutorState, info: TaskInfo, d: Decision, rec: Recognized, t: float) -> None:
