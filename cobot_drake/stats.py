@@ -1,4 +1,5 @@
-"""The statistics every report uses, from SciPy: one place, no hand-written tables.
+"""The statistics every report uses, from SciPy or computed as SciPy computes them: one place, no
+hand-written tables.
 
     mean, half = mean_ci95([0.7, 0.8, 0.9])        # Student-t 95 % interval over scenarios
     p = paired_permutation_p([0.1, 0.2, -0.05])    # two-sided sign-flip test of mean = 0
@@ -44,10 +45,27 @@ def paired_permutation_p(differences, seed: int = 0) -> float:
     d = np.asarray([x for x in differences if x is not None], dtype=float)
     if d.size < 2 or np.allclose(d, 0):
         return 1.0
+    if d.size <= EXACT_UP_TO:
+        return _exact_sign_flip_p(d)
     result = _scipy_stats().permutation_test((d,), np.mean, permutation_type="samples", vectorized=True, axis=-1,
-                                     n_resamples=np.inf if d.size <= EXACT_UP_TO else MONTE_CARLO_FLIPS,
-                                     alternative="two-sided", rng=np.random.default_rng(seed))
+                                             n_resamples=MONTE_CARLO_FLIPS, alternative="two-sided",
+                                             rng=np.random.default_rng(seed))
     return float(result.pvalue)
+
+
+def _exact_sign_flip_p(d: np.ndarray) -> float:
+    """``scipy.stats.permutation_test``'s exact two-sided p for the mean of ``d`` under every one of
+    its 2^n sign patterns, computed as it computes it (twice the smaller tail, each counted with its
+    tolerance of 100 machine epsilons of the observed mean for values equal in exact arithmetic),
+    without importing ``scipy.stats`` (:func:`_scipy_stats`)."""
+    n = d.size
+    signs = 1.0 - 2.0 * ((np.arange(2 ** n)[:, None] >> np.arange(n)) & 1)  # row k: the bits of k as signs
+    null = np.mean(signs * d, axis=-1)
+    observed = np.mean(d, axis=-1)
+    gamma = abs(np.finfo(float).eps * 100 * observed)
+    less = np.count_nonzero(null <= observed + gamma) / null.size
+    greater = np.count_nonzero(null >= observed - gamma) / null.size
+    return float(np.clip(min(less, greater) * 2, 0.0, 1.0))
 
 
 def smallest_p(n: int) -> float:

@@ -2,11 +2,13 @@
 
 import itertools
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
-from cobot_drake.stats import mean_ci95, paired_permutation_p, smallest_p, wilson_interval
+from cobot_drake.stats import EXACT_UP_TO, mean_ci95, paired_permutation_p, smallest_p, wilson_interval
 
 
 def test_t_interval_uses_the_exact_quantile_beyond_30_scenarios():
@@ -27,6 +29,26 @@ def test_exact_sign_flip_p_equals_enumeration():
     assert paired_permutation_p([1.0, None, 2.0]) == pytest.approx(0.5)  # None left out: 2 of 4 patterns
     assert paired_permutation_p([0.4]) == 1.0  # one scenario: both flips are as extreme
     assert smallest_p(5) == 0.0625 and smallest_p(30) == pytest.approx(2 / 20001)
+
+
+def test_the_exact_p_is_scipy_stats_own_number_without_importing_it():
+    """Up to EXACT_UP_TO differences the p-value is computed as scipy.stats.permutation_test computes
+    it, to the bit, on rates (ties, zeros, equal magnitudes) and on floats; and scipy.stats is not
+    imported for it."""
+    from scipy import stats
+    rng = np.random.default_rng(5)
+    cases = [[0.025, -0.025], [0.1, 0.1, -0.1], [0.0, 0.05, 0.0, -0.05, 0.1]]
+    for n in range(2, EXACT_UP_TO + 1):
+        cases.append(list(rng.integers(-8, 9, n) / 40))  # success-rate differences over 40 tasks
+        cases.append(list(rng.normal(0.05, 0.1, n)))
+        cases.append(list(rng.choice([-0.1, 0.1, 0.2], n)))
+    for d in cases:
+        ref = stats.permutation_test((np.asarray(d),), np.mean, permutation_type="samples", vectorized=True, axis=-1,
+                                     n_resamples=np.inf, alternative="two-sided")
+        assert paired_permutation_p(d) == float(ref.pvalue), d
+    code = ("import sys; from cobot_drake.stats import paired_permutation_p as p; "
+            "p([0.1, -0.2, 0.3, 0.05] * 4); print('scipy.stats' in sys.modules)")
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
 
 
 def test_monte_carlo_p_is_reproducible_and_floored():
