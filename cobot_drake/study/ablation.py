@@ -12,6 +12,7 @@ from ..collab.metrics import METRICS, scenario_metrics
 from ..scenario import FIELDS, ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, DEFAULT_CONDITIONS
+from .figures import pyplot
 from .folders import output_folder, replacing, save_figure
 from .runs import check_engine, load_runs, run_all
 
@@ -91,7 +92,7 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
     with output_folder(out):
         run_all([(c, k, CONDITIONS[c].config(cfg, k), folder) for axis, _, folder, cfg in points
                  for c in touched[axis] for k in range(scenarios)], jobs, progress, engine, cluster=cluster,
-                desc="ablation")
+                desc="ablation", while_idle=pyplot)
         rows = []
         for axis, value, folder, cfg in points:
             for c in touched[axis]:
@@ -109,9 +110,7 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
 
 def _ablation_plots(rows, axes, out: Path) -> dict[str, list[str]]:
     """A plot per axis, a line per condition of its rows; returns the conditions each drew."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     shown = [k for k, m in METRICS.items() if m.plot]
     drawn = {}
     for axis, values in axes.items():

@@ -12,6 +12,16 @@ from .folders import save_figure
 from .report import _task_column
 
 
+def pyplot():
+    """``matplotlib.pyplot`` on its file backend (Agg), imported on first use (half a second): every
+    figure of a study is drawn with it, and :func:`.runs.run_all` imports it while a core would
+    otherwise wait for a study's last runs."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
 def _moving(x, w=5):
     x = np.asarray(x, dtype=float)
     return np.array([np.nanmean(x[max(0, i - w + 1):i + 1]) for i in range(len(x))])
@@ -29,9 +39,7 @@ def figures(rows, runs, out: Path, n_tasks: int) -> dict[str, list[str]]:
     and Figure 7 (its panels from the metric registry, :data:`FIG7_PANELS`, plus the robots'
     estimation accuracy, from the rows of ``per_task.csv``) for the conditions of ``runs`` that
     are drawn (:attr:`.conditions.Condition.in_figures`). Returns the conditions each drew."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     idx = np.arange(1, n_tasks + 1)
     shown = [c for c in runs if CONDITIONS[c].in_figures]
 
@@ -104,9 +112,7 @@ def learning_figure(runs, out: Path, n_tasks: int, shown: int = 4) -> bool:
     """The robot learning her answers: for the ``shown`` take-over situations most answered, the
     posterior P(she refuses a take-over) at the end of each task, mean over scenarios, per learning
     condition. Written as :data:`LEARNING_FIGURE`; False (and nothing written) without a learning run."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     learning = [c for c in runs if any(t.learned for _, tasks in runs[c] for t in tasks)]
     if not learning:
         (out / LEARNING_FIGURE).unlink(missing_ok=True)  # a figure of earlier runs would be stale

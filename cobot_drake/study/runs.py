@@ -30,7 +30,7 @@ from ..collab.metrics import METRICS, REFERENCES, TaskLog, scenario_metrics, wri
 from ..scenario import ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, conditions_from, DEFAULT_CONDITIONS
-from .figures import figures, LEARNING_FIGURE, learning_figure
+from .figures import figures, LEARNING_FIGURE, learning_figure, pyplot
 from .folders import output_folder, OutputError, replacing, write_atomic
 from .report import _type_order, breakdown_markdown, check_claims, per_bin_markdown, report_markdown, table_markdown
 
@@ -96,7 +96,7 @@ def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: in
     with output_folder(out):
         run_all([(c, k, CONDITIONS[c].config(base_cfg, k), out) for c, k in product(conditions, range(scenarios))],
                 jobs, progress, engine,
-                cluster, desc="experiment")
+                cluster, desc="experiment", while_idle=pyplot)
         return aggregate(out, scenarios, base_cfg, conditions)
 
 
@@ -113,10 +113,13 @@ def check_worlds(cfgs) -> None:
             check_world(cfg)
 
 
-def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs") -> None:
+def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs", while_idle=None) -> None:
     """Run each ``(condition, scenario, its config, out)`` of ``runs`` whose folder is not complete yet
     (:func:`run_folder`), once every cell they make is checked (:func:`check_worlds`); every
-    study's runs go this one way."""
+    study's runs go this one way. ``while_idle``, if given, is what the study needs next and can
+    start early (importing its report's libraries, say): it runs once, on a thread of this process,
+    as soon as fewer runs are left than ``jobs`` (a worker then waits with nothing to do), and is
+    joined before this returns; what it raises is left to the study's own next call."""
     from ..executor import make_executor
     check_worlds(cfg for _, _, cfg, _ in runs)
     todo = [(c, k, cfg, out) for c, k, cfg, out in runs if not (run_dir(out, c, k) / "summary.json").is_file()]
@@ -124,10 +127,30 @@ def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc
         out.mkdir(parents=True, exist_ok=True)
     if not todo:
         return
+    early = None
     with make_executor(jobs, cluster) as executor:
+        left = len(todo)
         for _ in executor.imap_unordered(run_folder, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
                                          initial=len(runs) - len(todo), total=len(runs)):
+            left -= 1
+            if while_idle is not None and early is None and 0 < left < jobs:
+                early = _start_early(while_idle)
+    if early is not None:
+        early.join()
+
+
+def _start_early(fn):
+    """``fn()`` on a daemon thread, its errors swallowed (the caller meets them when it calls it)."""
+    import threading
+
+    def call():
+        try:
+            fn()
+        except Exception:  # noqa: BLE001 - reported by the study's own call
             pass
+    thread = threading.Thread(target=call, name="while-idle", daemon=True)
+    thread.start()
+    return thread
 
 
 def load_runs(out: Path, condition: str, scenarios: int) -> list[tuple[dict, list[TaskLog]]]:

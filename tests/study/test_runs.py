@@ -1,0 +1,70 @@
+"""cobot_drake.study.runs.run_all: what it starts early while a worker would wait."""
+
+import threading
+import time
+
+import pytest
+
+import cobot_drake.executor
+from cobot_drake.scenario import ScenarioConfig
+from cobot_drake.study.runs import run_all
+
+
+class _Executor:
+    """Hands back each run as done without running it, and notes at each how many were done when
+    ``started`` was first set."""
+
+    def __init__(self, started: threading.Event):
+        self.started, self.done, self.done_when_started = started, 0, None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        pass
+
+    def imap_unordered(self, fn, items, **kwargs):
+        for item in items:
+            time.sleep(0.05)  # the thread started at the previous run gets to run
+            if self.started.is_set() and self.done_when_started is None:
+                self.done_when_started = self.done
+            self.done += 1
+            yield item, None
+
+
+@pytest.mark.parametrize("jobs", [1, 2, 3])
+def test_what_the_study_needs_next_starts_once_a_worker_would_wait(tmp_path, monkeypatch, jobs):
+    started, finished = threading.Event(), threading.Event()
+    calls = []
+    executor = _Executor(started)
+    monkeypatch.setattr(cobot_drake.executor, "make_executor", lambda jobs, cluster=None: executor)
+
+    def early():
+        calls.append(threading.current_thread() is not threading.main_thread())
+        started.set()
+        time.sleep(0.2)
+        finished.set()
+
+    runs = [("reactive", k, ScenarioConfig(robot="reactive", tasks=2, seed=k), tmp_path) for k in range(5)]
+    run_all(runs, jobs, progress=False, engine="runner", while_idle=early)
+    if jobs == 1:  # one job: no worker ever waits while runs are left
+        assert calls == []
+        return
+    # started once, on a thread, as the run that left fewer runs than jobs came back; joined before the return
+    assert calls == [True] and finished.is_set()
+    assert executor.done_when_started == 5 - jobs + 1
+
+
+def test_an_error_of_what_starts_early_is_left_to_the_study(tmp_path, monkeypatch):
+    """No traceback from the thread: the study meets the error when it makes the call itself."""
+    monkeypatch.setattr(cobot_drake.executor, "make_executor", lambda jobs, cluster=None: _Executor(threading.Event()))
+    escaped, calls = [], []
+    monkeypatch.setattr(threading, "excepthook", escaped.append)
+
+    def broken():
+        calls.append(1)
+        raise ImportError("no matplotlib")
+
+    runs = [("reactive", k, ScenarioConfig(robot="reactive", tasks=2, seed=k), tmp_path) for k in range(3)]
+    run_all(runs, 2, progress=False, engine="runner", while_idle=broken)
+    assert calls == [1] and escaped == []
