@@ -63,7 +63,7 @@ def test_a_runs_own_error_is_raised_not_retried():
 
 def test_unreachable_cluster_is_a_clear_error():
     with pytest.raises(ExecutorError, match="cannot reach the Dask scheduler at tcp://127.0.0.1:9"):
-        DaskExecutor("tcp://127.0.0.1:9", connect_timeout_s=1.0)
+        DaskExecutor("tcp://127.0.0.1:9", connect_timeout_s=0.25)
     with pytest.raises(ExecutorError, match="positive worker count"):
         make_executor(1, "local:x")
 

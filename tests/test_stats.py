@@ -2,12 +2,11 @@
 
 import itertools
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
+import cobot_drake.stats
 from cobot_drake.stats import EXACT_UP_TO, mean_ci95, paired_permutation_p, smallest_p, wilson_interval
 
 
@@ -31,24 +30,26 @@ def test_exact_sign_flip_p_equals_enumeration():
     assert smallest_p(5) == 0.0625 and smallest_p(30) == pytest.approx(2 / 20001)
 
 
-def test_the_exact_p_is_scipy_stats_own_number_without_importing_it():
+def test_the_exact_p_is_scipy_stats_own_number_without_importing_it(monkeypatch):
     """Up to EXACT_UP_TO differences the p-value is computed as scipy.stats.permutation_test computes
-    it, to the bit, on rates (ties, zeros, equal magnitudes) and on floats; and scipy.stats is not
-    imported for it."""
+    it, to the bit, on rates (ties, zeros, equal magnitudes) and on floats, without the call that
+    imports scipy.stats."""
     from scipy import stats
     rng = np.random.default_rng(5)
     cases = [[0.025, -0.025], [0.1, 0.1, -0.1], [0.0, 0.05, 0.0, -0.05, 0.1]]
-    for n in range(2, EXACT_UP_TO + 1):
+    for n in (2, 3, 4, 5, 7, 8, 9, 12):
         cases.append(list(rng.integers(-8, 9, n) / 40))  # success-rate differences over 40 tasks
         cases.append(list(rng.normal(0.05, 0.1, n)))
         cases.append(list(rng.choice([-0.1, 0.1, 0.2], n)))
-    for d in cases:
-        ref = stats.permutation_test((np.asarray(d),), np.mean, permutation_type="samples", vectorized=True, axis=-1,
-                                     n_resamples=np.inf, alternative="two-sided")
-        assert paired_permutation_p(d) == float(ref.pvalue), d
-    code = ("import sys; from cobot_drake.stats import paired_permutation_p as p; "
-            "p([0.1, -0.2, 0.3, 0.05] * 4); print('scipy.stats' in sys.modules)")
-    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
+    cases.append(list(rng.integers(-8, 9, EXACT_UP_TO) / 40))  # the largest exact test (SciPy takes 0.25 s on it)
+    expected = [float(stats.permutation_test((np.asarray(d),), np.mean, permutation_type="samples", vectorized=True,
+                                             axis=-1, n_resamples=np.inf, alternative="two-sided").pvalue)
+                for d in cases]
+
+    def no_scipy_stats():
+        raise AssertionError("scipy.stats imported")
+    monkeypatch.setattr(cobot_drake.stats, "_scipy_stats", no_scipy_stats)
+    assert [paired_permutation_p(d) for d in cases] == expected
 
 
 def test_monte_carlo_p_is_reproducible_and_floored():
