@@ -127,14 +127,18 @@ def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc
         out.mkdir(parents=True, exist_ok=True)
     if not todo:
         return
-    early = None
+    early, left = None, len(todo)
+
+    def when_a_worker_waits():
+        nonlocal early
+        if while_idle is not None and early is None and 0 < left < jobs:
+            early = _start_early(while_idle)
     with make_executor(jobs, cluster) as executor:
-        left = len(todo)
+        when_a_worker_waits()  # fewer runs than workers from the start
         for _ in executor.imap_unordered(run_folder, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
                                          initial=len(runs) - len(todo), total=len(runs)):
             left -= 1
-            if while_idle is not None and early is None and 0 < left < jobs:
-                early = _start_early(while_idle)
+            when_a_worker_waits()
     if early is not None:
         early.join()
 

@@ -32,8 +32,8 @@ class _Executor:
             yield item, None
 
 
-@pytest.mark.parametrize("jobs", [1, 2, 3])
-def test_what_the_study_needs_next_starts_once_a_worker_would_wait(tmp_path, monkeypatch, jobs):
+@pytest.mark.parametrize("jobs, n_runs", [(1, 5), (2, 5), (3, 5), (3, 2)])
+def test_what_the_study_needs_next_starts_once_a_worker_would_wait(tmp_path, monkeypatch, jobs, n_runs):
     started, finished = threading.Event(), threading.Event()
     calls = []
     executor = _Executor(started)
@@ -45,14 +45,15 @@ def test_what_the_study_needs_next_starts_once_a_worker_would_wait(tmp_path, mon
         time.sleep(0.2)
         finished.set()
 
-    runs = [("reactive", k, ScenarioConfig(robot="reactive", tasks=2, seed=k), tmp_path) for k in range(5)]
+    runs = [("reactive", k, ScenarioConfig(robot="reactive", tasks=2, seed=k), tmp_path) for k in range(n_runs)]
     run_all(runs, jobs, progress=False, engine="runner", while_idle=early)
     if jobs == 1:  # one job: no worker ever waits while runs are left
         assert calls == []
         return
-    # started once, on a thread, as the run that left fewer runs than jobs came back; joined before the return
+    # started once, on a thread, as the run that left fewer runs than jobs came back (at once with fewer
+    # runs than jobs); joined before the return
     assert calls == [True] and finished.is_set()
-    assert executor.done_when_started == 5 - jobs + 1
+    assert executor.done_when_started == max(0, n_runs - jobs + 1)
 
 
 def test_an_error_of_what_starts_early_is_left_to_the_study(tmp_path, monkeypatch):
