@@ -9,9 +9,9 @@ every diagram run's simulated seconds, stepping through that run's own arm motio
 (``bench_diagram.arm_commands``, recorded from the runs' configs), run as the evaluation runs its
 runs: the same runs over the same number of worker processes at once, each run's plant timed in
 its worker (``bench_diagram.plant_alone``), the bound the busiest worker's sum. Beside it, the
-same plant times shared evenly over the jobs, and (first round) each plant alone in this one
-process, shared evenly: a split no set of whole runs can make, on cores that do not share the
-machine. The machine's speed drifts within a minute, so ``--rounds`` runs the evaluation and its
+same plant times shared evenly over the jobs, and (once, after the rounds) each plant alone in
+this one process, shared evenly: a split no set of whole runs can make, on cores that do not
+share the machine. The machine's speed drifts within a minute, so ``--rounds`` runs the evaluation and its
 bound one after the other that many times, and the verdict is the median round's.
 
     python benchmarks/bench_experiment.py [--scenarios 5] [--tasks 40] [--jobs 2] [--rounds 3]
@@ -102,6 +102,7 @@ def main(argv=None) -> int:
         return wall, table == first
 
     rounds = []  # (evaluation s, busiest worker's plant s, evenly shared plant s, Table 1 as the first)
+    replays = []  # (config, simulated s, arm commands) of each diagram run, after the first evaluation
 
     def diagram_round(cfg, out):
         wall, same = evaluate("diagram", cfg, out)
@@ -110,7 +111,6 @@ def main(argv=None) -> int:
         rounds.append((wall, *plant_bound(replays, args.jobs), same))  # right after it: the machine drifts
         return wall, same
 
-    replays = []
     for k, (label, engine, cfg) in enumerate(runs):
         out = args.out / f"run{k}"
         wall, same = diagram_round(cfg, out) if k == 0 else evaluate(engine, cfg, out)
