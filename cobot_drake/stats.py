@@ -20,6 +20,13 @@ def _scipy_stats():
     from scipy import stats
     return stats
 
+def preload() -> None:
+    """Import what :func:`mean_ci95` and :func:`wilson_interval` import on their first call
+    (``scipy.special``, about a third of a second in a fresh process), for a caller with a core
+    to spare before it reports."""
+    import scipy.special  # noqa: F401
+
+
 EXACT_UP_TO = 16  # scenarios: up to 2^16 sign patterns are enumerated; beyond, Monte Carlo
 MONTE_CARLO_FLIPS = 20000
 

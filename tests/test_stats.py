@@ -2,6 +2,8 @@
 
 import itertools
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -92,3 +94,13 @@ def test_a_claim_too_few_scenarios_cannot_test_says_so():
     assert "not in its direction" in _verdict(-0.2, +1, 0.5, 5)  # 5 scenarios: p >= 0.062
     assert _verdict(0.2, +1, 0.01, 30) == "supported" and _verdict(-0.2, +1, 0.01, 30) == "not supported"
     assert _verdict(0.2, +1, 0.2, 30) == "same direction, not significant"
+
+
+def test_the_preload_imports_what_the_first_calls_would():
+    """In a fresh process, :func:`cobot_drake.stats.preload` leaves nothing of SciPy for
+    ``mean_ci95`` and ``wilson_interval`` to import."""
+    code = ("import sys; from cobot_drake import stats; stats.preload(); before = set(sys.modules); "
+            "stats.mean_ci95([1.0, 2.0, 4.0]); stats.wilson_interval(3, 7); "
+            "print(sorted(m for m in set(sys.modules) - before if m.startswith('scipy')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

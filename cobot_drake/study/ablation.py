@@ -12,7 +12,7 @@ from ..collab.metrics import METRICS, scenario_metrics
 from ..scenario import FIELDS, ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, DEFAULT_CONDITIONS
-from .figures import pyplot
+from .figures import pyplot, report_libraries
 from .folders import output_folder, replacing, save_figure
 from .runs import check_engine, load_runs, run_all
 
@@ -92,7 +92,7 @@ def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, pro
     with output_folder(out):
         run_all([(c, k, CONDITIONS[c].config(cfg, k), folder) for axis, _, folder, cfg in points
                  for c in touched[axis] for k in range(scenarios)], jobs, progress, engine, cluster=cluster,
-                desc="ablation", while_idle=pyplot)
+                desc="ablation", while_idle=report_libraries)
         rows = []
         for axis, value, folder, cfg in points:
             for c in touched[axis]:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..collab.metrics import METRICS
+from ..stats import preload
 from .conditions import CONDITIONS
 from .folders import save_figure
 from .report import _task_column
@@ -14,12 +15,19 @@ from .report import _task_column
 
 def pyplot():
     """``matplotlib.pyplot`` on its file backend (Agg), imported on first use (half a second): every
-    figure of a study is drawn with it, and :func:`.runs.run_all` imports it while a core would
-    otherwise wait for a study's last runs."""
+    figure of a study is drawn with it."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
+
+
+def report_libraries() -> None:
+    """Import what a study's report imports on first use: pyplot (:func:`pyplot`) and the
+    statistics' quantiles (:func:`cobot_drake.stats.preload`); :func:`.runs.run_all` calls it
+    while a core would otherwise wait for a study's last runs."""
+    pyplot()
+    preload()
 
 
 def _moving(x, w=5):

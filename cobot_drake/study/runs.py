@@ -30,7 +30,7 @@ from ..collab.metrics import METRICS, REFERENCES, TaskLog, scenario_metrics, wri
 from ..scenario import ScenarioConfig
 from ..stats import mean_ci95
 from .conditions import CONDITIONS, conditions_from, DEFAULT_CONDITIONS
-from .figures import figures, LEARNING_FIGURE, learning_figure, pyplot
+from .figures import figures, LEARNING_FIGURE, learning_figure, report_libraries
 from .folders import output_folder, OutputError, replacing, write_atomic
 from .report import _type_order, breakdown_markdown, check_claims, per_bin_markdown, report_markdown, table_markdown
 
@@ -96,7 +96,7 @@ def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: in
     with output_folder(out):
         run_all([(c, k, CONDITIONS[c].config(base_cfg, k), out) for c, k in product(conditions, range(scenarios))],
                 jobs, progress, engine,
-                cluster, desc="experiment", while_idle=pyplot)
+                cluster, desc="experiment", while_idle=report_libraries)
         return aggregate(out, scenarios, base_cfg, conditions)
 
 

@@ -69,3 +69,33 @@ def test_an_error_of_what_starts_early_is_left_to_the_study(tmp_path, monkeypatc
     runs = [("reactive", k, ScenarioConfig(robot="reactive", tasks=2, seed=k), tmp_path) for k in range(3)]
     run_all(runs, 2, progress=False, engine="runner", while_idle=broken)
     assert calls == [1] and escaped == []
+
+
+
+class _Stop(Exception):
+    pass
+
+
+def test_both_studies_start_their_reports_libraries_early(tmp_path, monkeypatch):
+    """What the experiment and the ablation start while a worker waits is the report's first
+    imports: pyplot and the statistics' quantiles."""
+    import cobot_drake.study.ablation as ablation
+    import cobot_drake.study.figures as figures
+    import cobot_drake.study.runs as runs
+    called, passed = [], []
+    monkeypatch.setattr(figures, "pyplot", lambda: called.append("pyplot"))
+    monkeypatch.setattr(figures, "preload", lambda: called.append("scipy.special"))
+    figures.report_libraries()
+    assert called == ["pyplot", "scipy.special"]
+
+    def run_all(*args, while_idle=None, **kwargs):
+        passed.append(while_idle)
+        raise _Stop
+    monkeypatch.setattr(runs, "run_all", run_all)
+    monkeypatch.setattr(ablation, "run_all", run_all)
+    cfg = ScenarioConfig(tasks=2)
+    with pytest.raises(_Stop):
+        runs.run_experiment(cfg, 1, tmp_path / "experiment", 2, progress=False)
+    with pytest.raises(_Stop):
+        ablation.run_ablation(cfg, {"trust": [0.5]}, 1, tmp_path / "ablation", 2, progress=False)
+    assert passed == [figures.report_libraries] * 2
