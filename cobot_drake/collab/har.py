@@ -61,10 +61,10 @@ class Repetition:
 
 
 def _arm_to(joints, side, hand, shoulder_scale=1.0):
-    """Put the hand of ``side`` at ``hand`` (n, 3), the elbow halfway from the shoulder, a little low."""
+    """Put the hand of ``side`` at ``hand`` (..., 3), the elbow halfway from the shoulder, a little low."""
     s, e, h = (_J[f"{side}_shoulder"], _J[f"{side}_elbow"], _J[f"{side}_hand"])
-    joints[:, h] = hand
-    joints[:, e] = joints[:, s] + 0.5 * (hand - joints[:, s]) + np.array([0.0, 0.0, -0.05 * shoulder_scale])
+    joints[..., h, :] = hand
+    joints[..., e, :] = joints[..., s, :] + 0.5 * (hand - joints[..., s, :]) + np.array([0.0, 0.0, -0.05 * shoulder_scale])
 
 
 def poses(gesture: str, times, person: Person = Person(), rep: Repetition = Repetition()) -> np.ndarray:
@@ -72,43 +72,50 @@ def poses(gesture: str, times, person: Person = Person(), rep: Repetition = Repe
     sensor noise: each time's pose is computed alone, element by element."""
     if gesture not in GESTURES:
         raise ValueError(f"unknown gesture {gesture!r}; known: {GESTURES}")
-    t = np.asarray(times, dtype=float).reshape(-1)
-    j = np.repeat(_BASE[None], len(t), axis=0)
-    j[:, :, 2] *= person.height
-    j[:, :, 1] *= 0.9 + 0.1 * person.height
-    w = 2 * np.pi * person.pace
-    a = rep.amplitude
+    return _poses(gesture, np.asarray(times, dtype=float).reshape(-1), person.height, person.reach, person.pace,
+                  rep.amplitude, np.array(rep.target), rep.phase)
+
+
+def _poses(gesture: str, t: np.ndarray, height, reach, pace, amplitude, target, phase) -> np.ndarray:
+    """:func:`poses` of many performances at once: joints shaped ``t.shape + (15, 3)``. The
+    person's and the repetition's numbers are scalars or arrays broadcast against ``t`` (``target``
+    with its 3 coordinates last); each element is computed as :func:`poses` computes it alone."""
+    j = np.broadcast_to(_BASE, t.shape + _BASE.shape).copy()
+    j[..., 2] *= np.asarray(height)[..., None]
+    j[..., 1] *= np.asarray(0.9 + 0.1 * height)[..., None]
+    w = 2 * np.pi * pace
+    a = amplitude
     if gesture == "idle":
-        j[:, :, 1] += (0.01 * a * np.sin(0.3 * w * t + rep.phase))[:, None]
+        j[..., 1] += (0.01 * a * np.sin(0.3 * w * t + phase))[..., None]
     elif gesture == "lookAround":
-        yaw = 0.9 * a * np.sin(0.5 * w * t + rep.phase)  # head and shoulders turn side to side
-        j[:, _J["head"], 1] += 0.3 * np.sin(yaw)
-        j[:, _J["head"], 0] += 0.05 * (np.cos(yaw) - 1.0)
+        yaw = 0.9 * a * np.sin(0.5 * w * t + phase)  # head and shoulders turn side to side
+        j[..., _J["head"], 1] += 0.3 * np.sin(yaw)
+        j[..., _J["head"], 0] += 0.05 * (np.cos(yaw) - 1.0)
         for name in ("l_shoulder", "r_shoulder"):
             i = _J[name]
-            x, y = j[:, i, 0].copy(), j[:, i, 1].copy()
+            x, y = j[..., i, 0].copy(), j[..., i, 1].copy()
             c, s_ = np.cos(0.25 * yaw), np.sin(0.25 * yaw)
-            j[:, i, 0], j[:, i, 1] = c * x - s_ * y, s_ * x + c * y
+            j[..., i, 0], j[..., i, 1] = c * x - s_ * y, s_ * x + c * y
     elif gesture in ("graspAttempt", "warnRobot"):
-        reach_in = np.minimum(1.0, t * person.pace / 1.2)  # reach out over ~1.2 s, then hold
+        reach_in = np.minimum(1.0, t * pace / 1.2)  # reach out over ~1.2 s, then hold
+        zero = np.zeros_like(t)
         if gesture == "graspAttempt":  # toward the product on the belt, bending slightly
-            target = np.array([0.50 * person.reach, -0.18, 1.02 * person.height]) + np.array(rep.target)
-            j[:, [_J["head"], _J["neck"]], 0] += (0.02 * reach_in)[:, None]
-            lift = 0.04 * np.sin(2.0 * w * t) * (t * person.pace > 1.2)  # tries to lift
-            zero = np.zeros_like(lift)
-            target = target + np.stack([zero, zero, lift], axis=1)
+            goal = np.stack(np.broadcast_arrays(0.50 * reach, -0.18, 1.02 * height), axis=-1) + target
+            j[..., [_J["head"], _J["neck"]], 0] += (0.02 * reach_in)[..., None]
+            lift = 0.04 * np.sin(2.0 * w * t) * (t * pace > 1.2)  # tries to lift
+            goal = goal + np.stack([zero, zero, lift], axis=-1)
         else:  # stop gesture: arm up and forward, palm to the robot
-            target = np.array([0.48 * person.reach, -0.20, 1.065 * person.height]) + np.array(rep.target)
-        start = j[:, _J["r_hand"]]
-        _arm_to(j, "r", start + (reach_in * a)[:, None] * (target - start))
+            goal = np.stack(np.broadcast_arrays(0.48 * reach, -0.20, 1.065 * height), axis=-1) + target
+        start = j[..., _J["r_hand"], :]
+        _arm_to(j, "r", start + (reach_in * a)[..., None] * (goal - start))
     elif gesture == "walkAway":
-        d = 0.9 * person.pace * t  # backs away from the belt
-        j[:, :, 0] -= d[:, None]
-        swing = 0.12 * np.sin(2.0 * w * t + rep.phase)
-        j[:, _J["l_foot"], 0] += swing
-        j[:, _J["r_foot"], 0] -= swing
-        j[:, _J["l_knee"], 0] += 0.5 * swing
-        j[:, _J["r_knee"], 0] -= 0.5 * swing
+        d = 0.9 * pace * t  # backs away from the belt
+        j[..., 0] -= d[..., None]
+        swing = 0.12 * np.sin(2.0 * w * t + phase)
+        j[..., _J["l_foot"], 0] += swing
+        j[..., _J["r_foot"], 0] -= swing
+        j[..., _J["l_knee"], 0] += 0.5 * swing
+        j[..., _J["r_knee"], 0] -= 0.5 * swing
     return j
 
 
@@ -169,9 +176,15 @@ def sample_window(gesture: str, rng: np.random.Generator, config: HARConfig) -> 
 def _sample_parts(gesture: str, rng: np.random.Generator, config: HARConfig) -> tuple[np.ndarray, np.ndarray]:
     """:func:`sample_window`'s draws: (the clean window, its unit noise); the window is clean + σ·unit
     (``rng.normal(0, σ)`` would draw the same numbers, σ times these)."""
-    person, rep = Person.sample(rng), Repetition.sample(rng)
-    clean = _clean_window(gesture, person, rep, onset_phase(rng, config), config)
-    return clean, rng.normal(0.0, 1.0, clean.shape)
+    person, rep, start_s, unit = _draw(rng, config)
+    return _clean_window(gesture, person, rep, start_s, config), unit
+
+
+def _draw(rng: np.random.Generator, config: HARConfig) -> tuple[Person, Repetition, float, np.ndarray]:
+    """One window's draws, in their order: (the person, the repetition, the first frame's time
+    into the gesture, the unit noise shaped (frames, 15, 3))."""
+    person, rep, start_s = Person.sample(rng), Repetition.sample(rng), onset_phase(rng, config)
+    return person, rep, start_s, rng.normal(0.0, 1.0, (config.frames, len(JOINTS), 3))
 
 
 @functools.lru_cache(maxsize=4)
@@ -182,9 +195,21 @@ def _windows(config: HARConfig, per_class: int, seed: int) -> tuple[np.ndarray, 
     every noise level scales the same ones (common random numbers, e.g. for
     :func:`noise_for_error`'s bisection)."""
     rng = np.random.default_rng(seed)
-    drawn = [(k, *_sample_parts(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(per_class)]
-    stacks = (np.array([k for k, _, _ in drawn]), np.stack([clean for _, clean, _ in drawn]),
-              np.stack([unit for _, _, unit in drawn]))
+    frames = np.arange(config.frames) / config.rate_hz
+    truth, clean, unit = [], [], []
+
+    def column(values):
+        return np.array(values)[:, None]
+    for k, gesture in enumerate(GESTURES):
+        drawn = [_draw(rng, config) for _ in range(per_class)]  # the draws in sample_window's order
+        people, reps = [d[0] for d in drawn], [d[1] for d in drawn]
+        clean.append(_poses(gesture, column([d[2] for d in drawn]) + frames, column([p.height for p in people]),
+                            column([p.reach for p in people]), column([p.pace for p in people]),
+                            column([r.amplitude for r in reps]), np.array([r.target for r in reps])[:, None, :],
+                            column([r.phase for r in reps])))
+        unit += [d[3] for d in drawn]
+        truth += [k] * per_class
+    stacks = (np.array(truth), np.concatenate(clean), np.stack(unit))
     for a in stacks:
         a.flags.writeable = False
     return stacks

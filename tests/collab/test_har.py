@@ -76,14 +76,17 @@ def test_the_loop_sees_the_calibrated_error():
 def test_every_noise_level_scales_the_same_draws():
     """The windows a confusion matrix or the training sees are sample_window's from one generator,
     and their noise is σ times draws that do not depend on σ (common random numbers for the
-    noise bisection)."""
+    noise bisection). They are drawn as a stack, a gesture's windows at once: each is still the
+    one window's, bit for bit."""
     from cobot_drake.collab.har import GESTURES, _noisy_windows
+    for config, per_class in ((HARConfig(sensor_noise_m=0.03), 30), (HARConfig(rate_hz=7.0, window_s=1.3), 4)):
+        rng = np.random.default_rng(9)
+        expected = [(k, sample_window(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(per_class)]
+        got = list(zip(*_noisy_windows(config, per_class, 9)))
+        assert [k for k, _ in got] == [k for k, _ in expected]
+        assert all(np.array_equal(a, b) for (_, a), (_, b) in zip(got, expected))
     config = HARConfig(sensor_noise_m=0.03)
-    rng = np.random.default_rng(9)
-    expected = [(k, sample_window(g, rng, config)) for k, g in enumerate(GESTURES) for _ in range(2)]
     got = list(zip(*_noisy_windows(config, 2, 9)))
-    assert [k for k, _ in got] == [k for k, _ in expected]
-    assert all(np.array_equal(a, b) for (_, a), (_, b) in zip(got, expected))
     louder = list(zip(*_noisy_windows(HARConfig(sensor_noise_m=0.06), 2, 9)))
     quiet = list(zip(*_noisy_windows(HARConfig(sensor_noise_m=0.0), 2, 9)))
     for (_, a), (_, b), (_, c) in zip(got, louder, quiet):
