@@ -27,6 +27,7 @@ class RobotExecutor(LeafSystem):
     def __init__(self, process: ExecutorProcess, period: float):
         super().__init__()
         self.process = process
+        self._still_state, self._still_value = None, None  # the last stored state seen still, and its pose
         decision, recognized = abstract_input(self, "decision", Decision()), abstract_input(self, "recognized", Recognized())
         task_info = abstract_input(self, "task_info", TaskInfo())
         self.state_index = k = abstract_state(self, process.new_state())
@@ -46,5 +47,14 @@ class RobotExecutor(LeafSystem):
         return self.joint_positions(self.process.new_state(), 0.0)
 
     def _desired(self, context, output):
-        output.SetFromVector(desired_state(self.process, context.get_abstract_state(self.state_index).get_value(),
-                                           context.get_time()))
+        """The plant reads it at every step. Once a stored state's arm is still
+        (:meth:`~cobot_drake.collab.processes.ExecutorProcess.still`), its pose is kept for that
+        state: a stored state never changes, so the kept pose is the one computed again would be."""
+        s, t = context.get_abstract_state(self.state_index).get_value(), context.get_time()
+        if s is not self._still_state:
+            value = desired_state(self.process, s, t)
+            if not self.process.still(s, t):
+                output.SetFromVector(value)
+                return
+            self._still_state, self._still_value = s, value
+        output.SetFromVector(self._still_value)

@@ -84,19 +84,31 @@ def grasp_path(tm: Timing, planning_s: float, k: ArmPoses):
             (p + end, HOME, FINGER_OPEN)]
 
 
+def _action_path(action: str, tm: Timing, planning_s: float, q0: np.ndarray, k: ArmPoses):
+    """The path [(time, q, finger)] of ``action`` from ``q0``; None for an action that holds the arm at ``q0``."""
+    if action == "grasp":
+        return grasp_path(tm, planning_s, k)
+    if action == "graspPlanning":
+        return [(0.0, q0, FINGER_OPEN), (max(tm.planning, 1e-3), k.ready, FINGER_OPEN)]
+    if action == "point":
+        p = planning_s
+        return [(0.0, q0, FINGER_OPEN), (p + 0.4 * tm.point, k.pointing, FINGER_CLOSED),
+                (p + 0.7 * tm.point, k.pointing, FINGER_CLOSED), (p + tm.point, k.ready, FINGER_OPEN)]
+    if action == "cancel":
+        return [(0.0, q0, FINGER_OPEN), (max(tm.cancel, 1e-3), HOME, FINGER_OPEN)]
+    return None
+
+
 def arm_positions(action: str, since_s: float, tm: Timing, planning_s: float = 0.0,
                   start_q: np.ndarray | None = None, poses: ArmPoses | None = None) -> tuple[np.ndarray, float]:
     """(6 arm joint angles, finger opening) ``since_s`` seconds into ``action``."""
     q0 = HOME if start_q is None else start_q
-    k = poses or default_poses()
-    if action == "grasp":
-        return _path(grasp_path(tm, planning_s, k), since_s)
-    if action == "graspPlanning":
-        return _path([(0.0, q0, FINGER_OPEN), (max(tm.planning, 1e-3), k.ready, FINGER_OPEN)], since_s)
-    if action == "point":
-        p = planning_s
-        return _path([(0.0, q0, FINGER_OPEN), (p + 0.4 * tm.point, k.pointing, FINGER_CLOSED),
-                      (p + 0.7 * tm.point, k.pointing, FINGER_CLOSED), (p + tm.point, k.ready, FINGER_OPEN)], since_s)
-    if action == "cancel":
-        return _path([(0.0, q0, FINGER_OPEN), (max(tm.cancel, 1e-3), HOME, FINGER_OPEN)], since_s)
-    return q0, FINGER_OPEN
+    points = _action_path(action, tm, planning_s, q0, poses or default_poses())
+    return (q0, FINGER_OPEN) if points is None else _path(points, since_s)
+
+
+def still_after(action: str, tm: Timing, planning_s: float = 0.0) -> float:
+    """The time into ``action`` after which :func:`arm_positions` returns its last pose, the very
+    same arrays at every later time: its path's last point (0 for an action that holds the arm)."""
+    points = _action_path(action, tm, planning_s, HOME, default_poses())
+    return 0.0 if points is None else points[-1][0]

@@ -371,6 +371,14 @@ class ExecutorProcess:
         held = s.held is not None and t <= s.held_at + 1e-9
         return self._along(s.held if held else _motion(s), t)
 
+    def still(self, s: ExecutorState, t: float) -> bool:
+        """True only if :meth:`commanded` gives ``s`` the same pose at ``t`` and at every later
+        time: the motion it replaced is over, and its own has reached its last pose."""
+        if s.held is not None and t <= s.held_at + 1e-9:
+            return False
+        kind, start, planning_s, _ = _motion(s)
+        return t - start > arm_motion.still_after(kind, self.timing, planning_s)
+
     def _along(self, motion: tuple, t: float):
         kind, start, planning_s, start_q = motion
         return arm_motion.arm_positions(kind, t - start, self.timing, planning_s, start_q, self.poses)

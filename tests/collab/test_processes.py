@@ -95,3 +95,31 @@ def test_the_arm_is_sent_a_new_motion_a_tick_after_it_is_decided():
     assert np.array_equal(ex.commanded(s, t)[0], ex.positions(before, t)[0])
     ex.update(s, info, Decision(task=1, step=2, action="grasp", time_s=t), Recognized(), t + h)
     assert np.array_equal(ex.commanded(s, t + h)[0], ex.positions(s, t + h)[0])
+
+
+@pytest.mark.parametrize("planning_s", [0.0, 3.0])
+def test_a_still_arm_is_sent_the_same_pose_from_then_on(planning_s):
+    """``ExecutorProcess.still``: once it holds, ``commanded`` gives the same arrays at every later
+    time, bit for bit; it holds only after the motion it replaced is over, and every motion comes
+    to it (the last pose of its path)."""
+    from cobot_drake.collab.arm_motion import still_after
+    from cobot_drake.collab.timing import Timing
+    ex, h = ExecutorProcess(Timing()), 0.05
+    times = np.round(np.arange(-1.0, 30.0, h), 10)
+    for motion in ("grasp", "graspPlanning", "point", "cancel", "idle"):
+        for held_at in (None, 4.0):
+            s = ex.new_state()
+            s.motion, s.motion_start, s.planning_s, s.start_q = motion, 1.0, planning_s, s.start_q + 0.1
+            if held_at is not None:
+                s.held, s.held_at = ("grasp", -3.0, 0.0, s.start_q), held_at
+            still = [ex.still(s, t) for t in times]
+            assert still[-1] and not still[0], (motion, held_at)
+            first = still.index(True)
+            assert all(still[first:])
+            q, finger = ex.commanded(s, times[first])
+            for t in times[first:]:
+                q_t, finger_t = ex.commanded(s, t)
+                assert np.array_equal(q_t, q) and finger_t == finger
+            # and no later than the first tick after its path's last point (and the held motion's end)
+            end = max(1.0 + still_after(motion, ex.timing, planning_s), -np.inf if held_at is None else held_at)
+            assert end < times[first] <= end + h + 1e-9

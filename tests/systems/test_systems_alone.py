@@ -157,6 +157,24 @@ def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
     assert (st.executed, st.grasping) == ("cancel", False)
 
 
+def test_the_arm_desired_state_is_the_executors_pose_at_every_step():
+    """The plant reads the executor's desired state at every step; once the arm is still it is the
+    pose kept for that stored state, and equal, bit for bit, to the pose computed afresh."""
+    from systems.robot_executor import desired_state
+    ex = RobotExecutor(ExecutorProcess(Timing()), P)
+    sim, ctx = _advance(ex, 0.1, task_info=TaskInfo(1, 0.0, True), recognized=Recognized(),
+                        decision=Decision(1, 1, "graspPlanning", time_s=0.05))
+    port, kept = ex.GetOutputPort("arm_desired_state"), 0
+    for k in range(3, 500):
+        if k == 150:  # then a grasp, after the planned pose was reached
+            ex.GetInputPort("decision").FixValue(ctx, Decision(1, 2, "grasp", time_s=k * P))
+        sim.AdvanceTo(k * P)
+        stored = ctx.get_abstract_state(ex.state_index).get_value()
+        assert np.array_equal(port.Eval(ctx), desired_state(ex.process, stored, ctx.get_time())), k
+        kept += ex._still_state is stored
+    assert 100 < kept < 497  # kept while still, computed while moving
+
+
 def test_the_model_recognizer_reads_no_ground_truth():
     """Only an oracle recognizer has a ground-truth input; the model one sees the body and the joints."""
     model = ActivityRecognizer(RecognizerProcess(GestureClassifier()), np.random.default_rng(0))
