@@ -73,16 +73,29 @@ def poses(gesture: str, times, person: Person = Person(), rep: Repetition = Repe
     if gesture not in GESTURES:
         raise ValueError(f"unknown gesture {gesture!r}; known: {GESTURES}")
     return _poses(gesture, np.asarray(times, dtype=float).reshape(-1), person.height, person.reach, person.pace,
-                  rep.amplitude, np.array(rep.target), rep.phase)
+                  rep.amplitude, rep.target, rep.phase)
+
+
+def _across_joints(x):
+    """``x`` (a scalar, or an array shaped as the times) broadcast over the 15 joints."""
+    return x if np.ndim(x) == 0 else x[..., None]
+
+
+def _point(x, y, z) -> np.ndarray:
+    """Points (..., 3) from coordinates that are scalars or arrays of one shape."""
+    out = np.empty(np.shape(x) + (3,))
+    out[..., 0], out[..., 1], out[..., 2] = x, y, z
+    return out
 
 
 def _poses(gesture: str, t: np.ndarray, height, reach, pace, amplitude, target, phase) -> np.ndarray:
     """:func:`poses` of many performances at once: joints shaped ``t.shape + (15, 3)``. The
     person's and the repetition's numbers are scalars or arrays broadcast against ``t`` (``target``
     with its 3 coordinates last); each element is computed as :func:`poses` computes it alone."""
-    j = np.broadcast_to(_BASE, t.shape + _BASE.shape).copy()
-    j[..., 2] *= np.asarray(height)[..., None]
-    j[..., 1] *= np.asarray(0.9 + 0.1 * height)[..., None]
+    j = np.empty(t.shape + _BASE.shape)
+    j[...] = _BASE
+    j[..., 2] *= _across_joints(height)
+    j[..., 1] *= _across_joints(0.9 + 0.1 * height)
     w = 2 * np.pi * pace
     a = amplitude
     if gesture == "idle":
@@ -98,14 +111,14 @@ def _poses(gesture: str, t: np.ndarray, height, reach, pace, amplitude, target, 
             j[..., i, 0], j[..., i, 1] = c * x - s_ * y, s_ * x + c * y
     elif gesture in ("graspAttempt", "warnRobot"):
         reach_in = np.minimum(1.0, t * pace / 1.2)  # reach out over ~1.2 s, then hold
-        zero = np.zeros_like(t)
         if gesture == "graspAttempt":  # toward the product on the belt, bending slightly
-            goal = np.stack(np.broadcast_arrays(0.50 * reach, -0.18, 1.02 * height), axis=-1) + target
+            goal = _point(0.50 * reach, -0.18, 1.02 * height) + np.asarray(target)
             j[..., [_J["head"], _J["neck"]], 0] += (0.02 * reach_in)[..., None]
             lift = 0.04 * np.sin(2.0 * w * t) * (t * pace > 1.2)  # tries to lift
+            zero = np.zeros_like(lift)
             goal = goal + np.stack([zero, zero, lift], axis=-1)
         else:  # stop gesture: arm up and forward, palm to the robot
-            goal = np.stack(np.broadcast_arrays(0.48 * reach, -0.20, 1.065 * height), axis=-1) + target
+            goal = _point(0.48 * reach, -0.20, 1.065 * height) + np.asarray(target)
         start = j[..., _J["r_hand"], :]
         _arm_to(j, "r", start + (reach_in * a)[..., None] * (goal - start))
     elif gesture == "walkAway":
