@@ -20,6 +20,7 @@ def _scipy_stats():
     from scipy import stats
     return stats
 
+
 def preload() -> None:
     """Import what :func:`mean_ci95` and :func:`wilson_interval` import on their first call
     (``scipy.special``, about a third of a second in a fresh process), for a caller with a core
