@@ -3,7 +3,7 @@
 
 import sys
 
-from cobot_drake.cli import main
+from cobot_drake.cli import command
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(command())

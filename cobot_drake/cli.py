@@ -13,11 +13,19 @@ from cobot_drake.collab.config import ConfigError  # noqa: E402
 from cobot_drake.executor import ExecutorError  # noqa: E402
 from cobot_drake.pomdp.model import ModelError  # noqa: E402
 from cobot_drake.pomdp.usage import UsageError  # noqa: E402
+from cobot_drake.process_exit import skip_final_collection  # noqa: E402
 from cobot_drake import scenario as schema  # noqa: E402
 
 from . import cli_run  # noqa: E402
 from .cli_args import COMMANDS, PROG, RUN_FIELDS, scenario_config, show_warning, stacks_on_request  # noqa: E402
 from .cli_study import ablation, calibrate, experiment, main_job  # noqa: E402
+
+
+def command() -> int:
+    """The ``cobot-drake`` command as a process: :func:`main` on ``sys.argv``, and a quick exit
+    (:func:`cobot_drake.process_exit.skip_final_collection`)."""
+    skip_final_collection()
+    return main()
 
 
 def main(argv=None) -> int:

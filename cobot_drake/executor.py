@@ -24,6 +24,8 @@ kernels the command has loaded already; about 2 CPU s a command here). A run kil
 command with it; its folder stays ``.partial``, and the rerun resumes from the finished runs.
 
 Workers are spawned, never forked: a parent that already runs pydrake's threads can deadlock a fork.
+A worker's exit skips the final garbage collection (:mod:`.process_exit`): the pool's close waits
+for it, about 0.4 s of a study otherwise.
 """
 
 from __future__ import annotations
@@ -35,6 +37,8 @@ import sys
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Iterable, Iterator
+
+from .process_exit import skip_final_collection
 
 
 class ExecutorError(RuntimeError):
@@ -114,7 +118,8 @@ class LocalPool:
 
     def _new_pool(self):
         self.close(wait=False)
-        self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"))
+        self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"),
+                                         initializer=skip_final_collection)  # a worker's exit is waited for
         return self._pool
 
     def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,

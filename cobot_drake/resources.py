@@ -59,3 +59,17 @@ def make_parser(plant):
         parser = Parser(plant)
     parser.package_map().AddPackageXml(str(shipped_models_dir() / "package.xml"))
     return parser
+
+
+def add_shipped_model(parser, name: str) -> list:
+    """The models of the shipped file ``name`` (an SDFormat file of ``models/``) added by
+    ``parser``: their model instances. The file's text is parsed as a string: pydrake 1.58 spends
+    about 45 ms on each SDFormat file it loads by name, whatever its size, and 2 ms on the same
+    text, so a station is built about 0.09 s sooner. A shipped model therefore names every file
+    it refers to by ``package://cobot_drake/`` (``tests/test_resources.py`` checks it); an error
+    names the file."""
+    path = shipped_models_dir() / name
+    try:
+        return parser.AddModelsFromString(path.read_text(), "sdf")
+    except RuntimeError as exc:
+        raise RuntimeError(f"{path}: {exc}") from None

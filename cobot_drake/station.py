@@ -35,7 +35,7 @@ from .collab.messages import Recognized
 from .collab.processes import ExecutorProcess, HumanProcess, RecognizerProcess
 from .collab.task import Product
 from .collab.config import shipped_models_dir
-from .resources import make_parser
+from .resources import add_shipped_model, make_parser
 from .scenario import ScenarioConfig
 from .systems.activity_recognizer import ActivityRecognizer
 from .systems.human_simulator import HumanSimulator
@@ -108,8 +108,8 @@ def add_cell_plant(builder, time_step_s: float, layout):
         MultibodyPlantConfig(time_step=time_step_s, discrete_contact_approximation="lagged",
                              use_sampled_output_ports=False), builder)
     parser = make_parser(plant)
-    parser.AddModels(url="package://cobot_drake/cell.sdf")
-    arm, = parser.AddModels(url="package://cobot_drake/arm.sdf")
+    add_shipped_model(parser, "cell.sdf")
+    arm, = add_shipped_model(parser, "arm.sdf")
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", arm), RigidTransform(layout.arm_base))
     plant.Finalize()
     for idx in plant.GetJointActuatorIndices(arm):  # after Finalize (see DRAKE-NOTES)

@@ -96,6 +96,13 @@ def _tracked_changes() -> str | None:
         return None
 
 
+def pytest_configure(config):
+    """Each test process (the session's, every xdist worker) exits as the command does, without
+    the final collection over its heap (:func:`cobot_drake.process_exit.skip_final_collection`)."""
+    from cobot_drake.process_exit import skip_final_collection
+    skip_final_collection()
+
+
 def pytest_sessionstart(session):
     if not hasattr(session.config, "workerinput"):  # the controlling process, not an xdist worker
         session.config._tracked_at_start = _tracked_changes()
