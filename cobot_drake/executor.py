@@ -25,7 +25,7 @@ command with it; its folder stays ``.partial``, and the rerun resumes from the f
 
 Workers are spawned, never forked: a parent that already runs pydrake's threads can deadlock a fork.
 A worker's exit skips the final garbage collection (:mod:`.process_exit`): the pool's close waits
-for it, about 0.4 s of a study otherwise.
+for it, about half a second of each study otherwise.
 """
 
 from __future__ import annotations

@@ -11,8 +11,9 @@ SDF_FILES = sorted(p.name for p in shipped_models_dir().glob("*.sdf"))
 
 
 def _plant_facts(load):
-    """What a plant built by ``load(parser)`` holds: its instances, bodies (with mass and
-    inertia), joints and every geometry (name, role, shape, pose)."""
+    """What a plant built by ``load(parser)`` holds: its instances, bodies (mass, inertia), joints
+    (limits, damping, default positions), actuators (effort limits) and every geometry (name,
+    role, shape, pose, friction or colour)."""
     from pydrake.geometry import Role
     from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
     from pydrake.multibody.tree import BodyIndex, JointIndex, ModelInstanceIndex
@@ -31,11 +32,21 @@ def _plant_facts(load):
     for i in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(i))
         facts.append((joint.name(), joint.type_name(), tuple(joint.position_lower_limits()),
-                      tuple(joint.position_upper_limits()), tuple(joint.default_damping_vector())))
-    for role in (Role.kProximity, Role.kIllustration):
-        for g in inspector.GetAllGeometryIds(role):
-            facts.append((inspector.GetName(g), str(role), repr(inspector.GetShape(g)),
-                          tuple(inspector.GetPoseInFrame(g).GetAsMatrix34().ravel())))
+                      tuple(joint.position_upper_limits()), tuple(joint.velocity_lower_limits()),
+                      tuple(joint.velocity_upper_limits()), tuple(joint.default_damping_vector()),
+                      tuple(joint.default_positions())))
+    for i in plant.GetJointActuatorIndices():
+        actuator = plant.get_joint_actuator(i)
+        facts.append((actuator.name(), actuator.joint().name(), actuator.effort_limit()))
+    for g in inspector.GetAllGeometryIds(Role.kProximity):
+        friction = inspector.GetProximityProperties(g).GetProperty("material", "coulomb_friction")
+        facts.append((inspector.GetName(g), "proximity", repr(inspector.GetShape(g)),
+                      tuple(inspector.GetPoseInFrame(g).GetAsMatrix34().ravel()),
+                      friction.static_friction(), friction.dynamic_friction()))
+    for g in inspector.GetAllGeometryIds(Role.kIllustration):
+        facts.append((inspector.GetName(g), "illustration", repr(inspector.GetShape(g)),
+                      tuple(inspector.GetPoseInFrame(g).GetAsMatrix34().ravel()),
+                      repr(inspector.GetIllustrationProperties(g).GetProperty("phong", "diffuse"))))
     return [repr(f) for f in facts]  # the world body's mass is NaN, equal only as text
 
 
