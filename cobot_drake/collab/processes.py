@@ -368,16 +368,20 @@ class ExecutorProcess:
         """(6 arm joint angles, finger opening) the arm is sent at ``t``: at the tick of a change the
         motion it replaced, so the arm takes up a new motion one tick after it is decided (the plant
         steps after the tick's updates, from what the executor had before them)."""
-        held = s.held is not None and t <= s.held_at + 1e-9
-        return self._along(s.held if held else _motion(s), t)
+        return self._along(s.held if self._holding(s, t) else _motion(s), t)
 
     def still(self, s: ExecutorState, t: float) -> bool:
         """True only if :meth:`commanded` gives ``s`` the same pose at ``t`` and at every later
         time: the motion it replaced is over, and its own has reached its last pose."""
-        if s.held is not None and t <= s.held_at + 1e-9:
+        if self._holding(s, t):
             return False
         kind, start, planning_s, _ = _motion(s)
         return t - start > arm_motion.still_after(kind, self.timing, planning_s)
+
+    @staticmethod
+    def _holding(s: ExecutorState, t: float) -> bool:
+        """At ``t`` the arm is still sent the motion that the tick's change replaced."""
+        return s.held is not None and t <= s.held_at + 1e-9
 
     def _along(self, motion: tuple, t: float):
         kind, start, planning_s, start_q = motion
