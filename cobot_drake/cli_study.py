@@ -8,22 +8,11 @@ import sys
 import time
 from pathlib import Path
 
-from cobot_drake.pomdp.compiled import for_planners, prepare
 from cobot_drake.pomdp.usage import Parser, UsageError
 
 from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, add_executor_arguments,
                        add_redo_argument, add_seed_argument, add_size_arguments, check_counts, claim_out, parse_floats,
                        scenario_config)
-
-
-def _kernels(base, conditions) -> tuple[str, ...]:
-    """The compiled kernels that the runs of ``conditions`` plan with: each condition's planner,
-    where its robot is the one that takes a planner (:data:`cobot_drake.scenario.FIELDS`)."""
-    from cobot_drake.scenario import FIELDS
-    from cobot_drake.study import CONDITIONS
-    planning = FIELDS["planner"].robot
-    return for_planners(*(cfg.planner.kind for cfg in (CONDITIONS[c].config(base, 0) for c in conditions)
-                          if cfg.robot == planning))
 
 
 def _add_engine_argument(p) -> None:
@@ -103,7 +92,6 @@ def ablation(argv) -> int:
     settings = study_settings(base, conditions=list(conditions), engine=args.engine)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "ablation.json", settings, provenance(base))
-        prepare(_kernels(base, conditions))
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                 conditions=conditions, engine=args.engine)
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
@@ -150,7 +138,6 @@ def experiment(argv, brief: bool = False) -> int:
     record = provenance(base)
     with output_folder(args.out):  # the lock first: the settings file is part of what it guards
         claim_out(prog, args, "experiment.json", settings, record)
-        prepare(_kernels(base, conditions))
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
                        cluster=args.cluster)
     elapsed = time.perf_counter() - start
@@ -201,7 +188,6 @@ def calibrate(argv) -> int:
     check_worlds(dataclasses.replace(base, robot=robot) for robot in CALIBRATION_RUNS.values())
     from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    prepare(for_planners(base.planner.kind))  # the calibration runs the proactive robot on this planner
     try:
         report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                  redo_changed=args.redo_changed)

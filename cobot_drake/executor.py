@@ -1,6 +1,6 @@
 """Where the runs of an experiment, an ablation or a calibration execute, behind one interface.
 
-    with make_executor(jobs=2) as ex:                      # a local pool of 2 spawned processes
+    with make_executor(jobs=2) as ex:                      # a local pool of 2 worker processes
     with make_executor(jobs=1) as ex:                      # one job: the runs execute in this process
         for item, result in ex.imap_unordered(fn, items, desc="experiment"):
             ...
@@ -23,9 +23,15 @@ would only add its start-up (a fresh interpreter importing the package and loadi
 kernels the command has loaded already; about 2 CPU s a command here). A run killed there takes the
 command with it; its folder stays ``.partial``, and the rerun resumes from the finished runs.
 
-Workers are spawned, never forked: a parent that already runs pydrake's threads can deadlock a fork.
-A worker's exit skips the final garbage collection (:mod:`.process_exit`): the pool's close waits
-for it, about half a second of each study otherwise.
+A pool's workers are never forked from this process: a parent that already runs pydrake's or
+BLAS's threads can deadlock a fork. On Linux they are forked from multiprocessing's fork server,
+a fresh single-threaded process started once per process, which has loaded the engine and the
+runs' compiled kernels first (:mod:`.pool_worker`): a worker then starts in milliseconds, where a
+spawned one imports the package and loads the kernels itself (about 1.2 s here, and the parent
+had loaded the kernels once before, so that a cold cache compiles once). A pool whose
+environment is not the one the server started with spawns its workers, as do pools elsewhere.
+A spawned worker's exit skips the final garbage collection (:mod:`.process_exit`): the pool's
+close waits for it, about half a second of each study otherwise; a forked one exits at once.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Callable, Iterable, Iterator
 
+from .pomdp.compiled import prepare, warm_up
 from .process_exit import skip_final_collection
 
 
@@ -94,16 +101,77 @@ def _worker_threads():
             os.environ.pop(name, None)
 
 
+POOL_KERNELS = "COBOT_DRAKE_POOL_KERNELS"  # the kernels the fork server loads (its start's environment only)
+_server = {"environment": None, "kernels": ()}  # this process's fork server: os.environ and the kernels it started with
+
+
+def _ready() -> None:
+    """A process forked from the fork server as soon as it has loaded :mod:`.pool_worker`."""
+
+
+def _start_server(kernels: tuple[str, ...], progress: bool) -> bool:
+    """Start this process's fork server (with :data:`WORKER_THREADS` applied, the caller's part),
+    loading :mod:`.pool_worker` and ``kernels``, and wait until it forks: whether it does. Said
+    on stderr while it loads, if ``progress`` and there are kernels."""
+    from . import pool_worker
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload([pool_worker.__name__])
+    environment = dict(os.environ)
+    os.environ[POOL_KERNELS] = ",".join(kernels)
+
+    def fork_one():
+        process = context.Process(target=_ready)
+        process.start()  # returns once the server has loaded what it preloads and forked
+        process.join()
+    try:
+        if progress and kernels:
+            prepare(kernels, where=" in the workers' fork server", load=fork_one)
+        else:
+            fork_one()
+    except (OSError, EOFError):  # a server that could not start: the workers are spawned
+        return False
+    finally:
+        os.environ.pop(POOL_KERNELS, None)
+    _server.update(environment=environment, kernels=kernels)
+    return True
+
+
+def _worker_context(kernels: tuple[str, ...], progress: bool):
+    """How a pool's workers start: forked from the fork server (Linux), started now if it is not,
+    while this process's environment is the one it started with; else spawned. Kernels that the
+    workers will not find loaded are compiled or loaded here first, so that a cold cache compiles
+    once, not in each worker."""
+    if sys.platform.startswith("linux"):
+        with _worker_threads():
+            if _server["environment"] is None and _start_server(kernels, progress) or \
+                    _server["environment"] == dict(os.environ):
+                _load_here(tuple(k for k in kernels if k not in _server["kernels"]), progress)
+                return multiprocessing.get_context("forkserver")
+    _load_here(kernels, progress)
+    return multiprocessing.get_context("spawn")
+
+
+def _load_here(kernels: tuple[str, ...], progress: bool) -> None:
+    """Compile or load ``kernels`` in this process, said so on stderr if ``progress``."""
+    if progress:
+        prepare(kernels)
+    elif kernels:
+        warm_up(kernels=kernels)
+
+
 class LocalPool:
-    """``jobs`` spawned worker processes on this machine (``concurrent.futures``). The workers
-    start with :data:`WORKER_THREADS` where this process's environment sets none, so each runs its
-    BLAS on one thread; this process's own environment is left as it was."""
+    """``jobs`` worker processes on this machine (``concurrent.futures``). The workers start with
+    :data:`WORKER_THREADS` where this process's environment sets none, so each runs its BLAS on
+    one thread; this process's own environment is left as it was. ``kernels`` (names of
+    :data:`cobot_drake.pomdp.compiled.KERNELS`) are the compiled kernels the runs plan with,
+    loaded before the first run starts and said so on stderr if ``progress``."""
 
     name = "local process pool"
 
-    def __init__(self, jobs: int, retries: int = 2):
+    def __init__(self, jobs: int, retries: int = 2, kernels: tuple[str, ...] = (), progress: bool = False):
         self.jobs, self.retries = max(1, int(jobs)), retries
-        self._pool = None
+        self.kernels, self.progress = tuple(kernels), progress
+        self._pool = self._context = None
 
     def __enter__(self):
         return self
@@ -116,20 +184,27 @@ class LocalPool:
             self._pool.shutdown(wait=wait, cancel_futures=True)
             self._pool = None
 
+    def _start_method(self):
+        """How this pool's workers start (:func:`_worker_context`), decided once."""
+        if self._context is None:
+            self._context = _worker_context(self.kernels, self.progress)
+        return self._context
+
     def _new_pool(self):
         self.close(wait=False)
-        self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"),
+        self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=self._start_method(),
                                          initializer=skip_final_collection)  # a worker's exit is waited for
         return self._pool
 
     def imap_unordered(self, fn: Callable, items: Iterable[tuple], desc: str = "", progress: bool = True,
                        initial: int = 0, total: int | None = None) -> Iterator:
         items = list(items)
+        self._start_method()  # before the bar, which its line would break
         with _bar(len(items), desc, progress, initial, total) as bar:
             todo, attempts = list(items), 0
             while todo:
                 pool = self._new_pool()
-                with _worker_threads():  # a spawned pool starts its workers as work is submitted
+                with _worker_threads():  # a pool starts its workers as work is submitted
                     pending = {pool.submit(fn, *item): item for item in todo}
                 try:
                     while pending:
@@ -154,11 +229,17 @@ class LocalPool:
 
 
 class InProcess:
-    """The runs executed in this process, in order (one job, no cluster)."""
+    """The runs executed in this process, in order (one job, no cluster). ``kernels`` and
+    ``progress`` as :class:`LocalPool`'s: the kernels are loaded here, as the executor opens."""
 
     name = "this process"
 
+    def __init__(self, kernels: tuple[str, ...] = (), progress: bool = False):
+        self.kernels, self.progress = tuple(kernels), progress
+
     def __enter__(self):
+        if self.progress:  # else the first run loads them
+            prepare(self.kernels)
         return self
 
     def __exit__(self, *exc):
@@ -255,13 +336,16 @@ def check_cluster(address: str) -> str:
     return address
 
 
-def make_executor(jobs: int = 1, cluster: str | None = None):
+def make_executor(jobs: int = 1, cluster: str | None = None, kernels: tuple[str, ...] = (), progress: bool = False):
     """The executor for ``--jobs``/``--cluster``: ``cluster=None`` a local process pool of
     ``jobs``, or this process for one job; ``"local"`` or ``"local:N"`` a Dask LocalCluster (of
-    N, default ``jobs``); anything else the address of a running Dask scheduler."""
+    N, default ``jobs``); anything else the address of a running Dask scheduler. ``kernels``, the
+    compiled kernels the runs plan with, are loaded before the first run where the runs execute
+    (for a cluster, here first: a cold cache compiles once), said so on stderr if ``progress``."""
     if cluster is None:
-        return InProcess() if int(jobs) <= 1 else LocalPool(jobs)
+        return InProcess(kernels, progress) if int(jobs) <= 1 else LocalPool(jobs, kernels=kernels, progress=progress)
     check_cluster(cluster)
+    _load_here(tuple(kernels), progress)
     if cluster == "local" or cluster.startswith("local:"):
         n = cluster.partition(":")[2]
         return DaskExecutor(None, int(n) if n else jobs)

@@ -28,3 +28,17 @@ def fail(x):
 
 def pid(_):
     return os.getpid()
+
+
+def loaded(_):
+    """(this worker's parent, whether the engine and the DESPOT kernels are loaded and the default
+    recognizer trained before this job imports anything, this worker's ``COBOT_TEST_MARK``)."""
+    import sys
+    engine = "cobot_drake.station" in sys.modules and "cobot_drake.cell" in sys.modules
+    kernels = recognizer = False
+    if "cobot_drake.pomdp._despot_kernel" in sys.modules:
+        kernel = sys.modules["cobot_drake.pomdp._despot_kernel"]
+        kernels = any(getattr(getattr(kernel, n), "signatures", None) for n in dir(kernel))
+    if "cobot_drake.collab.har" in sys.modules:
+        recognizer = sys.modules["cobot_drake.collab.har"]._train.cache_info().currsize > 0
+    return os.getppid(), engine, kernels, recognizer, os.environ.get("COBOT_TEST_MARK")

@@ -1,11 +1,17 @@
 """The executors: a local pool and Dask give the same files; a lost worker's runs are retried;
 a run's own error is re-raised, not retried."""
 
+import json
+import multiprocessing
 import os
+import subprocess
+import sys
+import textwrap
 from pathlib import Path
 
 import pytest
 
+from cobot_drake import executor
 from cobot_drake.executor import WORKER_THREADS, DaskExecutor, ExecutorError, InProcess, LocalPool, make_executor
 from cobot_drake.study import run_experiment
 from cobot_drake.scenario import ScenarioConfig
@@ -34,6 +40,72 @@ def test_local_pool_returns_every_item_with_its_result(monkeypatch):
     with LocalPool(2) as ex:
         threads = {v for _, v in ex.imap_unordered(blas_threads, [(i,) for i in range(4)], progress=False)}
     assert threads == {"2"} and os.environ["OPENBLAS_NUM_THREADS"] == "2"
+
+
+_FORKED = textwrap.dedent("""
+    import contextlib, io, json, os
+    from cobot_drake.executor import LocalPool
+    from tests.executor_jobs import loaded
+
+    def facts(progress=False):
+        with LocalPool(2, kernels=("DESPOT",), progress=progress) as ex:
+            return sorted({v for _, v in ex.imap_unordered(loaded, [(i,) for i in range(4)], progress=False)})
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        first = facts(progress=True)
+        again = facts(progress=True)  # the same server: nothing to load, nothing said
+    os.environ["COBOT_TEST_MARK"] = "changed"
+    changed = facts()
+    del os.environ["COBOT_TEST_MARK"]
+    print(json.dumps({"pid": os.getpid(), "first": first, "again": again, "changed": changed,
+                      "restored": facts(), "err": err.getvalue()}))
+""")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the fork server serves the pools on Linux")
+def test_a_pools_workers_are_forked_from_a_server_that_loaded_the_engine_its_kernels_and_the_recognizer():
+    """A fresh process's pools: the workers' parent is the fork server (not the process), which
+    loaded the engine, the kernels named and the default recognizer before any job, and said so
+    once. A pool under another environment spawns workers that see it; the old environment back,
+    the server serves again. The server is gone once the process has ended."""
+    root = Path(__file__).resolve().parents[1]
+    proc = subprocess.run([sys.executable, "-c", _FORKED], cwd=root, capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "PYTHONPATH": str(root)})
+    assert proc.returncode == 0, proc.stderr
+    got = json.loads(proc.stdout)
+    (server, *first), = got["first"]
+    assert server != got["pid"] and first == [True, True, True, None]
+    assert got["again"] == got["restored"] == got["first"]
+    assert got["changed"] == [[got["pid"], False, False, False, "changed"]]  # spawned, with the new environment
+    assert got["err"].count("preparing the compiled kernels of DESPOT in the workers' fork server") == 1
+    with pytest.raises(ProcessLookupError):  # capture_output waited for the server's streams to close
+        for _ in range(100):
+            os.kill(server, 0)
+            subprocess.run(["sleep", "0.05"])
+
+
+def test_a_fork_server_that_cannot_start_leaves_the_workers_spawned(monkeypatch, capsys):
+    """The workers are spawned then, and the kernels are loaded here first, said so."""
+    class NoServer:
+        def __init__(self, **_):
+            pass
+
+        def start(self):
+            raise EOFError("the server died as it started")
+    monkeypatch.setitem(executor._server, "environment", None)
+    monkeypatch.setattr(multiprocessing.get_context("forkserver"), "Process", NoServer)
+    loaded = []
+    monkeypatch.setattr(executor, "warm_up", lambda kernels: loaded.append(kernels))
+
+    def prepare(kernels, where="", load=None):
+        loaded.append((kernels, where))
+        if load is not None:
+            load()
+    monkeypatch.setattr(executor, "prepare", prepare)
+    assert executor._worker_context(("DESPOT",), progress=False).get_start_method() == "spawn"
+    assert executor._server["environment"] is None and loaded == [("DESPOT",)]
+    assert executor._worker_context(("DESPOT",), progress=True).get_start_method() == "spawn"
+    assert loaded[1:] == [(("DESPOT",), " in the workers' fork server"), (("DESPOT",), "")]  # then here, said
 
 
 def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):

@@ -36,3 +36,18 @@ def test_the_command_and_every_pool_worker_exit_quickly(monkeypatch):
         assert pool._new_pool()._initializer is process_exit.skip_final_collection
     finally:
         pool.close()
+
+
+def test_the_pools_fork_server_exits_quickly_too(monkeypatch):
+    """The server that the pools' workers are forked from holds the engine; it ends with the
+    process that started it, and its exit skips the final collection as theirs would."""
+    import importlib
+    from cobot_drake import pool_worker
+    calls = []
+    monkeypatch.setattr(process_exit, "skip_final_collection", lambda: calls.append("server"))
+    try:
+        importlib.reload(pool_worker)
+    finally:
+        monkeypatch.undo()
+        importlib.reload(pool_worker)
+    assert calls == ["server"]

@@ -60,16 +60,22 @@ def warm_up(report=None, kernels=tuple(KERNELS), clock=time.perf_counter) -> flo
     return took
 
 
-def prepare(kernels: tuple[str, ...], err=None, clock=time.perf_counter) -> None:
+def prepare(kernels: tuple[str, ...], err=None, clock=time.perf_counter, where: str = "", load=None) -> None:
     """Compile (or load from numba's cache) the ``kernels`` (names of :data:`KERNELS`) before a
     command's work and clock start, saying so on ``err``, with the seconds it took on ``clock``: an
-    install's first use compiles them, later uses load them. No kernels: nothing to say."""
+    install's first use compiles them, later uses load them. ``load()``, if given, does it elsewhere
+    (``where`` says where, e.g. a pool's fork server). No kernels: nothing to say."""
     if not kernels:
         return
     err = err or sys.stderr
-    print(f"preparing the compiled kernels of {' and '.join(kernels)} (compiled on first use, then cached) ...",
+    print(f"preparing the compiled kernels of {' and '.join(kernels)}{where} (compiled on first use, then cached) ...",
           end="", file=err, flush=True)
-    print(f" {warm_up(kernels=kernels, clock=clock):.1f} s", file=err, flush=True)
+    start = clock()
+    if load is None:
+        warm_up(kernels=kernels)
+    else:
+        load()
+    print(f" {clock() - start:.1f} s", file=err, flush=True)
 
 
 if __name__ == "__main__":

@@ -113,10 +113,20 @@ def check_worlds(cfgs) -> None:
             check_world(cfg)
 
 
+def planner_kernels(cfgs) -> tuple[str, ...]:
+    """The compiled kernels that the runs of ``cfgs`` plan with: each run's planner, where its robot
+    is the one that takes a planner (:data:`cobot_drake.scenario.FIELDS`), each once, in order."""
+    from ..pomdp.compiled import for_planners
+    from ..scenario import FIELDS
+    planning = FIELDS["planner"].robot
+    return for_planners(*(cfg.planner.kind for cfg in cfgs if cfg.robot == planning))
+
+
 def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc="runs", while_idle=None) -> None:
     """Run each ``(condition, scenario, its config, out)`` of ``runs`` whose folder is not complete yet
-    (:func:`run_folder`), once every cell they make is checked (:func:`check_worlds`); every
-    study's runs go this one way. ``while_idle``, if given, is what the study needs next and can
+    (:func:`run_folder`), once every cell they make is checked (:func:`check_worlds`), their
+    planners' kernels loaded where they run (:func:`planner_kernels`, said so if ``progress``);
+    every study's runs go this one way. ``while_idle``, if given, is what the study needs next and can
     start early (importing its report's libraries, say): it runs once, on a thread of this process,
     as soon as fewer runs are left than ``jobs`` (a worker then waits with nothing to do), and is
     joined before this returns; what it raises is left to the study's own next call."""
@@ -133,7 +143,7 @@ def run_all(runs, jobs: int, progress=True, engine="diagram", cluster=None, desc
         nonlocal early
         if while_idle is not None and early is None and 0 < left < jobs:
             early = _start_early(while_idle)
-    with make_executor(jobs, cluster) as executor:
+    with make_executor(jobs, cluster, planner_kernels(cfg for _, _, cfg, _ in todo), bool(progress)) as executor:
         when_a_worker_waits()  # fewer runs than workers from the start
         for _ in executor.imap_unordered(run_folder, [(*r, engine) for r in todo], desc=desc, progress=bool(progress),
                                          initial=len(runs) - len(todo), total=len(runs)):

@@ -48,9 +48,13 @@ def test_the_warm_up_runs_only_the_kernels_named(monkeypatch):
 def test_a_study_prepares_the_kernels_of_its_conditions_planners_only():
     """An experiment of robots that do not plan prepares nothing (and says nothing); one with the
     proactive robots prepares each planner they run, once."""
-    from cobot_drake.cli_study import _kernels
     from cobot_drake.scenario import ScenarioConfig
+    from cobot_drake.study import CONDITIONS
+    from cobot_drake.study.runs import planner_kernels
     base = ScenarioConfig()
+
+    def _kernels(base, conditions):
+        return planner_kernels(CONDITIONS[c].config(base, k) for c in conditions for k in range(2))
     assert _kernels(base, ("reactive", "human_alone")) == ()
     assert _kernels(base, ("proactive", "reactive", "authors_proactive")) == ("DESPOT",)
     assert _kernels(base, ("proactive", "proactive_offline")) == ("DESPOT", "the offline solver")

@@ -1,4 +1,5 @@
-"""cobot_drake.study.runs.run_all: what it starts early while a worker would wait."""
+"""cobot_drake.study.runs.run_all: the kernels it prepares where the runs go, and what it starts
+early while a worker would wait."""
 
 import threading
 import time
@@ -7,7 +8,7 @@ import pytest
 
 import cobot_drake.executor
 from cobot_drake.scenario import ScenarioConfig
-from cobot_drake.study.runs import run_all
+from cobot_drake.study.runs import run_all, run_dir
 
 
 class _Executor:
@@ -32,12 +33,32 @@ class _Executor:
             yield item, None
 
 
+def test_the_executor_prepares_the_kernels_of_the_runs_left_to_do(tmp_path, monkeypatch):
+    """Those of the planners the runs not done yet plan with, each once; none once every run is
+    done (a resumed study loads nothing); the study's progress flag says whether it is said."""
+    asked = []
+
+    def make_executor(jobs, cluster=None, kernels=(), progress=False):
+        asked.append((kernels, progress))
+        return _Executor(threading.Event())
+    monkeypatch.setattr(cobot_drake.executor, "make_executor", make_executor)
+    runs = [(robot, k, ScenarioConfig(robot=robot, tasks=2, seed=k), tmp_path)
+            for robot in ("reactive", "proactive") for k in range(2)]
+    run_all(runs, 2, progress=True, engine="runner")
+    run_all(runs[:2], 2, progress=False, engine="runner")
+    for k in range(2):  # the proactive runs done: nothing of theirs to prepare
+        run_dir(tmp_path, "proactive", k).mkdir(parents=True)
+        (run_dir(tmp_path, "proactive", k) / "summary.json").write_text("{}")
+    run_all(runs, 2, progress=True, engine="runner")
+    assert asked == [(("DESPOT",), True), ((), False), ((), True)]
+
+
 @pytest.mark.parametrize("jobs, n_runs", [(1, 5), (2, 5), (3, 5), (3, 2)])
 def test_what_the_study_needs_next_starts_once_a_worker_would_wait(tmp_path, monkeypatch, jobs, n_runs):
     started, finished = threading.Event(), threading.Event()
     calls = []
     executor = _Executor(started)
-    monkeypatch.setattr(cobot_drake.executor, "make_executor", lambda jobs, cluster=None: executor)
+    monkeypatch.setattr(cobot_drake.executor, "make_executor", lambda jobs, cluster=None, kernels=(), progress=False: executor)
 
     def early():
         calls.append(threading.current_thread() is not threading.main_thread())
@@ -58,7 +79,7 @@ def test_what_the_study_needs_next_starts_once_a_worker_would_wait(tmp_path, mon
 
 def test_an_error_of_what_starts_early_is_left_to_the_study(tmp_path, monkeypatch):
     """No traceback from the thread: the study meets the error when it makes the call itself."""
-    monkeypatch.setattr(cobot_drake.executor, "make_executor", lambda jobs, cluster=None: _Executor(threading.Event()))
+    monkeypatch.setattr(cobot_drake.executor, "make_executor", lambda jobs, cluster=None, kernels=(), progress=False: _Executor(threading.Event()))
     escaped, calls = [], []
     monkeypatch.setattr(threading, "excepthook", escaped.append)
 
