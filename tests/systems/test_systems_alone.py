@@ -15,11 +15,11 @@ from cobot_drake.collab.timing import Timing
 from cobot_drake.collab.processes import ExecutorProcess, HumanProcess, RecognizerProcess
 from cobot_drake.collab.task import TaskRules
 from cobot_drake.pomdp import DESPOT, DESPOTConfig
-from systems.activity_recognizer import ActivityRecognizer
-from systems.human_simulator import HumanSimulator
-from systems.robot_executor import RobotExecutor
-from systems.robot_planner import RobotPlanner
-from systems.task_scheduler import TaskScheduler
+from cobot_drake.systems.activity_recognizer import ActivityRecognizer
+from cobot_drake.systems.human_simulator import HumanSimulator
+from cobot_drake.systems.robot_executor import RobotExecutor
+from cobot_drake.systems.robot_planner import RobotPlanner
+from cobot_drake.systems.task_scheduler import TaskScheduler
 
 P = 0.05
 
@@ -160,7 +160,7 @@ def test_robot_executor_grasps_releases_and_cancels_on_a_warning():
 def test_the_arm_desired_state_is_the_executors_pose_at_every_step():
     """The plant reads the executor's desired state at every step; once the arm is still it is the
     pose kept for that stored state, and equal, bit for bit, to the pose computed afresh."""
-    from systems.robot_executor import desired_state
+    from cobot_drake.systems.robot_executor import desired_state
     ex = RobotExecutor(ExecutorProcess(Timing()), P)
     sim, ctx = _advance(ex, 0.1, task_info=TaskInfo(1, 0.0, True), recognized=Recognized(),
                         decision=Decision(1, 1, "graspPlanning", time_s=0.05))
