@@ -27,9 +27,9 @@ A pool's workers are never forked from this process: a parent that already runs 
 BLAS's threads can deadlock a fork. On Linux they are forked from multiprocessing's fork server,
 a fresh single-threaded process started once per process, which has loaded the engine and the
 runs' compiled kernels first (:mod:`.pool_worker`): a worker then starts in milliseconds, where a
-spawned one imports the package and loads the kernels itself (about 1.2 s here, and the parent
-had loaded the kernels once before, so that a cold cache compiles once). A pool whose
-environment is not the one the server started with spawns its workers, as do pools elsewhere.
+spawned one imports the package and loads the kernels itself (about 1.2 s here). A pool whose
+environment is not the one the server started with spawns its workers, as do pools elsewhere,
+once this process has loaded the kernels (so that a cold cache compiles once, not in each worker).
 A spawned worker's exit skips the final garbage collection (:mod:`.process_exit`): the pool's
 close waits for it, about half a second of each study otherwise; a forked one exits at once.
 """
