@@ -26,15 +26,22 @@ def _noop():
     return os.getpid()
 
 
-def _tree_rss_mib(pids) -> float:
-    total = 0
+def _memory_mib(pids) -> tuple[float, float]:
+    """(resident, proportional) MiB of processes ``pids`` together: the resident set counts the
+    pages a forked worker shares with its fork server in full, the proportional set its share."""
+    rss = pss = 0
     for pid in pids:
         try:
-            with open(f"/proc/{pid}/statm") as f:
-                total += int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+            with open(f"/proc/{pid}/smaps_rollup") as f:
+                for line in f:
+                    name, _, value = line.partition(":")
+                    if name == "Rss":
+                        rss += int(value.split()[0])
+                    elif name == "Pss":
+                        pss += int(value.split()[0])
         except OSError:
             pass
-    return total / 2 ** 20
+    return rss / 1024, pss / 1024
 
 
 def main(argv=None) -> int:
@@ -43,9 +50,9 @@ def main(argv=None) -> int:
     p.add_argument("--scenarios", type=int, default=4)
     p.add_argument("--tasks", type=int, default=10)
     args = p.parse_args(argv)
-    print(f"| executor | start-up and {4 * args.jobs} empty calls, s | workers' RSS MiB | experiment {args.scenarios} x "
-          f"{args.tasks} x 3 (runner) s |")
-    print("|---|---|---|---|")
+    print(f"| executor | start-up and {4 * args.jobs} empty calls, s | workers' resident MiB | workers' proportional "
+          f"MiB | experiment {args.scenarios} x {args.tasks} x 3 (runner) s |")
+    print("|---|---|---|---|---|")
     files = {}
     for label, cluster in (("local process pool (--jobs)", None), ("Dask LocalCluster (--cluster local:N)",
                                                                    f"local:{args.jobs}")):
@@ -53,7 +60,7 @@ def main(argv=None) -> int:
         with make_executor(args.jobs, cluster) as ex:
             pids = {pid for _, pid in ex.imap_unordered(_noop, [()] * (4 * args.jobs), progress=False)}
             start = time.perf_counter() - t0
-            rss = _tree_rss_mib(pids)
+            rss, pss = _memory_mib(pids)
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             run_experiment(ScenarioConfig(tasks=args.tasks), args.scenarios, Path(tmp), args.jobs, progress=False,
@@ -61,7 +68,7 @@ def main(argv=None) -> int:
             run = time.perf_counter() - t0
             files[label] = {str(q.relative_to(tmp)): q.read_bytes() for q in sorted(Path(tmp).rglob("*"))
                             if q.is_file() and q.name != ".lock"}
-        print(f"| {label} | {start:.1f} | {rss:.0f} ({len(pids)} processes) | {run:.1f} |")
+        print(f"| {label} | {start:.1f} | {rss:.0f} ({len(pids)} processes) | {pss:.0f} | {run:.1f} |")
     a, b = files.values()
     print(f"files identical: {a == b} ({len(a)} files)")
     return 0 if a == b else 1

@@ -11,9 +11,10 @@
 come back as they complete, each paired with its item, under one progress bar (tqdm, on stderr).
 
 The local pool is the default: it opens no ports and starts no scheduler or nanny processes; here
-it started in 0.3 s against the ``LocalCluster``'s 0.9 s, its worker holding 34 MiB against about
-60 MiB a Dask worker, and a small experiment ran about as fast on either (4.3 s and 3.8 s;
-``benchmarks/bench_executors.py`` measures both in one run). Both retry the runs of a lost worker: the
+its first start took 1.0–1.1 s (its fork server's load, below) against the ``LocalCluster``'s
+1.1–1.3 s, a worker's proportional share of memory was 28 MiB against about 47 MiB a Dask worker,
+and a small experiment after them took 3.9–4.0 s against 4.6 s (``benchmarks/bench_executors.py``
+measures both in one run). Both retry the runs of a lost worker: the
 pool by restarting itself (``BrokenProcessPool``) up to ``retries`` times, Dask through its
 scheduler (``distributed.scheduler.allowed-failures``). An exception raised by ``fn`` itself is
 not retried: it is re-raised here, as from a plain call.
