@@ -11,10 +11,10 @@
 come back as they complete, each paired with its item, under one progress bar (tqdm, on stderr).
 
 The local pool is the default: it opens no ports and starts no scheduler or nanny processes; here
-its first start took 1.0–1.1 s (its fork server's load, below) against the ``LocalCluster``'s
-1.1–1.3 s, a worker's proportional share of memory was 28 MiB against about 47 MiB a Dask worker,
-and a small experiment after them took 3.9–4.0 s against 4.6 s (``benchmarks/bench_executors.py``
-measures both in one run). Both retry the runs of a lost worker: the
+its first start took 1.0 s (its fork server's load of the engine, below) against the
+``LocalCluster``'s 0.9–1.1 s, a worker's proportional share of memory was 28 MiB against about
+47 MiB a Dask worker, and a small experiment after them took 2.9–3.3 s against 3.7–4.9 s
+(``benchmarks/bench_executors.py`` measures both in one run). Both retry the runs of a lost worker: the
 pool by restarting itself (``BrokenProcessPool``) up to ``retries`` times, Dask through its
 scheduler (``distributed.scheduler.allowed-failures``). An exception raised by ``fn`` itself is
 not retried: it is re-raised here, as from a plain call.
@@ -103,7 +103,7 @@ def _worker_threads():
 
 
 POOL_KERNELS = "COBOT_DRAKE_POOL_KERNELS"  # the kernels the fork server loads (its start's environment only)
-_server = {"environment": None, "kernels": ()}  # this process's fork server: os.environ and the kernels it started with
+_server = {"environment": None}  # os.environ as this process's fork server started with it
 
 
 def _ready() -> None:
@@ -133,20 +133,20 @@ def _start_server(kernels: tuple[str, ...], progress: bool) -> bool:
         return False
     finally:
         os.environ.pop(POOL_KERNELS, None)
-    _server.update(environment=environment, kernels=kernels)
+    _server["environment"] = environment
     return True
 
 
 def _worker_context(kernels: tuple[str, ...], progress: bool):
     """How a pool's workers start: forked from the fork server (Linux), started now if it is not,
-    while this process's environment is the one it started with; else spawned. Kernels that the
-    workers will not find loaded are compiled or loaded here first, so that a cold cache compiles
-    once, not in each worker."""
+    while this process's environment is the one it started with; else spawned, once this process
+    has compiled or loaded ``kernels`` (so that a cold cache compiles once, not in each worker).
+    Kernels that a running server did not load (a later pool's other planner) each forked worker
+    loads on first use, from the cache that the install step or an earlier use has filled."""
     if sys.platform.startswith("linux"):
         with _worker_threads():
             if _server["environment"] is None and _start_server(kernels, progress) or \
                     _server["environment"] == dict(os.environ):
-                _load_here(tuple(k for k in kernels if k not in _server["kernels"]), progress)
                 return multiprocessing.get_context("forkserver")
     _load_here(kernels, progress)
     return multiprocessing.get_context("spawn")

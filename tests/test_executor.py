@@ -108,6 +108,21 @@ def test_a_fork_server_that_cannot_start_leaves_the_workers_spawned(monkeypatch,
     assert loaded[1:] == [(("DESPOT",), " in the workers' fork server"), (("DESPOT",), "")]  # then here, said
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the fork server serves the pools on Linux")
+def test_a_running_servers_later_pool_loads_nothing_here(monkeypatch):
+    """Its workers fork from the server; a kernel it did not load, each loads on first use."""
+    loaded = []
+    monkeypatch.setattr(executor, "warm_up", lambda **kw: loaded.append(kw))
+    monkeypatch.setattr(executor, "prepare", lambda *a, **kw: loaded.append(a))
+    with executor._worker_threads():
+        monkeypatch.setitem(executor._server, "environment", dict(os.environ))
+    assert executor._worker_context(("POMCP",), progress=True).get_start_method() == "forkserver"
+    assert loaded == []
+    monkeypatch.setenv("COBOT_TEST_MARK", "another")  # another environment: spawned, once loaded here
+    assert executor._worker_context(("POMCP",), progress=True).get_start_method() == "spawn"
+    assert loaded == [(("POMCP",),)]
+
+
 def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
     with LocalPool(2, retries=2) as ex:
         got = dict(ex.imap_unordered(die_once, [(i, str(tmp_path)) for i in range(4)], progress=False))
