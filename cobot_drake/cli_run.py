@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 from cobot_drake.collab.metrics import TaskLog, task_columns, task_row, write_run_record
 
-from cobot_drake.pomdp.compiled import for_planners, prepare
+from cobot_drake.pomdp.compiled import prepare
 from cobot_drake.pomdp.usage import Parser, UsageError, check_writable
 
 from .cli_args import OVERVIEW, PROG, RUN_FIELDS, add_arguments
@@ -118,8 +118,8 @@ def run_single(cfg, out: Path, meshcat_live=False, record: Path | None = None, r
             tasks_file.flush()
             progress.update(1)
 
-        if cfg.robot == "proactive":
-            prepare(for_planners(cfg.planner.kind))  # its planner's kernels, before the clock (and any viewer's wait) starts
+        from cobot_drake.study.runs import planner_kernels
+        prepare(planner_kernels([cfg]))  # its planner's kernels, before the clock (and any viewer's wait) starts
         station = build_station(cfg, meshcat=meshcat, on_task=on_task)  # a bad model file fails here, writing nothing
     except BaseException:  # nothing written: the folders this run made go too
         for folder in made:
