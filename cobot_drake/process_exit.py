@@ -13,7 +13,8 @@ def skip_final_collection() -> None:
     exit, one pass after another as the modules are torn down, took about 0.4 s. Exit handlers,
     module teardown and the flushing of files still run; only reference cycles left among the
     frozen objects are not collected, which an exiting process need not do. Called by the
-    command's entry points, at each pool worker's start and by the test processes, never by a
+    command's entry points, at each pool worker's start, by the pools' fork server
+    (:mod:`cobot_drake.pool_worker`) and by the test processes, never by a
     library call: it changes nothing before the exit, but a program that embeds the package owns
     its own exit."""
     atexit.register(gc.freeze)
