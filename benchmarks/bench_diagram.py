@@ -46,6 +46,7 @@ from cobot_drake.cell import make_cell, scenario_runner  # noqa: E402
 from cobot_drake.collab.processes import ExecutorProcess  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.station import add_cell_plant, build_station  # noqa: E402
+from cobot_drake.systems._ports import StateSlot  # noqa: E402
 from cobot_drake.systems.robot_executor import desired_state  # noqa: E402
 
 
@@ -135,31 +136,36 @@ def plant_alone(cfg: ScenarioConfig, simulated_s: float, commands=None, state_lo
 
 
 class _Idle:
-    """A state Drake's copies share, as the stations' states (CheapCopy) are shared."""
+    """A state Drake's copies of a port's value share, as the stations' states (CheapCopy) are shared."""
 
     def __deepcopy__(self, memo):
+        return self
+
+    def fork(self):
         return self
 
 
 class _FloorSystem(LeafSystem):
     """One of the station's Python systems with its work taken out: the same abstract input
-    ports and tick; each tick it reads its inputs and stores a new state, as a process update does."""
+    ports, state slot (:class:`cobot_drake.systems._ports.StateSlot`) and tick; each tick it reads
+    its inputs and stores a new state, as a process update does."""
 
     def __init__(self, n_inputs: int, period: float):
         super().__init__()
         self.inputs = [self.DeclareAbstractInputPort(f"u{i}", AbstractValue.Make(_Idle())) for i in range(n_inputs)]
-        self.index = self.DeclareAbstractState(AbstractValue.Make(_Idle()))
+        self.slot = StateSlot(self, _Idle())
         self.DeclareAbstractOutputPort("y", lambda: AbstractValue.Make(_Idle()), self._out,
                                        prerequisites_of_calc={self.all_state_ticket()})
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
 
     def _out(self, context, output):
-        output.set_value(context.get_abstract_state(self.index).get_value())
+        output.set_value(self.slot.get(context))
 
     def _update(self, context, state):
         for port in self.inputs:
             port.Eval(context)
-        state.get_mutable_abstract_state(self.index).set_value(_Idle())
+        self.slot.get(context)
+        self.slot.put(context, state, _Idle())
 
 
 def framework_floor(cfg: ScenarioConfig, simulated_s: float) -> tuple[float, int]:

@@ -21,7 +21,7 @@ class ActivityRecognizer(LeafSystem):
         self._joints = self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
         self._body = abstract_input(self, "body", BodyView())
         self._truth = abstract_input(self, "ground_truth", HumanStep()) if self.oracle else None
-        k = abstract_state(self, RecognizerState(rng))
+        self.slot = k = abstract_state(self, RecognizerState(rng))
         process_update(self, process.period_s, k, self._step,
                        lambda ctx, s: process.quiet(s, self._body.Eval(ctx), ctx.get_time()))
         abstract_output(self, "recognized", Recognized(), lambda s: s.recognized, k)

@@ -22,7 +22,7 @@ class HumanSimulator(LeafSystem):
         super().__init__()
         self.process = process
         task_info, arm_status = abstract_input(self, "task_info", TaskInfo()), abstract_input(self, "arm_status", ArmStatus())
-        self.state_index = k = abstract_state(self, HumanState(human))
+        self.slot = k = abstract_state(self, HumanState(human))
         process_update(self, period, k, lambda ctx, s: process.update(s, task_info.Eval(ctx), arm_status.Eval(ctx),
                                                                       ctx.get_time()),
                        lambda ctx, s: process.quiet(s, task_info.Eval(ctx), ctx.get_time()))
@@ -33,5 +33,5 @@ class HumanSimulator(LeafSystem):
         state_vector_output(self, "joints", 3 * len(JOINTS), self._joints)
 
     def _joints(self, context, output):
-        output.SetFromVector(self.process.joints(context.get_abstract_state(self.state_index).get_value(),
+        output.SetFromVector(self.process.joints(self.slot.get(context),
                                                  context.get_time()))

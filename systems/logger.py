@@ -33,13 +33,13 @@ class ScenarioLogger(LeafSystem):
         self._decisions = abstract_input(self, "decisions", ())
         self._executed = abstract_input(self, "executed_actions", ())
         # an update at a tick reads what a publish at that tick would: the context before its updates
-        self.state_index = abstract_state(self, LoggerState())
-        process_update(self, period, self.state_index, self._log,
+        self.slot = abstract_state(self, LoggerState())
+        process_update(self, period, self.slot, self._log,
                        lambda ctx, s: logged_through(s.tasks, self._finished.Eval(ctx)))
 
     def tasks(self, context) -> tuple[TaskLog, ...]:
         """The tasks logged so far in the diagram's root ``context``."""
-        return self.GetMyContextFromRoot(context).get_abstract_state(self.state_index).get_value().tasks
+        return self.slot.get(self.GetMyContextFromRoot(context)).tasks
 
     def _log(self, context, s: LoggerState):
         finished = self._finished.Eval(context)

@@ -30,7 +30,7 @@ class RobotExecutor(LeafSystem):
         self._still_state, self._still_value = None, None  # the last stored state seen still, and its pose
         decision, recognized = abstract_input(self, "decision", Decision()), abstract_input(self, "recognized", Recognized())
         task_info = abstract_input(self, "task_info", TaskInfo())
-        self.state_index = k = abstract_state(self, process.new_state())
+        self.slot = k = abstract_state(self, process.new_state())
         process_update(self, period, k, lambda ctx, s: process.update(
             s, task_info.Eval(ctx), decision.Eval(ctx), recognized.Eval(ctx), ctx.get_time()),
             lambda ctx, s: process.quiet(s, task_info.Eval(ctx), decision.Eval(ctx), ctx.get_time()))
@@ -50,7 +50,7 @@ class RobotExecutor(LeafSystem):
         """The plant reads it at every step. Once a stored state's arm is still
         (:meth:`~cobot_drake.collab.processes.ExecutorProcess.still`), its pose is kept for that
         state: a stored state never changes, so the kept pose is the one computed again would be."""
-        s, t = context.get_abstract_state(self.state_index).get_value(), context.get_time()
+        s, t = self.slot.get(context), context.get_time()
         if s is not self._still_state:
             value = desired_state(self.process, s, t)
             if not self.process.still(s, t):

@@ -23,7 +23,7 @@ class RobotPlanner(LeafSystem):
         product_status = abstract_input(self, "product_status", ProductStatus())
         task_info = abstract_input(self, "task_info", TaskInfo())
         arm_status = abstract_input(self, "arm_status", ArmStatus())
-        self.state_index = k = abstract_state(self, PlannerState(robot))
+        self.slot = k = abstract_state(self, PlannerState(robot))
         process_update(self, period, k, lambda ctx, s: PlannerProcess.update(
             s, task_info.Eval(ctx), recognized.Eval(ctx), product_status.Eval(ctx), arm_status.Eval(ctx),
             ctx.get_time()), lambda ctx, s: PlannerProcess.quiet(s, task_info.Eval(ctx), recognized.Eval(ctx),
@@ -33,4 +33,4 @@ class RobotPlanner(LeafSystem):
         state_vector_output(self, "belief", self.n_states, self._belief)
 
     def _belief(self, context, output):
-        output.SetFromVector(np.asarray(context.get_abstract_state(self.state_index).get_value().robot.situation_belief))
+        output.SetFromVector(np.asarray(self.slot.get(context).robot.situation_belief))

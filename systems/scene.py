@@ -84,7 +84,7 @@ class Scene(LeafSystem):
         self._arm_status = abstract_input(self, "arm_status", ArmStatus())
         self._joints = self.DeclareVectorInputPort("joints", 3 * len(JOINTS))
         self.body_poses_port = self.DeclareAbstractInputPort("body_poses", AbstractValue.Make([RigidTransform()]))
-        self.state_index = k = abstract_state(self, _State())
+        self.slot = k = abstract_state(self, _State())
         process_update(self, period, k, self._update, self._quiet)
         abstract_output(self, "product_status", ProductStatus(), lambda s: s.product, k)
 
@@ -170,7 +170,7 @@ class Scene(LeafSystem):
         return tuple(out)
 
     def _output(self, context, output):
-        s = context.get_abstract_state(self.state_index).get_value()
+        s = self.slot.get(context)
         poses = FramePoseVector()
         for f, X in s.poses or self._initial_poses():
             poses.set_value(f, X)

@@ -16,7 +16,7 @@ class TaskScheduler(LeafSystem):
         super().__init__()
         self.rules, self.process = rules, Scheduler(rules)
         product_status = abstract_input(self, "product_status", ProductStatus())
-        self.state_index = k = abstract_state(self, SchedulerState())
+        self.slot = k = abstract_state(self, SchedulerState())
         process_update(self, period, k, lambda ctx, s: self.process.update(s, product_status.Eval(ctx), ctx.get_time()),
                        lambda ctx, s: self.process.quiet(s, product_status.Eval(ctx), ctx.get_time()))
         abstract_output(self, "task_info", TaskInfo(), lambda s: s.info, k)
@@ -24,6 +24,6 @@ class TaskScheduler(LeafSystem):
     def monitor(self, context):
         """For Simulator.set_monitor: end the run cleanly once every task has ended."""
         own = self.GetMyContextFromRoot(context)
-        if self.process.finished(own.get_abstract_state(self.state_index).get_value(), own.get_time()):
+        if self.process.finished(self.slot.get(own), own.get_time()):
             return EventStatus.ReachedTermination(self, f"all {self.rules.n_tasks} tasks ended")
         return EventStatus.DidNothing()

@@ -369,10 +369,16 @@ def test_one_diagram_simulated_twice_from_fresh_contexts_gives_the_same_logs():
     from cobot_drake.cell import scenario_runner
     cfg = ScenarioConfig(robot="proactive", tasks=3, seed=5)
     st = build_station(cfg)
-    first, _ = simulate(st)
-    second, _ = simulate(st, context=st.diagram.CreateDefaultContext())
+    first, earlier = simulate(st)
+    second, later = simulate(st, context=st.diagram.CreateDefaultContext())
     assert first == second == scenario_runner(cfg).run()
     assert st.cell.robot.learner.version == 0  # the declared robot is never the one that runs
+    assert list(st.logger.tasks(earlier.get_context())) == first  # the first run's Context still reads its states
+    slots = [s for s in st.diagram.GetSystems() if hasattr(s, "slot")]
+    assert len(slots) == 7
+    for system in slots:  # each Context holds its state and at most the one stored after it, however long the run
+        own = system.GetMyContextFromRoot(later.get_context())
+        assert len(own.get_abstract_parameter(system.slot.store_index).get_value().objects) <= 2, system.get_name()
 
 
 def test_the_human_alone_station_has_every_robots_ports_and_exports_them():

@@ -130,7 +130,7 @@ def test_proactive_planner_reads_the_task_clock_and_reports_situations():
     assert planner.states == robot.situations and len(belief) == 11 and len(d.belief) == 11
     assert belief.sum() == pytest.approx(1.0) and planner.states[int(np.argmax(belief))] == d.estimate
     earlier = [i for i, s in enumerate(m.states) if s.endswith("@early") or s.endswith("@middle")]
-    robot_now = ctx.get_abstract_state(0).get_value().robot
+    robot_now = planner.slot.get(ctx).robot
     assert robot_now.belief[earlier].sum() == 0.0  # the clock said late, and the phase is observed exactly
 
 
@@ -169,7 +169,7 @@ def test_the_arm_desired_state_is_the_executors_pose_at_every_step():
         if k == 150:  # then a grasp, after the planned pose was reached
             ex.GetInputPort("decision").FixValue(ctx, Decision(1, 2, "grasp", time_s=k * P))
         sim.AdvanceTo(k * P)
-        stored = ctx.get_abstract_state(ex.state_index).get_value()
+        stored = ex.slot.get(ctx)
         assert np.array_equal(port.Eval(ctx), desired_state(ex.process, stored, ctx.get_time())), k
         kept += ex._still_state is stored
     assert 100 < kept < 497  # kept while still, computed while moving
@@ -192,17 +192,32 @@ def test_a_stored_state_never_changes_and_a_cloned_context_runs_on_its_own():
     changed by the ticks that follow."""
     sched = TaskScheduler(TaskRules(2, Timing()), period=P)
     sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
-    k = sched.state_index
-    before = ctx.get_abstract_state(k).get_value()
+    slot = sched.slot
+    before = slot.get(ctx)
     seen = (before.info, before.ended_at)
     twin = ctx.Clone()
     sched.GetInputPort("product_status").FixValue(ctx, ProductStatus(1, "green_robot", "success", 0.25))
     sim.AdvanceTo(0.4)
-    after = ctx.get_abstract_state(k).get_value()
+    after = slot.get(ctx)
     assert after is not before and after.info.outcome == "success"
     assert (before.info, before.ended_at) == seen and before.info.outcome is None  # the read one, unchanged
-    assert twin.get_abstract_state(k).get_value() is before  # the clone kept what it had
+    assert slot.get(twin) is before  # the clone kept what it had
     other = Simulator(sched, twin)
     other.AdvanceTo(0.4)  # its own input (no product placed) and its own ticks
-    assert twin.get_abstract_state(k).get_value().info.outcome is None
-    assert ctx.get_abstract_state(k).get_value() is after
+    assert slot.get(twin).info.outcome is None
+    assert slot.get(ctx) is after
+
+
+def test_a_state_copied_without_the_contexts_parameters_is_an_error_naming_the_system():
+    """A Context's state names stored states that its parameters hold; a state set from another
+    Context without them cannot be read, and says so."""
+    sched = TaskScheduler(TaskRules(2, Timing()), period=P)
+    sched.set_name("task_scheduler")
+    sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
+    stranger = sched.CreateDefaultContext()
+    stranger.SetAbstractState(sched.slot.index, ctx.get_abstract_state(sched.slot.index).get_value())  # its state only
+    sched.slot.get(sched.CreateDefaultContext())  # another key read last
+    with pytest.raises(RuntimeError, match="task_scheduler: .* its parameters do not hold"):
+        sched.slot.get(stranger)
+    stranger.SetStateAndParametersFrom(ctx)
+    assert sched.slot.get(stranger) is sched.slot.get(ctx)
