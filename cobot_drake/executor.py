@@ -53,6 +53,20 @@ class ExecutorError(RuntimeError):
     """The executor cannot run (a cluster that cannot be reached, workers that keep dying)."""
 
 
+# a pool's worker imports the script that started it first (Python's multiprocessing); so a script
+# of one's own must start a study under this guard, or each worker starts the study again
+MAIN_GUARD = 'if __name__ == "__main__":'
+
+
+def refuse_while_a_worker_imports() -> None:
+    """An :class:`ExecutorError` if this process is a pool's worker still importing the script
+    that started the pool: a study begun there would start again in every worker (and each would
+    find its output folder held by the script that started them)."""
+    if getattr(multiprocessing.current_process(), "_inheriting", False):
+        raise ExecutorError("a study was started while one of its worker processes imported the script that "
+                            f"started it: call it under `{MAIN_GUARD}`, since each worker imports that script first")
+
+
 class _Lines:
     """A stream for tqdm when stderr is not a terminal (a CI log, a file): each refresh becomes a
     line of its own instead of a carriage-return overwrite."""
@@ -221,7 +235,8 @@ class LocalPool:
                     todo = list(pending.values())
                     if attempts > self.retries:
                         raise ExecutorError(f"worker processes died {attempts} times; {len(todo)} runs not done "
-                                            f"(out of memory? try fewer --jobs)") from None
+                                            f"(out of memory? try fewer --jobs; from a script of your own, start "
+                                            f"the study under `{MAIN_GUARD}`)") from None
                     bar.write(f"a worker process died; running its {len(todo)} unfinished runs again "
                               f"({attempts}/{self.retries})", file=sys.stderr)
                 except BaseException:
@@ -343,6 +358,7 @@ def make_executor(jobs: int = 1, cluster: str | None = None, kernels: tuple[str,
     N, default ``jobs``); anything else the address of a running Dask scheduler. ``kernels``, the
     compiled kernels the runs plan with, are loaded before the first run where the runs execute
     (for a cluster, here first: a cold cache compiles once), said so on stderr if ``progress``."""
+    refuse_while_a_worker_imports()
     if cluster is None:
         return InProcess(kernels, progress) if int(jobs) <= 1 else LocalPool(jobs, kernels=kernels, progress=progress)
     check_cluster(cluster)

@@ -123,6 +123,26 @@ def test_a_running_servers_later_pool_loads_nothing_here(monkeypatch):
     assert loaded == [(("POMCP",),)]
 
 
+def test_a_script_that_starts_a_study_unguarded_is_told_to_guard_it(tmp_path):
+    """Each worker imports the script that started its pool; one that starts a study at import
+    starts it again in every worker. There the study is refused, naming the guard (not "another
+    experiment is writing", the script itself holding the folder), and so is the script's call."""
+    script = tmp_path / "mine.py"
+    script.write_text("from pathlib import Path\n"
+                      "from cobot_drake.scenario import ScenarioConfig\n"
+                      "from cobot_drake.study import run_experiment\n"
+                      f"run_experiment(ScenarioConfig(tasks=1), 2, Path({str(tmp_path / 'out')!r}), 2, progress=False,"
+                      " engine='runner')\n")
+    root = Path(__file__).resolve().parents[1]
+    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "PYTHONPATH": str(root)})
+    assert proc.returncode == 1
+    guard = 'if __name__ == "__main__":'
+    assert f"one of its worker processes imported the script that started it: call it under `{guard}`" in proc.stderr
+    assert "is writing to" not in proc.stderr  # the lock held by the script itself
+    assert proc.stderr.rstrip().splitlines()[-1].endswith(f"from a script of your own, start the study under `{guard}`)")
+
+
 def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
     with LocalPool(2, retries=2) as ex:
         got = dict(ex.imap_unordered(die_once, [(i, str(tmp_path)) for i in range(4)], progress=False))

@@ -22,6 +22,8 @@ def output_folder(out: Path):
     none behind and a rerun resumes. Re-entrant within one process."""
     import errno
     import fcntl
+    from ..executor import refuse_while_a_worker_imports
+    refuse_while_a_worker_imports()  # in a worker importing its script, this folder is held by that script
     out = Path(out)
     try:
         out.mkdir(parents=True, exist_ok=True)
