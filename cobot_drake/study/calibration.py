@@ -339,7 +339,9 @@ EXPLANATIONS = (
      "(6.4 s [4.5-8.5]) and failed lifts (7.6 s) are in the mix: the logs' reactive runs had 2 failed lifts in 49 there, "
      "their alone runs 10 in 27. Tried, over 90 scenarios: lifts in tasks 1-10 failing 4 % of the time (third quartile "
      "7.0 s, and the alone and pooled success rows out), the spreads of tasks 1-10 halved (7.4 s), her steps slowing "
-     "over the shift (6.9 s, with three other rows out). One human serves every condition (AUTHORS-LOGS §6), so the "
+     "over the shift (6.9 s, with three other rows out). In tasks 1-10, 34 % of our gaps exceed 6.75 s; her evaluating "
+     "looks at their logged length put 41 % of theirs above it (45 % of that log-normal), and with no failed lift at all 27 % would still exceed "
+     "it. One human serves every condition (AUTHORS-LOGS §6), so the "
      "difference is reported, not fitted away with a rule of one condition."),
     ("world: her first grasp attempt", "Her first attempt comes at her first look (about 5 s in) or one look later "
      "(about 11 s), so the median of a block sits on whichever side holds half of them; it moves with the normal "
