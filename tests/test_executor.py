@@ -140,7 +140,8 @@ def test_a_script_that_starts_a_study_unguarded_is_told_to_guard_it(tmp_path):
     guard = 'if __name__ == "__main__":'
     assert f"one of its worker processes imported the script that started it: call it under `{guard}`" in proc.stderr
     assert "is writing to" not in proc.stderr  # the lock held by the script itself
-    assert proc.stderr.rstrip().splitlines()[-1].endswith(f"from a script of your own, start the study under `{guard}`)")
+    last = proc.stderr.rstrip().splitlines()[-1]
+    assert last.endswith(f"from a script of your own, start the study under `{guard}`)")
 
 
 def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):

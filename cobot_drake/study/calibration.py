@@ -340,9 +340,9 @@ EXPLANATIONS = (
      "their alone runs 10 in 27. Tried, over 90 scenarios: lifts in tasks 1-10 failing 4 % of the time (third quartile "
      "7.0 s, and the alone and pooled success rows out), the spreads of tasks 1-10 halved (7.4 s), her steps slowing "
      "over the shift (6.9 s, with three other rows out). In tasks 1-10, 34 % of our gaps exceed 6.75 s; her evaluating "
-     "looks at their logged length put 41 % of theirs above it (45 % of that log-normal), and with no failed lift at all 27 % would still exceed "
-     "it. One human serves every condition (AUTHORS-LOGS §6), so the "
-     "difference is reported, not fitted away with a rule of one condition."),
+     "looks at their logged length put 41 % of theirs above it (45 % of that log-normal), and with no failed lift "
+     "at all 27 % would still exceed it. One human serves every condition (AUTHORS-LOGS §6), so the difference is "
+     "reported, not fitted away with a rule of one condition."),
     ("world: her first grasp attempt", "Her first attempt comes at her first look (about 5 s in) or one look later "
      "(about 11 s), so the median of a block sits on whichever side holds half of them; it moves with the normal "
      "worker's P(idle | Evaluating). At 0.31 (idle: 0.2) tasks 11-20 give 6.5-6.6 s against at least 6.66; at 0.37 "
