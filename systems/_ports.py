@@ -17,15 +17,23 @@ _KEYS = itertools.count(1)  # the key of every state stored in this process: eac
 class _Store:
     """The process states that a Context's keys name, held as one of its abstract parameters:
     so :meth:`Context.Clone` copies it with the keys, and no update event copies it (Drake copies
-    a system's State around each of its unrestricted updates, not its parameters)."""
+    a system's State around each of its unrestricted updates, not its parameters). The declared
+    store (``model``) is copied into each new Context, holding the declared state alone (key 0);
+    a store that has held a run's states is copied when its Context is (a clone), and the copy
+    holds forks of them
+    (:meth:`~cobot_drake.collab.task.CheapCopy.fork`), so the clone draws from random generators
+    of its own, each where the original's was."""
 
-    __slots__ = ("objects",)
+    __slots__ = ("objects", "slot", "model")
 
-    def __init__(self, objects: dict):
-        self.objects = objects
+    def __init__(self, objects: dict, slot: "StateSlot", model: bool = False):
+        self.objects, self.slot, self.model = objects, slot, model
 
     def __deepcopy__(self, memo):
-        return _Store(dict(self.objects))  # a cloned Context names the same states; its own from then on
+        if self.model or self.objects.keys() <= {0.0}:  # a new Context's: its initialization forks the declared state
+            return _Store(dict(self.objects), self.slot)
+        self.slot.diverged()  # the same keys now name other objects in the clone
+        return _Store({key: value.fork() for key, value in self.objects.items()}, self.slot)
 
 
 class StateSlot:
@@ -37,15 +45,23 @@ class StateSlot:
     names and the state an update has just stored, so it stays two objects long however long the
     run. A run starts from a fork of ``value`` (:meth:`~cobot_drake.collab.task.CheapCopy.fork`),
     so every Context starts from the same value and none shares a random generator with another;
-    a Context not yet initialized reads ``value`` itself."""
+    a Context not yet initialized reads ``value`` itself. A clone of a Context holds forks of its
+    states under the same keys (:class:`_Store`), so from the first clone on this slot reads every
+    state from its Context's store; until then it keeps the last state it read (no key names two
+    objects), which spares an ordinary tick the store's lookup."""
 
     def __init__(self, system, value):
         self.system = system
         self.index = system.DeclareAbstractState(AbstractValue.Make(0.0))
-        self.store_index = system.DeclareAbstractParameter(AbstractValue.Make(_Store({0.0: value})))
-        self._key, self._value = 0.0, value  # the last key read, and what it names (keys are never reused)
+        self.store_index = system.DeclareAbstractParameter(AbstractValue.Make(_Store({0.0: value}, self, model=True)))
+        self._key, self._value = 0.0, value  # the last key read, and what it names
+        self._cached = True
         system.DeclareInitializationUnrestrictedUpdateEvent(lambda context, state: self.put(context, state,
                                                                                           value.fork()))
+
+    def diverged(self) -> None:
+        """A Context was cloned: a key may now name different objects in different Contexts."""
+        self._cached, self._key, self._value = False, None, None
 
     def get(self, context):
         """The state that ``context`` (this system's own) holds."""
@@ -57,7 +73,8 @@ class StateSlot:
             raise RuntimeError(f"{self.system.get_name()}: the Context's state names a stored state (key {key:g}) "
                                "its parameters do not hold: its state was set from another Context without that "
                                "Context's parameters (copy both, as SetStateAndParametersFrom does)")
-        self._key, self._value = key, value
+        if self._cached:
+            self._key, self._value = key, value
         return value
 
     def put(self, context, state, value) -> None:

@@ -26,8 +26,9 @@ WHO = {"green_human": "human", "green_robot": "robot"}  # which green container,
 class CheapCopy:
     """Mixin for process states. A state stored in a Context is never changed: an update changes
     a :meth:`thaw` of it and stores that. So a copy of it (``copy.deepcopy``, as a port's value is
-    copied) shares the stored object, and a Context's clone shares its states as the Context's own
-    history does (the systems store them by key: :class:`cobot_drake.systems._ports.StateSlot`). Messages are frozen, so a thaw only
+    copied) shares the stored object, and a Context's history shares what its states leave alone
+    (the systems store them by key; a Context's clone holds forks of them:
+    :class:`cobot_drake.systems._ports.StateSlot`). Messages are frozen, so a thaw only
     duplicates what :meth:`_copy_mutable` says. A run starts from a :meth:`fork` of the state a
     system declares, which shares nothing a run changes (random generators, what a robot learns),
     so one diagram simulated twice from fresh Contexts gives the same results."""

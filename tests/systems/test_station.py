@@ -379,6 +379,30 @@ def test_one_diagram_simulated_twice_from_fresh_contexts_gives_the_same_logs():
     for system in slots:  # each Context holds its state and at most the one stored after it, however long the run
         own = system.GetMyContextFromRoot(later.get_context())
         assert len(own.get_abstract_parameter(system.slot.store_index).get_value().objects) <= 2, system.get_name()
+        assert system.slot._cached  # no run cloned a Context: each slot still reads a tick from its last state
+
+
+def test_a_context_cloned_mid_run_finishes_the_run_on_its_own():
+    """A clone of a running diagram's Context reads the states its keys name after the original
+    has moved on and dropped them, and both finish with the logs of an unbroken run."""
+    from pydrake.systems.analysis import InitializeParams, Simulator
+    from pydrake.systems.framework import EventStatus
+    cfg = ScenarioConfig(robot="proactive", tasks=3, seed=5)
+    st = build_station(cfg)
+
+    def finish(context):  # go on from where the Context is: its initialization is behind it
+        sim = Simulator(st.diagram, context)
+        sim.set_monitor(lambda root: st.scheduler.monitor(root) if len(st.logger.tasks(root)) == cfg.tasks
+                        else EventStatus.DidNothing())
+        sim.Initialize(InitializeParams(suppress_initialization_events=True))
+        sim.AdvanceTo(200.0)
+        return list(st.logger.tasks(context))
+    sim = Simulator(st.diagram, st.diagram.CreateDefaultContext())
+    sim.Initialize()
+    sim.AdvanceTo(40.0)  # into the second task
+    twin = sim.get_context().Clone()
+    first = finish(sim.get_context())
+    assert len(first) == cfg.tasks and finish(twin) == first == simulate(st)[0]
 
 
 def test_the_human_alone_station_has_every_robots_ports_and_exports_them():

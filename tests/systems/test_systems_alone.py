@@ -187,21 +187,23 @@ def test_the_model_recognizer_reads_no_ground_truth():
 
 
 def test_a_stored_state_never_changes_and_a_cloned_context_runs_on_its_own():
-    """Drake's copies of abstract state share the stored object (CheapCopy): each update stores
-    a changed thaw of it, so a state read from a Context, or a clone of the Context, is never
-    changed by the ticks that follow."""
+    """Each update stores a changed thaw of the stored state (CheapCopy) under a new key, so a
+    state read from a Context is never changed by the ticks that follow; a clone of the Context
+    holds forks of its states and runs on its own."""
     sched = TaskScheduler(TaskRules(2, Timing()), period=P)
     sim, ctx = _advance(sched, 0.2, product_status=ProductStatus())
     slot = sched.slot
     before = slot.get(ctx)
     seen = (before.info, before.ended_at)
     twin = ctx.Clone()
+    assert slot.get(twin) is not before and slot.get(ctx) is before  # read at once: the clone's own fork
     sched.GetInputPort("product_status").FixValue(ctx, ProductStatus(1, "green_robot", "success", 0.25))
     sim.AdvanceTo(0.4)
     after = slot.get(ctx)
     assert after is not before and after.info.outcome == "success"
     assert (before.info, before.ended_at) == seen and before.info.outcome is None  # the read one, unchanged
-    assert slot.get(twin) is before  # the clone kept what it had
+    kept = slot.get(twin)  # the clone kept what it had: a fork of it
+    assert kept is not before and (kept.info, kept.ended_at) == seen
     other = Simulator(sched, twin)
     other.AdvanceTo(0.4)  # its own input (no product placed) and its own ticks
     assert slot.get(twin).info.outcome is None
@@ -219,5 +221,5 @@ def test_a_state_copied_without_the_contexts_parameters_is_an_error_naming_the_s
     sched.slot.get(sched.CreateDefaultContext())  # another key read last
     with pytest.raises(RuntimeError, match="task_scheduler: .* its parameters do not hold"):
         sched.slot.get(stranger)
-    stranger.SetStateAndParametersFrom(ctx)
-    assert sched.slot.get(stranger) is sched.slot.get(ctx)
+    stranger.SetStateAndParametersFrom(ctx)  # a fork of each stored state, under the same keys
+    assert sched.slot.get(stranger).info == sched.slot.get(ctx).info
