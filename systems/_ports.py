@@ -54,27 +54,28 @@ class StateSlot:
         self.system = system
         self.index = system.DeclareAbstractState(AbstractValue.Make(0.0))
         self.store_index = system.DeclareAbstractParameter(AbstractValue.Make(_Store({0.0: value}, self, model=True)))
-        self._key, self._value = 0.0, value  # the last key read, and what it names
+        self._last = (0.0, value)  # the last key read and what it names, one tuple: read whole, as threads may
         self._cached = True
         system.DeclareInitializationUnrestrictedUpdateEvent(lambda context, state: self.put(context, state,
                                                                                           value.fork()))
 
     def diverged(self) -> None:
         """A Context was cloned: a key may now name different objects in different Contexts."""
-        self._cached, self._key, self._value = False, None, None
+        self._cached, self._last = False, (None, None)
 
     def get(self, context):
         """The state that ``context`` (this system's own) holds."""
         key = context.get_abstract_state(self.index).get_value()
-        if key == self._key:
-            return self._value
+        last_key, last = self._last
+        if key == last_key:
+            return last
         value = context.get_abstract_parameter(self.store_index).get_value().objects.get(key)
         if value is None:
             raise RuntimeError(f"{self.system.get_name()}: the Context's state names a stored state (key {key:g}) "
                                "its parameters do not hold: its state was set from another Context without that "
                                "Context's parameters (copy both, as SetStateAndParametersFrom does)")
         if self._cached:
-            self._key, self._value = key, value
+            self._last = (key, value)
         return value
 
     def put(self, context, state, value) -> None:

@@ -27,7 +27,7 @@ class RobotExecutor(LeafSystem):
     def __init__(self, process: ExecutorProcess, period: float):
         super().__init__()
         self.process = process
-        self._still_state, self._still_value = None, None  # the last stored state seen still, and its pose
+        self._still = (None, None)  # the last stored state seen still, and its pose: one tuple, read whole
         decision, recognized = abstract_input(self, "decision", Decision()), abstract_input(self, "recognized", Recognized())
         task_info = abstract_input(self, "task_info", TaskInfo())
         self.slot = k = abstract_state(self, process.new_state())
@@ -51,10 +51,11 @@ class RobotExecutor(LeafSystem):
         (:meth:`~cobot_drake.collab.processes.ExecutorProcess.still`), its pose is kept for that
         state: a stored state never changes, so the kept pose is the one computed again would be."""
         s, t = self.slot.get(context), context.get_time()
-        if s is not self._still_state:
+        still, pose = self._still
+        if s is not still:
             value = desired_state(self.process, s, t)
             if not self.process.still(s, t):
                 output.SetFromVector(value)
                 return
-            self._still_state, self._still_value = s, value
-        output.SetFromVector(self._still_value)
+            self._still, pose = (s, value), value
+        output.SetFromVector(pose)

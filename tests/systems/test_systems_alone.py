@@ -171,7 +171,7 @@ def test_the_arm_desired_state_is_the_executors_pose_at_every_step():
         sim.AdvanceTo(k * P)
         stored = ex.slot.get(ctx)
         assert np.array_equal(port.Eval(ctx), desired_state(ex.process, stored, ctx.get_time())), k
-        kept += ex._still_state is stored
+        kept += ex._still[0] is stored
     assert 100 < kept < 497  # kept while still, computed while moving
 
 
