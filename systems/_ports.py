@@ -18,19 +18,19 @@ class _Store:
     """The process states that a Context's keys name, held as one of its abstract parameters:
     so :meth:`Context.Clone` copies it with the keys, and no update event copies it (Drake copies
     a system's State around each of its unrestricted updates, not its parameters). The declared
-    store (``model``) is copied into each new Context, holding the declared state alone (key 0);
+    store is copied into each new Context, holding the declared state alone (key 0);
     a store that has held a run's states is copied when its Context is (a clone), and the copy
     holds forks of them
     (:meth:`~cobot_drake.collab.task.CheapCopy.fork`), so the clone draws from random generators
     of its own, each where the original's was."""
 
-    __slots__ = ("objects", "slot", "model")
+    __slots__ = ("objects", "slot")
 
-    def __init__(self, objects: dict, slot: "StateSlot", model: bool = False):
-        self.objects, self.slot, self.model = objects, slot, model
+    def __init__(self, objects: dict, slot: "StateSlot"):
+        self.objects, self.slot = objects, slot
 
     def __deepcopy__(self, memo):
-        if self.model or self.objects.keys() <= {0.0}:  # a new Context's: its initialization forks the declared state
+        if self.objects.keys() <= {0.0}:  # the declared store, or a new Context's: its initialization forks the state
             return _Store(dict(self.objects), self.slot)
         self.slot.diverged()  # the same keys now name other objects in the clone
         return _Store({key: value.fork() for key, value in self.objects.items()}, self.slot)
@@ -53,7 +53,7 @@ class StateSlot:
     def __init__(self, system, value):
         self.system = system
         self.index = system.DeclareAbstractState(AbstractValue.Make(0.0))
-        self.store_index = system.DeclareAbstractParameter(AbstractValue.Make(_Store({0.0: value}, self, model=True)))
+        self.store_index = system.DeclareAbstractParameter(AbstractValue.Make(_Store({0.0: value}, self)))
         self._last = (0.0, value)  # the last key read and what it names, one tuple: read whole, as threads may
         self._cached = True
         system.DeclareInitializationUnrestrictedUpdateEvent(lambda context, state: self.put(context, state,
