@@ -25,8 +25,6 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.analysis import Simulator, SimulatorStatus
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantValueSource
-from pydrake.common.value import AbstractValue
 
 from .cell import make_cell
 from .collab.arm_motion import ArmPoses
@@ -38,6 +36,7 @@ from .collab.config import shipped_models_dir
 from .resources import add_shipped_model, make_parser
 from .scenario import ScenarioConfig
 from .systems.activity_recognizer import ActivityRecognizer
+from .systems.constant_source import ConstantAbstractSource
 from .systems.human_simulator import HumanSimulator
 from .systems.logger import ScenarioLogger
 from .systems.robot_executor import RobotExecutor
@@ -177,7 +176,7 @@ def add_station(builder, cfg: ScenarioConfig, on_task=None, illustration: bool =
         if sees.oracle:
             builder.Connect(human_sim.GetOutputPort("ground_truth"), sees.GetInputPort("ground_truth"))
     else:  # the null robot: nothing recognises her
-        sees = builder.AddNamedSystem("nothing_recognized", ConstantValueSource(AbstractValue.Make(Recognized())))
+        sees = builder.AddNamedSystem("nothing_recognized", ConstantAbstractSource(Recognized()))
     sees_port = sees.get_output_port()
     systems = {"task_scheduler": scheduler, "human_simulator": human_sim, "scene": scene, "robot_executor": executor,
                "robot_planner": planner, "recognized_by": sees}

@@ -223,3 +223,37 @@ def test_a_state_copied_without_the_contexts_parameters_is_an_error_naming_the_s
         sched.slot.get(stranger)
     stranger.SetStateAndParametersFrom(ctx)  # a fork of each stored state, under the same keys
     assert sched.slot.get(stranger).info == sched.slot.get(ctx).info
+
+
+
+def test_a_constant_source_is_computed_once_however_often_its_reader_ticks():
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
+    from pydrake.common.value import AbstractValue
+    from cobot_drake.systems.constant_source import ConstantAbstractSource
+
+    class Counted(ConstantAbstractSource):  # counts each computation of its port (each reads the value)
+        computed = 0
+
+        @property
+        def value(self):
+            type(self).computed += 1
+            return self._value
+
+        @value.setter
+        def value(self, v):
+            self._value = v
+
+    class Reader(LeafSystem):
+        def __init__(self):
+            super().__init__()
+            self.seen = []
+            self.port = self.DeclareAbstractInputPort("value", AbstractValue.Make(object()))
+            self.DeclarePeriodicPublishEvent(P, 0.0, lambda ctx: self.seen.append(self.port.Eval(ctx)))
+
+    value = Recognized(task=3, step=2, gesture="idle")
+    builder = DiagramBuilder()
+    source, reader = builder.AddSystem(Counted(value)), builder.AddSystem(Reader())
+    builder.Connect(source.get_output_port(), reader.get_input_port())
+    Simulator(builder.Build()).AdvanceTo(1.0)
+    assert len(reader.seen) == 21 and all(v == value for v in reader.seen)
+    assert Counted.computed == 1  # Drake's ConstantValueSource copies its value again at each tick
