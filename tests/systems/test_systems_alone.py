@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import EventStatus
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import DiagramBuilder, EventStatus, LeafSystem
 
 from cobot_drake.collab.har import GESTURES, JOINTS, GestureClassifier, Person, pose
 from cobot_drake.collab.human import Human
@@ -16,6 +17,7 @@ from cobot_drake.collab.processes import ExecutorProcess, HumanProcess, Recogniz
 from cobot_drake.collab.task import TaskRules
 from cobot_drake.pomdp import DESPOT, DESPOTConfig
 from cobot_drake.systems.activity_recognizer import ActivityRecognizer
+from cobot_drake.systems.constant_source import ConstantAbstractSource
 from cobot_drake.systems.human_simulator import HumanSimulator
 from cobot_drake.systems.robot_executor import RobotExecutor
 from cobot_drake.systems.robot_planner import RobotPlanner
@@ -225,12 +227,7 @@ def test_a_state_copied_without_the_contexts_parameters_is_an_error_naming_the_s
     assert sched.slot.get(stranger).info == sched.slot.get(ctx).info
 
 
-
 def test_a_constant_source_is_computed_once_however_often_its_reader_ticks():
-    from pydrake.systems.framework import DiagramBuilder, LeafSystem
-    from pydrake.common.value import AbstractValue
-    from cobot_drake.systems.constant_source import ConstantAbstractSource
-
     class Counted(ConstantAbstractSource):  # counts each computation of its port (each reads the value)
         computed = 0
 
