@@ -219,20 +219,23 @@ class LocalPool:
             todo, attempts = list(items), 0
             while todo:
                 pool = self._new_pool()
-                with _worker_threads():  # a pool starts its workers as work is submitted
-                    pending = {pool.submit(fn, *item): item for item in todo}
+                pending, done = {}, set()  # future -> index into todo; the indices yielded
                 try:
+                    with _worker_threads():  # a pool starts its workers as work is submitted
+                        for i, item in enumerate(todo):  # a worker may die before the last is in
+                            pending[pool.submit(fn, *item)] = i
                     while pending:
                         finished, _ = wait(pending, return_when=FIRST_COMPLETED)
                         for f in finished:
                             result = f.result()  # a worker's own error is re-raised here
-                            item = pending.pop(f)
+                            i = pending.pop(f)
+                            done.add(i)
                             bar.update(1)
-                            yield item, result
+                            yield todo[i], result
                     todo = []
                 except BrokenProcessPool:  # a worker died (killed, out of memory): run what is left again
                     attempts += 1
-                    todo = list(pending.values())
+                    todo = [item for i, item in enumerate(todo) if i not in done]
                     if attempts > self.retries:
                         raise ExecutorError(f"worker processes died {attempts} times; {len(todo)} runs not done "
                                             f"(out of memory? try fewer --jobs; from a script of your own, start "

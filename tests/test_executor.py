@@ -151,6 +151,31 @@ def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
     assert (tmp_path / "died-1").exists()
 
 
+def test_a_worker_lost_while_the_runs_are_submitted_has_them_retried(monkeypatch):
+    """A worker that dies before the last run is submitted breaks the pool at a submit (a script's
+    worker dying at its import does): every run is still done, once each."""
+    from concurrent.futures.process import BrokenProcessPool
+    new_pool, broken = LocalPool._new_pool, []
+
+    def breaking_at_the_second_submit(self):
+        pool = new_pool(self)
+        if not broken:  # the first pool only
+            broken.append(pool)
+            submit, calls = pool.submit, []
+
+            def submit_once(*args, **kwargs):
+                calls.append(args)
+                if len(calls) == 2:
+                    raise BrokenProcessPool("a child process terminated abruptly")
+                return submit(*args, **kwargs)
+            pool.submit = submit_once
+        return pool
+    monkeypatch.setattr(LocalPool, "_new_pool", breaking_at_the_second_submit)
+    with LocalPool(2, retries=2) as ex:
+        got = list(ex.imap_unordered(square, [(i,) for i in range(5)], progress=False))
+    assert broken and sorted(got) == [((i,), i * i) for i in range(5)]
+
+
 def test_one_job_runs_in_this_process_in_order():
     """One job and no cluster: no worker to start, the runs execute here, one after the other (the
     files are a cluster's: the two-worker test below)."""
