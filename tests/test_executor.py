@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 import textwrap
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import pytest
@@ -154,7 +155,6 @@ def test_local_pool_retries_the_runs_of_a_lost_worker(tmp_path):
 def test_a_worker_lost_while_the_runs_are_submitted_has_them_retried(monkeypatch):
     """A worker that dies before the last run is submitted breaks the pool at a submit (a script's
     worker dying at its import does): every run is still done, once each."""
-    from concurrent.futures.process import BrokenProcessPool
     new_pool, broken = LocalPool._new_pool, []
 
     def breaking_at_the_second_submit(self):
