@@ -176,3 +176,22 @@ def test_the_timing_a_scenario_changes_is_checked_again(tmp_path):
     assert world_timing(cfg).lift_after == 33.0 and check_world(dataclasses.replace(cfg, robot="reactive"))
     with pytest.raises(ConfigError, match=r"field 'robot.lift_after': a take-over could never lift"):
         check_world(cfg)
+
+
+def test_a_models_folder_prices_what_the_proactive_robot_plans_with(tmp_path):
+    """The warning-price diagnostic (benchmarks/bench_warning_price.py) rests on this: a reward
+    table in the scenario's models folder is the one the timed robot's model is built from."""
+    import numpy as np
+    from cobot_drake.cell import RobotStreams, make_robot, world_timing
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    from bench_warning_price import break_even, priced_models, task_price
+
+    def robot(cfg):
+        streams = RobotStreams(*(np.random.default_rng(k) for k in range(3)))
+        return make_robot(cfg, world_timing(cfg), streams)
+
+    priced = ScenarioConfig(tasks=1, models_dir=str(priced_models(6.0, tmp_path / "models")))
+    assert robot(ScenarioConfig(tasks=1)).reward("grasp", "WarningReceived") == -task_price() == -3.0
+    assert robot(priced).reward("grasp", "WarningReceived") == -6.0
+    assert robot(priced).reward("grasp", "GlobalSuccess") == 6.0  # the rest of the table is the task's
+    assert (break_even(3.0), break_even(6.0)) == (0.25, 0.4)  # 3 / (6 + 3 + 3), 6 / (6 + 6 + 3)
