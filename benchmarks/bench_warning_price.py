@@ -9,7 +9,9 @@ reactive robot with the task's rewards, on the plant-free runner. Each row shows
 break-even of a last-chance take-over, P(she accepts) > -R(warning) / (R(success) - R(warning) -
 R(fall)): waiting loses the product, a refused take-over loses it and draws the warning. The table
 says whether any price gives both more success than the reactive robot and at most a third of its
-warnings. Each study goes to OUT/price_C (or OUT/reactive) and resumes what is there.
+warnings; OUT/frontier.png draws it (success against warnings, the goal's corner shaded) and
+OUT/frontier.json holds its rows. Each study goes to OUT/price_C (or OUT/reactive) and resumes
+what is there.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from __future__ import annotations
 import argparse
 import csv
 import dataclasses
+import json
 import sys
 from collections import defaultdict
 from pathlib import Path
@@ -28,9 +31,12 @@ sys.path.insert(0, str(REPO))
 
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.stats import paired_permutation_p  # noqa: E402
-from cobot_drake.study import run_experiment  # noqa: E402
+from cobot_drake.study import run_experiment, write_atomic  # noqa: E402
+from cobot_drake.study.figures import pyplot  # noqa: E402
+from cobot_drake.study.folders import save_figure  # noqa: E402
 
 REWARDS = REPO / "models" / "robot_rewards.yaml"
+HUMANS = {"paper": "the paper's human", "logged": "the human of the authors' logs"}  # the figure's title
 
 
 def priced_models(price: float, folder: Path) -> Path:
@@ -74,6 +80,32 @@ def prices_arg(text: str) -> list[float]:
     return prices
 
 
+def draw(rows: list[dict], reactive: dict, title: str, path: Path) -> None:
+    """Success against warnings per scenario at each price, beside the reactive robot, with the
+    corner that meets both goals (more success, at most a third of its warnings) shaded."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    cap, floor = reactive["warnings"] / 3, 100 * reactive["success"]
+    top = max([100 * r["success"] for r in rows] + [floor]) + 4
+    ax.fill_between([0, cap], floor, top, color="tab:green", alpha=0.15, lw=0,
+                    label="both goals: more success than reactive, at most a third of its warnings")
+    ax.plot([r["warnings"] for r in rows], [100 * r["success"] for r in rows], "o-", color="tab:blue",
+            label=f"our proactive robot, by its price of a warning (the task's: {task_price():g})")
+    for r in rows:
+        ax.annotate(f"{r['price']:g}", (r["warnings"], 100 * r["success"]), textcoords="offset points",
+                    xytext=(5, 4), fontsize=8, color="tab:blue")
+    ax.plot([reactive["warnings"]], [floor], "s", color="tab:orange", label="reactive robot (the task's rewards)")
+    ax.set_xlim(0, max([r["warnings"] for r in rows] + [reactive["warnings"]]) * 1.08)
+    ax.set_ylim(min([100 * r["success"] for r in rows] + [floor]) - 4, top)
+    ax.set_xlabel("warnings per scenario")
+    ax.set_ylabel("success, % of tasks")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    save_figure(fig, path, dpi=120)
+    plt.close(fig)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--reactions", required=True, help="the simulated human's reactions: logged or paper")
@@ -100,6 +132,9 @@ def main() -> int:
     except (OSError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: the finished runs are kept in {out}; the same command resumes them", file=sys.stderr)
+        return 130
     cap = reactive["warnings_per_scenario"] / 3
     theirs = success_by_scenario(out / "reactive", "reactive")
     print(f"\n{args.scenarios} scenarios x {args.tasks} tasks from seed {args.first_seed}, "
@@ -108,14 +143,27 @@ def main() -> int:
           f"{reactive['warnings_per_scenario']:.2f} warnings; the goal: more success, at most {cap:.2f} warnings\n")
     print("| warning price | break-even P(accept) | success | warnings | minus reactive (p) | both goals |")
     print("|---|---|---|---|---|---|")
+    table = []
     for price, row, study in rows:
         ours = success_by_scenario(study, "proactive")
         diffs = [ours[k] - theirs[k] for k in sorted(ours)]
-        gain = 100 * sum(diffs) / len(diffs)
+        gain, p_value = 100 * sum(diffs) / len(diffs), paired_permutation_p(diffs)
         both = row["success_rate"] > reactive["success_rate"] and row["warnings_per_scenario"] <= cap
+        table.append({"price": price, "break_even": break_even(price), "success": row["success_rate"],
+                      "warnings": row["warnings_per_scenario"], "minus_reactive_points": gain, "p": p_value,
+                      "both_goals": both})
         print(f"| {price:g}{' (the task)' if price == task_price() else ''} | {break_even(price):.2f} | "
               f"{100 * row['success_rate']:.1f} % | {row['warnings_per_scenario']:.2f} | "
-              f"{gain:+.1f} ({paired_permutation_p(diffs):.3g}) | {'yes' if both else 'no'} |")
+              f"{gain:+.1f} ({p_value:.3g}) | {'yes' if both else 'no'} |")
+    summary = {"reactions": args.reactions, "scenarios": args.scenarios, "tasks": args.tasks,
+               "first_seed": args.first_seed, "task_price": task_price(),
+               "reactive": {"success": reactive["success_rate"], "warnings": reactive["warnings_per_scenario"]},
+               "prices": table}
+    write_atomic(out / "frontier.json", json.dumps(summary, indent=2) + "\n")
+    human = HUMANS.get(args.reactions, f"the human of reactions_{args.reactions}.yaml")
+    draw(table, summary["reactive"], f"{human}: {args.scenarios} scenarios x {args.tasks} tasks from seed "
+         f"{args.first_seed}", out / "frontier.png")
+    print(f"\n{out / 'frontier.png'}, {out / 'frontier.json'}")
     return 0
 
 
