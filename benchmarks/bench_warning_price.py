@@ -11,7 +11,8 @@ R(fall)): waiting loses the product, a refused take-over loses it and draws the 
 says whether any price gives both more success than the reactive robot and at most a third of its
 warnings; OUT/frontier.png draws it (success against warnings, the goal's corner shaded) and
 OUT/frontier.json holds its rows. Each study goes to OUT/price_C (or OUT/reactive) and resumes
-what is there.
+what is there, claimed as the command line's studies are: runs from other settings are refused,
+and runs from a changed model file or code too, unless --redo-changed redoes them.
 """
 
 from __future__ import annotations
@@ -29,9 +30,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from cobot_drake.provenance import claim_runs, provenance, study_settings  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.stats import paired_permutation_p  # noqa: E402
-from cobot_drake.study import run_experiment, write_atomic  # noqa: E402
+from cobot_drake.study import output_folder, run_experiment, write_atomic  # noqa: E402
 from cobot_drake.study.figures import pyplot  # noqa: E402
 from cobot_drake.study.folders import save_figure  # noqa: E402
 
@@ -68,6 +70,19 @@ def success_by_scenario(study: Path, condition: str) -> dict[int, float]:
             if row["condition"] == condition:
                 tasks[int(row["scenario"])].append(int(row["success"]))
     return {k: sum(v) / len(v) for k, v in tasks.items()}
+
+
+def run_study(cfg: ScenarioConfig, condition: str, folder: Path, args) -> dict:
+    """One condition's row of Table 1 on the runner, its folder claimed as the command line's
+    studies claim theirs: runs made from other settings are refused, and runs made from a changed
+    model file or code are refused, or redone with ``--redo-changed``."""
+    record, settings = provenance(cfg), study_settings(cfg, conditions=[condition], engine="runner")
+    with output_folder(folder):
+        changed = claim_runs(folder, "experiment.json", settings, record, args.redo_changed)
+        if changed:
+            print(f"{folder}: {changed}: its runs are redone", file=sys.stderr)
+        return run_experiment(cfg, args.scenarios, folder, args.jobs, conditions=(condition,),
+                              engine="runner")[condition]
 
 
 def prices_arg(text: str) -> list[float]:
@@ -116,19 +131,18 @@ def main() -> int:
     p.add_argument("--first-seed", type=int, default=2000)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--out", type=Path, default=None, help="default: out/warning_price_REACTIONS")
+    p.add_argument("--redo-changed", action="store_true",
+                   help="redo the runs in OUT made before a model file or the code changed (else refused)")
     args = p.parse_args()
     out = args.out or REPO / "out" / f"warning_price_{args.reactions}"
     base = ScenarioConfig(tasks=args.tasks, seed=args.first_seed, reactions=args.reactions)
     try:
-        reactive = run_experiment(base, args.scenarios, out / "reactive", args.jobs, conditions=("reactive",),
-                                  engine="runner")["reactive"]
+        reactive = run_study(base, "reactive", out / "reactive", args)
         rows = []
         for price in args.prices:
             models = priced_models(price, out / f"price_{price:g}" / "models")
-            study = out / f"price_{price:g}"
-            row = run_experiment(dataclasses.replace(base, models_dir=str(models)), args.scenarios, study,
-                                 args.jobs, conditions=("proactive",), engine="runner")["proactive"]
-            rows.append((price, row, study))
+            row = run_study(dataclasses.replace(base, models_dir=str(models)), "proactive", out / f"price_{price:g}", args)
+            rows.append((price, row, out / f"price_{price:g}"))
     except (OSError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
