@@ -6,7 +6,8 @@
 Runs the scripted take-overs on the study's seeds (its experiment.json: first seed, scenarios,
 tasks) on the plant-free runner, and prints the ceiling (each task won if any script wins it),
 the human alone, and each condition of the study's table1.json with its share of the ceiling's
-gain over the human alone. Writes STUDY/ceiling.json.
+gain over the human alone. Writes STUDY/ceiling.json. A study made by other code or from other
+model files is refused (exit 2): rerun it with --redo-changed first.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from cobot_drake.ceiling import scenario_ceiling, share_of_gain  # noqa: E402
+from cobot_drake.provenance import differences, provenance  # noqa: E402
 from cobot_drake.study import CONDITIONS  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 
@@ -40,6 +42,10 @@ def main() -> int:
     base = ScenarioConfig(reactions=args.reactions, tasks=settings["tasks"], pace=settings.get("pace", 1.0))
     if settings["reactions"] != args.reactions:
         print(f"the study ran under --reactions {settings['reactions']}, not {args.reactions}", file=sys.stderr)
+        return 2
+    changed = differences(settings.get("provenance", {}), provenance(base))
+    if changed:  # its robots' rows would be set beside a ceiling of other code or models
+        print(f"error: {args.study}: {changed}; rerun the study with --redo-changed first", file=sys.stderr)
         return 2
     start = time.perf_counter()
     cfgs = [dataclasses.replace(base, seed=first + k) for k in range(n)]
