@@ -36,9 +36,9 @@ from cobot_drake.stats import paired_permutation_p  # noqa: E402
 from cobot_drake.study import output_folder, run_experiment, write_atomic  # noqa: E402
 from cobot_drake.study.figures import pyplot  # noqa: E402
 from cobot_drake.study.folders import save_figure  # noqa: E402
+from cobot_drake.study.report import HUMANS  # noqa: E402
 
 REWARDS = REPO / "models" / "robot_rewards.yaml"
-HUMANS = {"paper": "the paper's human", "logged": "the human of the authors' logs"}  # the figure's title
 
 
 def priced_models(price: float, folder: Path) -> Path:
@@ -174,7 +174,7 @@ def main() -> int:
                "reactive": {"success": reactive["success_rate"], "warnings": reactive["warnings_per_scenario"]},
                "prices": table}
     write_atomic(out / "frontier.json", json.dumps(summary, indent=2) + "\n")
-    human = HUMANS.get(args.reactions, f"the human of reactions_{args.reactions}.yaml")
+    human = HUMANS.get(args.reactions, f"the {args.reactions} human")
     draw(table, summary["reactive"], f"{human}: {args.scenarios} scenarios x {args.tasks} tasks from seed "
          f"{args.first_seed}", out / "frontier.png")
     print(f"\n{out / 'frontier.png'}, {out / 'frontier.json'}")

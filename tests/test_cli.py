@@ -108,8 +108,15 @@ def test_the_brief_table_fits_100_columns():
     assert max(map(len, text.splitlines())) <= 100 and all(CONDITIONS[c].label in text for c in CONDITIONS)
     sentence = headline(four, [{"claim": "proactive succeeds more than reactive (long run)", "tasks": "21–40",
                                 "p_value": 0.01, "verdict": "supported"}])
-    assert sentence.startswith("Under the logged human, our proactive robot succeeded in 50.0 %")
-    assert "paired p = 0.010" in sentence and "authors' proactive robot 50.0 %" in sentence
+    assert sentence == ("Under the logged human, our proactive robot succeeded in 50.0 % with 0.50 warnings per "
+                        "scenario, against the reactive robot's 50.0 % with 0.50 warnings per scenario (tasks 21–40: "
+                        "paired p = 0.010, supported); the authors' proactive robot 50.0 % with 0.50 warnings per "
+                        "scenario.")
+    four["authors_proactive"]["warnings_per_scenario"] = 2.5  # each robot's warnings beside its own success
+    four["_meta"]["reactions"] = "paper"
+    sentence = headline(four, [])
+    assert sentence.startswith("Under the paper's human,")
+    assert sentence.endswith("the authors' proactive robot 50.0 % with 2.50 warnings per scenario.")
 
 
 @pytest.mark.slow

@@ -55,6 +55,8 @@ def _cell(v, ci=None, pct=False):
     return f"{v:.2f}" + (f" ± {ci:.2f}" if ci is not None else "")
 
 
+# how a sentence names the human of each shipped reaction model (another: "the NAME human")
+HUMANS = {"logged": "the logged human", "paper": "the paper's human"}
 BRIEF_METRICS = ("success_rate", "warnings_per_scenario", "mean_reward", "mean_task_duration_s")
 
 
@@ -86,15 +88,14 @@ def headline(table: dict, claims: list[dict]) -> str:
     reactive robot's (with the paired test over scenarios), and the authors' robot's if it ran."""
     if "proactive" not in table or "reactive" not in table:
         return ""
-    p, r = table["proactive"], table["reactive"]
+    def robot(row):
+        return f"{100 * row['success_rate']:.1f} % with {row['warnings_per_scenario']:.2f} warnings per scenario"
     claim = next((c for c in claims if c["claim"] == "proactive succeeds more than reactive (long run)"), None)
     test = f" (tasks {claim['tasks']}: paired p = {claim['p_value']:.3f}, {claim['verdict']})" if claim else ""
-    authors = (f"; the authors' proactive robot {100 * table['authors_proactive']['success_rate']:.1f} %"
-               if "authors_proactive" in table else "")
-    return (f"Under the {table['_meta']['reactions']} human, our proactive robot succeeded in "
-            f"{100 * p['success_rate']:.1f} % of tasks against the reactive robot's {100 * r['success_rate']:.1f} %"
-            f"{test}{authors}, with {p['warnings_per_scenario']:.1f} warnings per scenario against "
-            f"{r['warnings_per_scenario']:.1f}.")
+    authors = f"; the authors' proactive robot {robot(table['authors_proactive'])}" if "authors_proactive" in table else ""
+    human = HUMANS.get(table["_meta"]["reactions"], f"the {table['_meta']['reactions']} human")
+    return (f"Under {human}, our proactive robot succeeded in {robot(table['proactive'])}, against the "
+            f"reactive robot's {robot(table['reactive'])}{test}{authors}.")
 
 
 def table_markdown(table: dict) -> str:
