@@ -188,8 +188,8 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
         diff = [x - y for x, y in zip(xa, xb)]
         p = paired_permutation_p(diff)
         mean = float(np.mean(diff))
-        claims.append({"claim": c.text, "tasks": f"{first}–{last}", "mean_difference": mean, "p_value": p,
-                       "scenarios": len(diff), "verdict": _verdict(mean, c.expect, p, len(diff))})
+        claims.append({"claim": c.text, "metric": c.metric, "tasks": f"{first}–{last}", "mean_difference": mean,
+                       "p_value": p, "scenarios": len(diff), "verdict": _verdict(mean, c.expect, p, len(diff))})
     if "proactive" not in runs or "reactive" not in runs:
         return claims
     success = METRICS["success_rate"].task_column
@@ -198,7 +198,7 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
     xb = _per_scenario(rows, "reactive", success, 1, first)
     diff = [x - y for x, y in zip(xa, xb)]
     p = paired_permutation_p(diff)
-    claims.append({"claim": "no real difference in the first 10 tasks", "tasks": f"1–{first}",
+    claims.append({"claim": "no real difference in the first 10 tasks", "metric": "success_rate", "tasks": f"1–{first}",
                    "mean_difference": float(np.mean(diff)), "p_value": p, "scenarios": len(diff),
                    "verdict": "supported (no significant difference)" if p >= 0.05 else "not supported"})
     if n_tasks > first:
@@ -206,7 +206,7 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
         later = np.array([x - y for x, y in zip(_per_scenario(rows, "proactive", success, first + 1, n_tasks),
                                                  _per_scenario(rows, "reactive", success, first + 1, n_tasks))])
         p = paired_permutation_p(later - early)
-        claims.append({"claim": "the proactive advantage grows after the first 10 tasks",
+        claims.append({"claim": "the proactive advantage grows after the first 10 tasks", "metric": "success_rate",
                        "tasks": f"{first + 1}–{n_tasks} vs 1–{first}", "mean_difference": float(np.mean(later - early)),
                        "p_value": p, "scenarios": len(early),
                        "verdict": _verdict(float(np.mean(later - early)), +1, p, len(early))})
@@ -247,16 +247,27 @@ def breakdown_markdown(runs, types=()) -> str:
     return "\n".join(lines) + "\n"
 
 
+# a claim's mean difference, per task, in its metric's unit (the task columns of per_task.csv)
+DIFFERENCE_FORMATS = {"%": lambda d: f"{100 * d:+.1f} points", "s": "{:+.2f} s".format,
+                      "count": "{:+.3f} a task".format, "reward": "{:+.2f}".format}
+
+
+def difference_text(claim: dict) -> str:
+    """``claim``'s mean difference with its unit (a bare number for a claim that names no metric)."""
+    metric = METRICS.get(claim.get("metric"))
+    return DIFFERENCE_FORMATS[metric.unit](claim["mean_difference"]) if metric else f"{claim['mean_difference']:+.3f}"
+
+
 def report_markdown(table: dict, claims: list[dict], breakdown: str = "") -> str:
     lines = ["# Reproducing Görür et al. (HRI 2018): Table 1 and Figures 6–7", "", table_markdown(table), "",
              "![Figure 6](fig6.png)", "", "![Figure 7](fig7.png)", "", "## The paper's claims, checked", "",
              "Paired sign-flip permutation tests on per-scenario means (common random numbers: scenario k has "
              "the same seed in every condition). With n scenarios the exact test cannot give p below 2/2^n "
-             "(0.062 for the paper's 5): use `--scenarios 30` for significance.", "",
+             "(0.062 for the paper's 5): use `--scenarios 30` for significance. The mean difference is per task: "
+             "points of success, warnings or seconds.", "",
              "| claim | tasks | mean difference | p | verdict |", "|---|---|---|---|---|"]
     for c in claims:
-        lines.append(f"| {c['claim']} | {c['tasks']} | {c['mean_difference']:+.3f} | {c['p_value']:.3f} | "
-                     f"{c['verdict']} |")
+        lines.append(f"| {c['claim']} | {c['tasks']} | {difference_text(c)} | {c['p_value']:.3f} | {c['verdict']} |")
     if breakdown:
         lines += ["", breakdown.rstrip("\n")]
     return "\n".join(lines) + "\n"

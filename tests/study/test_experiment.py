@@ -79,6 +79,13 @@ def test_outputs_and_table(small_experiment):
     report = (out / "report.md").read_text()
     assert "fig7.png" in report and "permutation" in report and "## Where the conditions differ" in report
     assert (out / "fig7.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    section = report.split("## The paper's claims, checked")[1].split("\n## ")[0]
+    claims = {cells[0]: cells[2] for line in section.splitlines() if line.startswith("| ")
+              for cells in [line.strip("| ").split(" | ")]}
+    assert claims["proactive succeeds more than reactive (long run)"].endswith(" points")  # each in its unit
+    assert claims["proactive draws fewer warnings than reactive"].endswith(" a task")
+    assert claims["proactive tasks are shorter than reactive ones"].endswith(" s")
+    assert claims["no real difference in the first 10 tasks"].endswith(" points")
 
 
 def test_rerun_resumes_without_recomputing(small_experiment):
