@@ -134,6 +134,9 @@ def main() -> int:
     p.add_argument("--redo-changed", action="store_true",
                    help="redo the runs in OUT made before a model file or the code changed (else refused)")
     args = p.parse_args()
+    for name, least in (("scenarios", 1), ("tasks", 1), ("jobs", 1), ("first_seed", 0)):
+        if getattr(args, name) < least:
+            p.error(f"argument --{name.replace('_', '-')}: must be >= {least}, got {getattr(args, name)}")
     out = args.out or REPO / "out" / f"warning_price_{args.reactions}"
     base = ScenarioConfig(tasks=args.tasks, seed=args.first_seed, reactions=args.reactions)
     try:
