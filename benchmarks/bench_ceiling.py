@@ -36,8 +36,15 @@ def main() -> int:
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--max-decision", type=int, default=8)
     args = p.parse_args()
-    settings = json.loads((args.study / "experiment.json").read_text())
-    table = json.loads((args.study / "table1.json").read_text())
+    if args.jobs < 1 or args.max_decision < 0:
+        p.error(f"--jobs must be >= 1 and --max-decision >= 0 (values: {args.jobs}, {args.max_decision})")
+    try:
+        settings = json.loads((args.study / "experiment.json").read_text())
+        table = json.loads((args.study / "table1.json").read_text())
+    except (OSError, ValueError) as e:
+        print(f"error: {args.study} is not a finished experiment folder (experiment.json and table1.json): {e}",
+              file=sys.stderr)
+        return 2
     n, first = table["_meta"]["scenarios"], settings.get("first_seed", 0)
     base = ScenarioConfig(reactions=args.reactions, tasks=settings["tasks"], pace=settings.get("pace", 1.0))
     if settings["reactions"] != args.reactions:
