@@ -178,12 +178,12 @@ def test_the_timing_a_scenario_changes_is_checked_again(tmp_path):
         check_world(cfg)
 
 
-def test_a_models_folder_prices_what_the_proactive_robot_plans_with(tmp_path):
+def test_a_models_folder_prices_what_the_proactive_robot_plans_with(tmp_path, monkeypatch):
     """The warning-price diagnostic (benchmarks/bench_warning_price.py) rests on this: a reward
     table in the scenario's models folder is the one the timed robot's model is built from."""
     import numpy as np
     from cobot_drake.cell import RobotStreams, make_robot, world_timing
-    sys.path.insert(0, str(REPO / "benchmarks"))
+    monkeypatch.syspath_prepend(str(REPO / "benchmarks"))
     from bench_warning_price import break_even, priced_models, task_price
 
     def robot(cfg):
