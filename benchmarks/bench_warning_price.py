@@ -92,7 +92,7 @@ def prices_arg(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"expected numbers separated by commas (value: {text!r})") from None
     if not prices or any(not 0 < p < 1e3 for p in prices):
         raise argparse.ArgumentTypeError(f"each price must be in (0, 1000) (value: {text!r})")
-    return prices
+    return sorted(set(prices))  # each once, in order along the figure's line
 
 
 def draw(rows: list[dict], reactive: dict, title: str, path: Path) -> None:
