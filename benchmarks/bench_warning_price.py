@@ -30,10 +30,9 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from cobot_drake.provenance import claim_runs, provenance, study_settings  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.stats import paired_permutation_p  # noqa: E402
-from cobot_drake.study import output_folder, run_experiment, write_atomic  # noqa: E402
+from cobot_drake.study import run_experiment, write_atomic  # noqa: E402
 from cobot_drake.study.figures import pyplot  # noqa: E402
 from cobot_drake.study.folders import save_figure  # noqa: E402
 from cobot_drake.study.report import HUMANS  # noqa: E402
@@ -73,16 +72,10 @@ def success_by_scenario(study: Path, condition: str) -> dict[int, float]:
 
 
 def run_study(cfg: ScenarioConfig, condition: str, folder: Path, args) -> dict:
-    """One condition's row of Table 1 on the runner, its folder claimed as the command line's
-    studies claim theirs: runs made from other settings are refused, and runs made from a changed
-    model file or code are refused, or redone with ``--redo-changed``."""
-    record, settings = provenance(cfg), study_settings(cfg, conditions=[condition], engine="runner")
-    with output_folder(folder):
-        changed = claim_runs(folder, "experiment.json", settings, record, args.redo_changed)
-        if changed:
-            print(f"{folder}: {changed}: its runs are redone", file=sys.stderr)
-        return run_experiment(cfg, args.scenarios, folder, args.jobs, conditions=(condition,),
-                              engine="runner")[condition]
+    """One condition's row of Table 1 on the runner (its folder resumed only for runs of these
+    settings and inputs; ``--redo-changed`` redoes those of changed inputs)."""
+    return run_experiment(cfg, args.scenarios, folder, args.jobs, conditions=(condition,), engine="runner",
+                          redo_changed=args.redo_changed)[condition]
 
 
 def prices_arg(text: str) -> list[float]:

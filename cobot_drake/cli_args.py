@@ -114,19 +114,6 @@ def check_counts(args, prog: str) -> None:
             raise UsageError(f"{prog}: argument {flag}: must be >= {least}, got {getattr(args, name)}")
 
 
-def claim_out(prog: str, args, name: str, settings: dict, record: dict) -> None:
-    """Claim ``args.out`` for these settings in its record file ``name``
-    (:func:`cobot_drake.provenance.claim_folder`), redoing its runs when an input changed and
-    ``--redo-changed`` asks for it; refusals are usage errors."""
-    from cobot_drake.provenance import FolderError, claim_runs
-    try:
-        changed = claim_runs(args.out, name, settings, record, args.redo_changed)
-    except FolderError as exc:
-        raise UsageError(f"{prog}: {exc}") from None
-    if changed:
-        print(f"{changed}: its runs are redone", file=sys.stderr)
-
-
 def add_redo_argument(p) -> None:
     p.add_argument("--redo-changed", action="store_true",
                    help="redo the runs in --out if a model file or the code changed since they were made "

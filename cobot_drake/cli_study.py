@@ -11,7 +11,7 @@ from pathlib import Path
 from cobot_drake.pomdp.usage import Parser, UsageError
 
 from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, add_executor_arguments,
-                       add_redo_argument, add_seed_argument, add_size_arguments, check_counts, claim_out, parse_floats,
+                       add_redo_argument, add_seed_argument, add_size_arguments, check_counts, parse_floats,
                        scenario_config)
 
 
@@ -87,13 +87,12 @@ def ablation(argv) -> int:
             axes[name] = values
     check_worlds(CONDITIONS[c].config(ABLATION_AXES[name].apply(base, v), 0)
                  for name, values in axes.items() for v in values for c in conditions)
-    from cobot_drake.study import output_folder
-    from cobot_drake.provenance import provenance, study_settings
-    settings = study_settings(base, conditions=list(conditions), engine=args.engine)
-    with output_folder(args.out):  # the lock first: the settings file is part of what it guards
-        claim_out(prog, args, "ablation.json", settings, provenance(base))
+    from cobot_drake.provenance import FolderError
+    try:
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
-                                conditions=conditions, engine=args.engine)
+                                conditions=conditions, engine=args.engine, redo_changed=args.redo_changed)
+    except FolderError as exc:
+        raise UsageError(f"{prog}: {exc}") from None
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
     return 0
 
@@ -119,7 +118,7 @@ def main_job() -> int:
 
 
 def experiment(argv, brief: bool = False) -> int:
-    from cobot_drake.study import CONDITIONS, check_worlds, conditions_from, output_folder, run_experiment
+    from cobot_drake.study import CONDITIONS, check_worlds, conditions_from, run_experiment
     prog = f"{PROG} experiment"
     args = _experiment_parser().parse_args(argv)
     check_counts(args, prog)
@@ -132,14 +131,13 @@ def experiment(argv, brief: bool = False) -> int:
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
     check_worlds(CONDITIONS[c].config(base, 0) for c in conditions)
-    from cobot_drake.provenance import provenance, study_settings
-    settings = study_settings(base, conditions=list(conditions), engine=args.engine)
+    from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    record = provenance(base)
-    with output_folder(args.out):  # the lock first: the settings file is part of what it guards
-        claim_out(prog, args, "experiment.json", settings, record)
+    try:
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
-                       cluster=args.cluster)
+                       cluster=args.cluster, redo_changed=args.redo_changed)
+    except FolderError as exc:
+        raise UsageError(f"{prog}: {exc}") from None
     elapsed = time.perf_counter() - start
     if brief:
         import textwrap

@@ -134,15 +134,39 @@ def finished_runs(out: Path) -> bool:
     return any(any(folder.glob("**/summary.json")) for folder in _run_holders(out))
 
 
+def _runs_changed(out: Path, record: dict) -> str | None:
+    """The first way a finished run of ``out`` was made from other inputs than ``record`` (its
+    ``summary.json``'s provenance: the files both name, the version and the commit; a condition's
+    own files, such as its robot's POMDPX, are its run's alone), as one line, or None."""
+    import json
+    for holder in _run_holders(out):
+        for summary in sorted(holder.glob("**/summary.json")):
+            made = json.loads(summary.read_text()).get("provenance", {})
+            shared = made.get("inputs", {}).keys() & record.get("inputs", {}).keys()
+            changed = differences({**made, "inputs": {k: made["inputs"][k] for k in shared}},
+                                  {**record, "inputs": {k: record["inputs"][k] for k in shared}})
+            if changed:
+                return changed.replace("these runs were", f"the run {summary.parent.relative_to(out)} was")
+    return None
+
+
 def claim_runs(out: Path, name: str, settings: dict, record: dict, redo_changed: bool) -> str | None:
     """:func:`claim_folder` for the record file ``out/name`` of a study's folder; when an input
     changed and ``redo_changed`` asks for it, the runs made from the old inputs are removed, so
     they are redone. A folder with no finished run holds nothing to reuse, so it is claimed
     afresh whatever made it (a study that failed before its first run ended, say on a model file
-    since fixed). Returns the change (one line) or None."""
+    since fixed). A folder with finished runs and no record file is judged by its runs' own
+    records (each ``summary.json`` holds the provenance it was made from). Returns the change
+    (one line) or None."""
+    unrecorded = None  # how the runs of a folder without a record file differ from this record
     if not finished_runs(out):
         (out / name).unlink(missing_ok=True)
-    changed = claim_folder(out / name, settings, record, redo_changed)
+    elif not (out / name).is_file():
+        unrecorded = _runs_changed(out, record)
+        if unrecorded and not redo_changed:
+            raise FolderError(f"{out}: holds runs without a record of their settings, and {unrecorded}; rerun "
+                              "with --redo-changed to redo them, or choose another --out")
+    changed = claim_folder(out / name, settings, record, redo_changed) or unrecorded
     if changed:
         import shutil
         for runs in _run_holders(out):

@@ -237,5 +237,5 @@ def test_a_two_worker_local_cluster_writes_the_same_files_as_one_job(tmp_path, l
     address = local_cluster.client.scheduler.address  # an already running scheduler, as with --cluster
     run_experiment(cfg, 2, tmp_path / "dask", jobs=1, engine="runner", progress=False, cluster=address)
     one, dask = _files(tmp_path / "one"), _files(tmp_path / "dask")
-    assert len(one) == 6 * 2 + 6  # 6 runs of 2 files; table1.json/.md, per_task.csv, report.md, 2 figures
+    assert len(one) == 6 * 2 + 7  # 6 runs of 2 files; experiment.json, table1.json/.md, per_task.csv, report.md, 2 figures
     assert one == dask

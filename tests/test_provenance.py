@@ -36,3 +36,23 @@ def test_a_folder_whose_study_failed_before_any_run_ended_is_claimed_afresh(tmp_
     fixed = {**record, "inputs": {"models/human_normal.yaml": "good"}}
     assert claim_runs(tmp_path, "experiment.json", {"tasks": 3}, fixed, False) is None
     assert json.loads((tmp_path / "experiment.json").read_text()) == {"tasks": 3, "provenance": fixed}
+
+
+def test_a_folder_of_runs_without_a_record_is_judged_by_the_runs_own_records(tmp_path):
+    """Runs left without the folder's record file (as the Python API left them before it claimed
+    its folders) are reused only if each run's own record matches; a file only one run's condition
+    reads (its robot's POMDPX) is not a difference."""
+    record = {"inputs": {"models/timing.yaml": "aaa"}, "version": "1", "commit": "c"}
+    run = tmp_path / "runs" / "authors_proactive" / "scenario_000"
+    run.mkdir(parents=True)
+    (run / "summary.json").write_text(json.dumps({"provenance": {**record, "inputs": {
+        **record["inputs"], "robot_model:proactive.pomdpx": "ppp"}}}))
+    assert claim_runs(tmp_path, "experiment.json", {"tasks": 2}, record, False) is None
+    (tmp_path / "experiment.json").unlink()
+    newer = {**record, "commit": "d"}
+    with pytest.raises(FolderError, match="without a record.*commit changed since the run "
+                                          "runs/authors_proactive/scenario_000 was made"):
+        claim_runs(tmp_path, "experiment.json", {"tasks": 2}, newer, False)
+    assert not (tmp_path / "experiment.json").exists()  # refused: nothing claimed
+    assert "commit changed" in claim_runs(tmp_path, "experiment.json", {"tasks": 2}, newer, True)
+    assert not (tmp_path / "runs").exists()  # redone

@@ -2,6 +2,10 @@
 ablations and the calibration of the simulated human against the authors' logs.
 
     table = run_experiment(ScenarioConfig(tasks=40), scenarios=5, out=Path("out/exp"), jobs=2)
+
+A rerun on the same folder resumes its runs; one with other settings, or after a model file or
+the code changed, raises :class:`cobot_drake.provenance.FolderError` (``redo_changed=True`` redoes
+the runs of changed inputs).
 """
 
 from .ablation import ABLATION_AXES, Axis, run_ablation

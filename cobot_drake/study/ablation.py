@@ -14,7 +14,7 @@ from ..stats import mean_ci95
 from .conditions import CONDITIONS, DEFAULT_CONDITIONS
 from .figures import pyplot, report_libraries
 from .folders import output_folder, replacing, save_figure
-from .runs import check_engine, load_runs, run_all
+from .runs import check_engine, claim_study, load_runs, run_all
 
 
 # --- beyond the paper: one-factor-at-a-time ablations --------------------------------------
@@ -78,18 +78,20 @@ ABLATION_AXES: dict[str, Axis] = {a.name: a for a in (
 
 
 def run_ablation(base_cfg, axes: dict, scenarios: int, out: Path, jobs: int, progress=True,
-                 cluster: str | None = None, conditions=DEFAULT_CONDITIONS, engine: str = "diagram") -> Path:
+                 cluster: str | None = None, conditions=DEFAULT_CONDITIONS, engine: str = "diagram",
+                 redo_changed: bool = False) -> Path:
     """Vary one setting at a time (the others at their defaults) for those of ``conditions`` each
     axis touches (:data:`ABLATION_AXES`). Every point's runs go to one executor at once (``jobs``
     local processes or the Dask ``cluster``), each point in its folder ``out/AXIS=VALUE``, on
     ``engine`` (:data:`.runs.ENGINES`: the same task logs). Writes one tidy CSV, ``ablation.csv``,
-    and a plot per axis."""
+    and a plot per axis. Resumes only runs of these settings and inputs (:func:`.runs.claim_study`)."""
     check_engine(engine)
     import csv
     points = [(axis, v, out / f"{axis}={v:g}", ABLATION_AXES[axis].apply(base_cfg, v))
               for axis, values in axes.items() for v in values]
     touched = {axis: ABLATION_AXES[axis].conditions(conditions, base_cfg) for axis in axes}
     with output_folder(out):
+        claim_study(out, "ablation.json", base_cfg, redo_changed, conditions=list(conditions), engine=engine)
         run_all([(c, k, CONDITIONS[c].config(cfg, k), folder) for axis, _, folder, cfg in points
                  for c in touched[axis] for k in range(scenarios)], jobs, progress, engine, cluster=cluster,
                 desc="ablation", while_idle=report_libraries)

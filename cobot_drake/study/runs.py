@@ -80,20 +80,37 @@ def run_folder(condition: str, k: int, cfg: ScenarioConfig, out: Path, engine: s
 
 
 # --- the experiment ---------------------------------------------------------------------------
+def claim_study(out: Path, name: str, base_cfg: ScenarioConfig, redo_changed: bool, **extra) -> None:
+    """Claim the study folder ``out`` for the settings of ``base_cfg`` (and ``extra``) and the
+    inputs it is made from, in its record file ``out/name``
+    (:func:`cobot_drake.provenance.claim_runs`): runs made with other settings are refused, and so
+    are runs made from a changed model file or code, unless ``redo_changed`` (then they are redone,
+    said in one line on stderr). A :class:`cobot_drake.provenance.FolderError` names the folder and
+    the first difference. Call it holding the folder's lock."""
+    import sys
+    from ..provenance import claim_runs, provenance, study_settings
+    changed = claim_runs(out, name, study_settings(base_cfg, **extra), provenance(base_cfg), redo_changed)
+    if changed:
+        print(f"{out}: {changed}: its runs are redone", file=sys.stderr)
+
+
 def run_experiment(base_cfg: ScenarioConfig, scenarios: int, out: Path, jobs: int, progress=True,
                    offline_robot: bool = False, conditions=DEFAULT_CONDITIONS, engine: str = "diagram",
-                   cluster: str | None = None) -> dict:
+                   cluster: str | None = None, redo_changed: bool = False) -> dict:
     """Run every condition on scenarios 0..n-1 (resuming what ``out`` holds) and write Table 1,
     the figures and the report; returns Table 1 as a dict. ``engine="runner"`` runs the
     plant-free runner instead of the Drake diagram: the same task logs (``tests/test_parity.py``),
     several times faster. ``jobs`` local worker processes, or the Dask ``cluster``
     (:func:`cobot_drake.executor.make_executor`); the files do not depend on either. ``progress``:
-    show a progress bar on stderr. Holds ``out``'s lock (:func:`output_folder`) throughout."""
+    show a progress bar on stderr. Holds ``out``'s lock (:func:`output_folder`) throughout, and
+    resumes only runs of these settings and inputs (:func:`claim_study`; ``redo_changed`` redoes
+    those of changed inputs)."""
     check_engine(engine)
     conditions = conditions_from(tuple(conditions) + (("proactive_offline",) if offline_robot else ()))
     for c in conditions:  # a condition that cannot be configured fails here, before any run
         CONDITIONS[c].config(base_cfg, 0)
     with output_folder(out):
+        claim_study(out, "experiment.json", base_cfg, redo_changed, conditions=list(conditions), engine=engine)
         run_all([(c, k, CONDITIONS[c].config(base_cfg, k), out) for c, k in product(conditions, range(scenarios))],
                 jobs, progress, engine,
                 cluster, desc="experiment", while_idle=report_libraries)

@@ -307,3 +307,16 @@ def test_conditions_are_each_run_once_and_at_least_one_is_named():
         conditions_from([])
     with pytest.raises(ValueError, match="unknown condition 'robots'"):
         conditions_from(["robots"])
+
+
+def test_the_python_api_resumes_only_runs_of_its_own_settings(tmp_path):
+    """run_experiment claims its folder as the command does: a rerun with other settings is
+    refused, naming the setting, rather than reusing the runs under the new settings' name."""
+    from cobot_drake.provenance import FolderError
+    out = tmp_path / "exp"
+    kw = dict(jobs=1, progress=False, engine="runner", conditions=("reactive",))
+    run_experiment(ScenarioConfig(tasks=2, reactions="paper"), 1, out, **kw)
+    assert json.loads((out / "experiment.json").read_text())["reactions"] == "paper"
+    assert run_experiment(ScenarioConfig(tasks=2, reactions="paper"), 2, out, **kw)["_meta"]["scenarios"] == 2
+    with pytest.raises(FolderError, match="other settings.*reactions 'paper' there, 'logged' here"):
+        run_experiment(ScenarioConfig(tasks=2, reactions="logged"), 2, out, **kw)
