@@ -32,7 +32,8 @@ from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--study", type=Path, required=True, help="an experiment folder (experiment.json, table1.json)")
-    p.add_argument("--reactions", required=True)
+    p.add_argument("--reactions", help="the study's human (default: the one its experiment.json records); "
+                   "another is refused")
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--max-decision", type=int, default=8)
     args = p.parse_args()
@@ -46,6 +47,7 @@ def main() -> int:
               file=sys.stderr)
         return 2
     n, first = table["_meta"]["scenarios"], settings.get("first_seed", 0)
+    args.reactions = args.reactions or settings["reactions"]
     base = ScenarioConfig(reactions=args.reactions, tasks=settings["tasks"], pace=settings.get("pace", 1.0))
     if settings["reactions"] != args.reactions:
         print(f"the study ran under --reactions {settings['reactions']}, not {args.reactions}", file=sys.stderr)
