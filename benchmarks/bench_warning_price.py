@@ -18,11 +18,9 @@ and runs from a changed model file or code too, unless --redo-changed redoes the
 from __future__ import annotations
 
 import argparse
-import csv
 import dataclasses
 import json
 import sys
-from collections import defaultdict
 from pathlib import Path
 
 import yaml
@@ -30,12 +28,15 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from cobot_drake.cli_args import check_counts  # noqa: E402
+from cobot_drake.collab.metrics import METRICS  # noqa: E402
+from cobot_drake.pomdp.usage import UsageError  # noqa: E402
 from cobot_drake.scenario import ScenarioConfig  # noqa: E402
 from cobot_drake.stats import paired_permutation_p  # noqa: E402
-from cobot_drake.study import run_experiment, write_atomic  # noqa: E402
+from cobot_drake.study import read_per_task, run_experiment, write_atomic  # noqa: E402
 from cobot_drake.study.figures import pyplot  # noqa: E402
 from cobot_drake.study.folders import save_figure  # noqa: E402
-from cobot_drake.study.report import HUMANS  # noqa: E402
+from cobot_drake.study.report import human_name, per_scenario  # noqa: E402
 
 REWARDS = REPO / "models" / "robot_rewards.yaml"
 
@@ -62,13 +63,9 @@ def break_even(price: float) -> float:
     return price / (success + price - fall)
 
 
-def success_by_scenario(study: Path, condition: str) -> dict[int, float]:
-    tasks = defaultdict(list)
-    with open(study / "per_task.csv", newline="") as f:
-        for row in csv.DictReader(f):
-            if row["condition"] == condition:
-                tasks[int(row["scenario"])].append(int(row["success"]))
-    return {k: sum(v) / len(v) for k, v in tasks.items()}
+def success_by_scenario(study: Path, condition: str, tasks: int) -> list[float]:
+    """Per scenario, in order, the share of ``condition``'s tasks that succeeded in ``study``."""
+    return per_scenario(read_per_task(study / "per_task.csv"), condition, METRICS["success_rate"].task_column, 1, tasks)
 
 
 def run_study(cfg: ScenarioConfig, condition: str, folder: Path, args) -> dict:
@@ -88,7 +85,7 @@ def prices_arg(text: str) -> list[float]:
     return sorted(set(prices))  # each once, in order along the figure's line
 
 
-def draw(rows: list[dict], reactive: dict, title: str, path: Path) -> None:
+def draw(rows: list[dict], reactive: dict, task: float, title: str, path: Path) -> None:
     """Success against warnings per scenario at each price, beside the reactive robot, with the
     corner that meets both goals (more success, at most a third of its warnings) shaded."""
     plt = pyplot()
@@ -98,7 +95,7 @@ def draw(rows: list[dict], reactive: dict, title: str, path: Path) -> None:
     ax.fill_between([0, cap], floor, top, color="tab:green", alpha=0.15, lw=0,
                     label="both goals: more success than reactive, at most a third of its warnings")
     ax.plot([r["warnings"] for r in rows], [100 * r["success"] for r in rows], "o-", color="tab:blue",
-            label=f"our proactive robot, by its price of a warning (the task's: {task_price():g})")
+            label=f"our proactive robot, by its price of a warning (the task's: {task:g})")
     for r in rows:
         ax.annotate(f"{r['price']:g}", (r["warnings"], 100 * r["success"]), textcoords="offset points",
                     xytext=(5, 4), fontsize=8, color="tab:blue")
@@ -127,26 +124,29 @@ def main() -> int:
     p.add_argument("--redo-changed", action="store_true",
                    help="redo the runs in OUT made before a model file or the code changed (else refused)")
     args = p.parse_args()
-    for name, least in (("scenarios", 1), ("tasks", 1), ("jobs", 1), ("first_seed", 0)):
-        if getattr(args, name) < least:
-            p.error(f"argument --{name.replace('_', '-')}: must be >= {least}, got {getattr(args, name)}")
+    try:
+        check_counts(args, p.prog)
+    except UsageError as e:
+        print(e, file=sys.stderr)
+        return 2
     out = args.out or REPO / "out" / f"warning_price_{args.reactions}"
     base = ScenarioConfig(tasks=args.tasks, seed=args.first_seed, reactions=args.reactions)
     try:
         reactive = run_study(base, "reactive", out / "reactive", args)
         rows = []
         for price in args.prices:
-            models = priced_models(price, out / f"price_{price:g}" / "models")
-            row = run_study(dataclasses.replace(base, models_dir=str(models)), "proactive", out / f"price_{price:g}", args)
-            rows.append((price, row, out / f"price_{price:g}"))
+            study = out / f"price_{price:g}"
+            models = priced_models(price, study / "models")
+            rows.append((price, run_study(dataclasses.replace(base, models_dir=str(models)), "proactive", study, args),
+                         study))
     except (OSError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"\ninterrupted: the finished runs are kept in {out}; the same command resumes them", file=sys.stderr)
         return 130
-    cap = reactive["warnings_per_scenario"] / 3
-    theirs = success_by_scenario(out / "reactive", "reactive")
+    cap, task = reactive["warnings_per_scenario"] / 3, task_price()
+    theirs = success_by_scenario(out / "reactive", "reactive", args.tasks)
     print(f"\n{args.scenarios} scenarios x {args.tasks} tasks from seed {args.first_seed}, "
           f"reactions {args.reactions}, runner engine")
     print(f"reactive robot (the task's rewards): {100 * reactive['success_rate']:.1f} %, "
@@ -155,24 +155,22 @@ def main() -> int:
     print("|---|---|---|---|---|---|")
     table = []
     for price, row, study in rows:
-        ours = success_by_scenario(study, "proactive")
-        diffs = [ours[k] - theirs[k] for k in sorted(ours)]
+        diffs = [x - y for x, y in zip(success_by_scenario(study, "proactive", args.tasks), theirs)]
         gain, p_value = 100 * sum(diffs) / len(diffs), paired_permutation_p(diffs)
         both = row["success_rate"] > reactive["success_rate"] and row["warnings_per_scenario"] <= cap
         table.append({"price": price, "break_even": break_even(price), "success": row["success_rate"],
                       "warnings": row["warnings_per_scenario"], "minus_reactive_points": gain, "p": p_value,
                       "both_goals": both})
-        print(f"| {price:g}{' (the task)' if price == task_price() else ''} | {break_even(price):.2f} | "
+        print(f"| {price:g}{' (the task)' if price == task else ''} | {table[-1]['break_even']:.2f} | "
               f"{100 * row['success_rate']:.1f} % | {row['warnings_per_scenario']:.2f} | "
               f"{gain:+.1f} ({p_value:.3g}) | {'yes' if both else 'no'} |")
     summary = {"reactions": args.reactions, "scenarios": args.scenarios, "tasks": args.tasks,
-               "first_seed": args.first_seed, "task_price": task_price(),
+               "first_seed": args.first_seed, "task_price": task,
                "reactive": {"success": reactive["success_rate"], "warnings": reactive["warnings_per_scenario"]},
                "prices": table}
     write_atomic(out / "frontier.json", json.dumps(summary, indent=2) + "\n")
-    human = HUMANS.get(args.reactions, f"the {args.reactions} human")
-    draw(table, summary["reactive"], f"{human}: {args.scenarios} scenarios x {args.tasks} tasks from seed "
-         f"{args.first_seed}", out / "frontier.png")
+    draw(table, summary["reactive"], task, f"{human_name(args.reactions)}: {args.scenarios} scenarios x {args.tasks} "
+         f"tasks from seed {args.first_seed}", out / "frontier.png")
     print(f"\n{out / 'frontier.png'}, {out / 'frontier.json'}")
     return 0
 

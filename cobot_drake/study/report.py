@@ -57,6 +57,13 @@ def _cell(v, ci=None, pct=False):
 
 # how a sentence names the human of each shipped reaction model (another: "the NAME human")
 HUMANS = {"logged": "the logged human", "paper": "the paper's human"}
+
+
+def human_name(reactions: str) -> str:
+    """How a sentence names the human of the reaction model ``reactions``."""
+    return HUMANS.get(reactions, f"the {reactions} human")
+
+
 BRIEF_METRICS = ("success_rate", "warnings_per_scenario", "mean_reward", "mean_task_duration_s")
 
 
@@ -93,8 +100,7 @@ def headline(table: dict, claims: list[dict]) -> str:
     claim = next((c for c in claims if c["claim"] == "proactive succeeds more than reactive (long run)"), None)
     test = f" (tasks {claim['tasks']}: paired p = {claim['p_value']:.3f}, {claim['verdict']})" if claim else ""
     authors = f"; the authors' proactive robot {robot(table['authors_proactive'])}" if "authors_proactive" in table else ""
-    human = HUMANS.get(table["_meta"]["reactions"], f"the {table['_meta']['reactions']} human")
-    return (f"Under {human}, our proactive robot succeeded in {robot(table['proactive'])}, against the "
+    return (f"Under {human_name(table['_meta']['reactions'])}, our proactive robot succeeded in {robot(table['proactive'])}, against the "
             f"reactive robot's {robot(table['reactive'])}{test}{authors}.")
 
 
@@ -164,7 +170,7 @@ CLAIMS = (
 )
 
 
-def _per_scenario(rows, cond, column, first, last):
+def per_scenario(rows, cond, column, first, last):
     """Per scenario (in order), a per-task column of ``per_task.csv`` averaged over tasks first..last."""
     out = []
     for _, tasks in sorted(_task_column(rows, cond, column).items()):
@@ -184,7 +190,7 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
             continue
         first, last = (n_tasks // 2 + 1, n_tasks) if c.tasks == "late" else (1, n_tasks)
         col = METRICS[c.metric].task_column
-        xa, xb = _per_scenario(rows, c.a, col, first, last), _per_scenario(rows, c.b, col, first, last)
+        xa, xb = per_scenario(rows, c.a, col, first, last), per_scenario(rows, c.b, col, first, last)
         diff = [x - y for x, y in zip(xa, xb)]
         p = paired_permutation_p(diff)
         mean = float(np.mean(diff))
@@ -194,8 +200,8 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
         return claims
     success = METRICS["success_rate"].task_column
     first = min(10, n_tasks)
-    xa = _per_scenario(rows, "proactive", success, 1, first)
-    xb = _per_scenario(rows, "reactive", success, 1, first)
+    xa = per_scenario(rows, "proactive", success, 1, first)
+    xb = per_scenario(rows, "reactive", success, 1, first)
     diff = [x - y for x, y in zip(xa, xb)]
     p = paired_permutation_p(diff)
     claims.append({"claim": "no real difference in the first 10 tasks", "metric": "success_rate", "tasks": f"1–{first}",
@@ -203,8 +209,8 @@ def check_claims(rows, n_tasks: int) -> list[dict]:
                    "verdict": "supported (no significant difference)" if p >= 0.05 else "not supported"})
     if n_tasks > first:
         early = np.array(diff)
-        later = np.array([x - y for x, y in zip(_per_scenario(rows, "proactive", success, first + 1, n_tasks),
-                                                 _per_scenario(rows, "reactive", success, first + 1, n_tasks))])
+        later = np.array([x - y for x, y in zip(per_scenario(rows, "proactive", success, first + 1, n_tasks),
+                                                 per_scenario(rows, "reactive", success, first + 1, n_tasks))])
         p = paired_permutation_p(later - early)
         claims.append({"claim": "the proactive advantage grows after the first 10 tasks", "metric": "success_rate",
                        "tasks": f"{first + 1}–{n_tasks} vs 1–{first}", "mean_difference": float(np.mean(later - early)),
@@ -253,9 +259,8 @@ DIFFERENCE_FORMATS = {"%": lambda d: f"{100 * d:+.1f} points", "s": "{:+.2f} s".
 
 
 def difference_text(claim: dict) -> str:
-    """``claim``'s mean difference with its unit (a bare number for a claim that names no metric)."""
-    metric = METRICS.get(claim.get("metric"))
-    return DIFFERENCE_FORMATS[metric.unit](claim["mean_difference"]) if metric else f"{claim['mean_difference']:+.3f}"
+    """``claim``'s mean difference with its metric's unit."""
+    return DIFFERENCE_FORMATS[METRICS[claim["metric"]].unit](claim["mean_difference"])
 
 
 def report_markdown(table: dict, claims: list[dict], breakdown: str = "") -> str:
