@@ -64,16 +64,17 @@ def provenance(cfg) -> dict:
             "version": _version(), "commit": _commit()}
 
 
-def differences(old: dict, new: dict) -> str | None:
-    """The first way ``new`` differs from ``old``, as one line naming the file (or None)."""
+def differences(old: dict, new: dict, made: str = "these runs were") -> str | None:
+    """The first way ``new`` differs from ``old`` (what ``made`` names was made from ``old``), as
+    one line naming the file (or None)."""
     before, after = old.get("inputs", {}), new.get("inputs", {})
     for name in sorted(set(before) | set(after)):
         if before.get(name) != after.get(name):
             what = "is new" if name not in before else "is gone" if name not in after else "changed"
-            return f"the model file {name} {what} since these runs were made"
+            return f"the model file {name} {what} since {made} made"
     for key in ("version", "commit"):
         if old.get(key) != new.get(key):
-            return f"the code's {key} changed since these runs were made ({old.get(key)} → {new.get(key)})"
+            return f"the code's {key} changed since {made} made ({old.get(key)} → {new.get(key)})"
     return None
 
 
@@ -144,9 +145,10 @@ def _runs_changed(out: Path, record: dict) -> str | None:
             made = json.loads(summary.read_text()).get("provenance", {})
             shared = made.get("inputs", {}).keys() & record.get("inputs", {}).keys()
             changed = differences({**made, "inputs": {k: made["inputs"][k] for k in shared}},
-                                  {**record, "inputs": {k: record["inputs"][k] for k in shared}})
+                                  {**record, "inputs": {k: record["inputs"][k] for k in shared}},
+                                  f"the run {summary.parent.relative_to(out)} was")
             if changed:
-                return changed.replace("these runs were", f"the run {summary.parent.relative_to(out)} was")
+                return changed
     return None
 
 
