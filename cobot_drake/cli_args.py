@@ -4,6 +4,7 @@ and the arguments several subcommands share."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import io
 import os
@@ -112,6 +113,17 @@ def check_counts(args, prog: str) -> None:
         if hasattr(args, name) and getattr(args, name) < least:
             flag = "--" + name.replace("_", "-")
             raise UsageError(f"{prog}: argument {flag}: must be >= {least}, got {getattr(args, name)}")
+
+
+@contextlib.contextmanager
+def folder_refusals(prog: str):
+    """A study folder refused (:class:`cobot_drake.provenance.FolderError`: other settings, or a
+    changed input without ``--redo-changed``) becomes a usage error of ``prog``."""
+    from cobot_drake.provenance import FolderError
+    try:
+        yield
+    except FolderError as exc:
+        raise UsageError(f"{prog}: {exc}") from None
 
 
 def add_redo_argument(p) -> None:

@@ -11,8 +11,8 @@ from pathlib import Path
 from cobot_drake.pomdp.usage import Parser, UsageError
 
 from .cli_args import (ABLATION_FIELDS, EXPERIMENT_FIELDS, PROG, add_arguments, add_executor_arguments,
-                       add_redo_argument, add_seed_argument, add_size_arguments, check_counts, parse_floats,
-                       scenario_config)
+                       add_redo_argument, add_seed_argument, add_size_arguments, check_counts, folder_refusals,
+                       parse_floats, scenario_config)
 
 
 def _add_engine_argument(p) -> None:
@@ -87,12 +87,9 @@ def ablation(argv) -> int:
             axes[name] = values
     check_worlds(CONDITIONS[c].config(ABLATION_AXES[name].apply(base, v), 0)
                  for name, values in axes.items() for v in values for c in conditions)
-    from cobot_drake.provenance import FolderError
-    try:
+    with folder_refusals(prog):
         csv_path = run_ablation(base, axes, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                 conditions=conditions, engine=args.engine, redo_changed=args.redo_changed)
-    except FolderError as exc:
-        raise UsageError(f"{prog}: {exc}") from None
     print(f"ablation written to {csv_path} with a plot per axis in {args.out}/")
     return 0
 
@@ -131,13 +128,10 @@ def experiment(argv, brief: bool = False) -> int:
     except ValueError as exc:
         raise UsageError(f"{prog}: argument --conditions: {exc}") from None
     check_worlds(CONDITIONS[c].config(base, 0) for c in conditions)
-    from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    try:
+    with folder_refusals(prog):
         run_experiment(base, args.scenarios, args.out, args.jobs, conditions=conditions, engine=args.engine,
                        cluster=args.cluster, redo_changed=args.redo_changed)
-    except FolderError as exc:
-        raise UsageError(f"{prog}: {exc}") from None
     elapsed = time.perf_counter() - start
     if brief:
         import textwrap
@@ -184,13 +178,10 @@ def calibrate(argv) -> int:
     from cobot_drake.study import check_worlds
     from cobot_drake.study.calibration import CALIBRATION_RUNS
     check_worlds(dataclasses.replace(base, robot=robot) for robot in CALIBRATION_RUNS.values())
-    from cobot_drake.provenance import FolderError
     start = time.perf_counter()
-    try:
+    with folder_refusals(prog):
         report = run_calibration(base, args.scenarios, args.out, args.jobs, cluster=args.cluster,
                                  redo_changed=args.redo_changed)
-    except FolderError as exc:
-        raise UsageError(f"{prog}: {exc}") from None
     print((args.out / "calibration.md").read_text())
     print(f"{report['passed']} of {report['total']} rows pass ({time.perf_counter() - start:.0f} s); "
           f"{args.out}/calibration.md, calibration.json")
