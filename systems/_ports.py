@@ -54,27 +54,33 @@ class StateSlot:
         self.system = system
         self.index = system.DeclareAbstractState(AbstractValue.Make(0.0))
         self.store_index = system.DeclareAbstractParameter(AbstractValue.Make(_Store({0.0: value}, self)))
-        self._last = (0.0, value)  # the last key read and what it names, one tuple: read whole, as threads may
-        self._cached = True
+        # the last key read and what it names, one tuple read whole (as threads may); None once a
+        # Context was cloned, as a key may then name different objects in different Contexts
+        self._last: tuple | None = (0.0, value)
         system.DeclareInitializationUnrestrictedUpdateEvent(lambda context, state: self.put(context, state,
                                                                                           value.fork()))
 
     def diverged(self) -> None:
         """A Context was cloned: a key may now name different objects in different Contexts."""
-        self._cached, self._last = False, (None, None)
+        self._last = None
+
+    @property
+    def _cached(self) -> bool:
+        """Whether the slot still keeps the last state it read (no Context was cloned)."""
+        return self._last is not None
 
     def get(self, context):
         """The state that ``context`` (this system's own) holds."""
         key = context.get_abstract_state(self.index).get_value()
-        last_key, last = self._last
-        if key == last_key:
-            return last
+        last = self._last
+        if last is not None and key == last[0]:
+            return last[1]
         value = context.get_abstract_parameter(self.store_index).get_value().objects.get(key)
         if value is None:
             raise RuntimeError(f"{self.system.get_name()}: the Context's state names a stored state (key {key:g}) "
                                "its parameters do not hold: its state was set from another Context without that "
                                "Context's parameters (copy both, as SetStateAndParametersFrom does)")
-        if self._cached:
+        if self._last is not None:
             self._last = (key, value)
         return value
 
